@@ -1,0 +1,167 @@
+#include "arm_model.hpp"
+
+#include <kdl/frames.hpp>
+#include <kdl/jntarray.hpp>
+#include <kdl/jntspaceinertiamatrix.hpp>
+
+#include <stdexcept>
+
+namespace jaco {
+namespace {
+
+KDL::Frame to_kdl(const Vec3& xyz, const Vec3& rpy) {
+  return KDL::Frame(KDL::Rotation::RPY(rpy.x(), rpy.y(), rpy.z()), KDL::Vector(xyz.x(), xyz.y(), xyz.z()));
+}
+
+Eigen::Isometry3d to_eigen(const KDL::Frame& f) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) t.linear()(r, c) = f.M(r, c);
+    t.translation()(r) = f.p(r);
+  }
+  return t;
+}
+
+Mat4 to_mat4(const KDL::Frame& f) { return to_eigen(f).matrix(); }
+
+KDL::JntArray to_jnt(const Vec& q) {
+  KDL::JntArray j(q.size());
+  j.data = q;
+  return j;
+}
+
+}  // namespace
+
+ArmModel::ArmModel(const std::vector<SegmentSpec>& segments, double payload_kg, const Vec3& gravity) {
+  if (segments.empty()) throw std::invalid_argument("segments: the chain has no segment");
+  if (!(payload_kg >= 0.0) || !std::isfinite(payload_kg)) {
+    throw std::invalid_argument("payload: must be a finite mass >= 0 kg");
+  }
+  for (const auto& s : segments) {
+    KDL::Frame origin = to_kdl(s.xyz, s.rpy);
+    // URDF inertia is about the COM in the child frame, which is also KDL's segment tip frame here.
+    KDL::RotationalInertia rot_inertia(s.inertia[0], s.inertia[3], s.inertia[5], s.inertia[1], s.inertia[2],
+                                       s.inertia[4]);
+    KDL::RigidBodyInertia inertia(s.mass, KDL::Vector(s.com.x(), s.com.y(), s.com.z()), rot_inertia);
+    Step step;
+    step.origin = to_eigen(origin);
+    step.axis = s.axis.normalized();
+    if (s.movable) {
+      // As kdl_parser does: the joint sits at the origin with its axis expressed in the parent frame,
+      // so that the segment's pose is origin * Rot(axis, q) and its tip frame is the child link frame.
+      KDL::Vector ax(step.axis.x(), step.axis.y(), step.axis.z());
+      KDL::Joint joint(s.joint, origin.p, origin.M * ax, KDL::Joint::RotAxis);
+      chain_.addSegment(KDL::Segment(s.link, joint, origin, inertia));
+      step.q_index = dof_++;
+      joint_names_.push_back(s.joint);
+      limited_.push_back(s.limited);
+      lower_.conservativeResize(dof_);
+      upper_.conservativeResize(dof_);
+      lower_(dof_ - 1) = s.limited ? s.lower : -std::numeric_limits<double>::infinity();
+      upper_(dof_ - 1) = s.limited ? s.upper : std::numeric_limits<double>::infinity();
+      if (s.limited && !(s.lower < s.upper)) {
+        throw std::invalid_argument("segments: joint " + s.joint + " has lower >= upper");
+      }
+    } else {
+      chain_.addSegment(KDL::Segment(s.link, KDL::Joint(s.joint, KDL::Joint::None), origin, inertia));
+      step.q_index = -1;
+    }
+    steps_.push_back(step);
+    link_names_.push_back(s.link);
+    link_index_[s.link] = static_cast<int>(chain_.getNrOfSegments());
+  }
+  if (dof_ == 0) throw std::invalid_argument("segments: the chain has no movable joint");
+  if (payload_kg > 0.0) {
+    // A point mass at the tip frame's origin; a fixed segment so that M, C and g all see it.
+    KDL::RigidBodyInertia pay(payload_kg, KDL::Vector::Zero(), KDL::RotationalInertia::Zero());
+    chain_.addSegment(KDL::Segment("payload", KDL::Joint("payload_fixed", KDL::Joint::None), KDL::Frame::Identity(), pay));
+  }
+  fk_solver_ = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain_);
+  jac_solver_ = std::make_unique<KDL::ChainJntToJacSolver>(chain_);
+  dyn_solver_ = std::make_unique<KDL::ChainDynParam>(chain_, KDL::Vector(gravity.x(), gravity.y(), gravity.z()));
+}
+
+Mat4 ArmModel::fk(const Vec& q) const {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  for (const auto& s : steps_) {
+    t = t * s.origin;
+    if (s.q_index >= 0) t.rotate(Eigen::AngleAxisd(q(s.q_index), s.axis));
+  }
+  return t.matrix();
+}
+
+Mat4 ArmModel::fk_link(const Vec& q, const std::string& link) const {
+  auto it = link_index_.find(link);
+  if (it == link_index_.end()) throw std::invalid_argument("link: unknown link '" + link + "'");
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < it->second; ++i) {
+    const auto& s = steps_[i];
+    t = t * s.origin;
+    if (s.q_index >= 0) t.rotate(Eigen::AngleAxisd(q(s.q_index), s.axis));
+  }
+  return t.matrix();
+}
+
+void ArmModel::fk_jacobian(const Vec& q, Mat4& pose, Eigen::Matrix<double, 6, Eigen::Dynamic>& jac) const {
+  // One forward pass keeps every joint's axis and origin in the base frame; the geometric Jacobian
+  // column of a revolute joint is [a x (p_tip - o); a].
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  Eigen::Matrix<double, 3, Eigen::Dynamic> axes(3, dof_), origins(3, dof_);
+  for (const auto& s : steps_) {
+    t = t * s.origin;
+    if (s.q_index >= 0) {
+      axes.col(s.q_index) = t.linear() * s.axis;
+      origins.col(s.q_index) = t.translation();
+      t.rotate(Eigen::AngleAxisd(q(s.q_index), s.axis));
+    }
+  }
+  pose = t.matrix();
+  jac.resize(6, dof_);
+  const Vec3 p = t.translation();
+  for (int i = 0; i < dof_; ++i) {
+    const Vec3 a = axes.col(i);
+    jac.block<3, 1>(0, i) = a.cross(p - origins.col(i));
+    jac.block<3, 1>(3, i) = a;
+  }
+}
+
+Mat4 ArmModel::fk_kdl(const Vec& q) const {
+  KDL::Frame f;
+  // Up to the last arm segment: a payload segment adds no motion.
+  if (fk_solver_->JntToCart(to_jnt(q), f, static_cast<int>(steps_.size())) < 0) {
+    throw std::runtime_error("KDL forward kinematics failed");
+  }
+  return to_mat4(f);
+}
+
+Mat ArmModel::jacobian_kdl(const Vec& q) const {
+  KDL::Jacobian j(dof_);
+  if (jac_solver_->JntToJac(to_jnt(q), j) < 0) throw std::runtime_error("KDL Jacobian failed");
+  return j.data;
+}
+
+Vec ArmModel::gravity(const Vec& q) const {
+  KDL::JntArray g(dof_);
+  if (dyn_solver_->JntToGravity(to_jnt(q), g) < 0) throw std::runtime_error("KDL gravity failed");
+  return g.data;
+}
+
+Mat ArmModel::mass_matrix(const Vec& q) const {
+  KDL::JntSpaceInertiaMatrix m(dof_);
+  if (dyn_solver_->JntToMass(to_jnt(q), m) < 0) throw std::runtime_error("KDL mass matrix failed");
+  return m.data;
+}
+
+Vec ArmModel::coriolis(const Vec& q, const Vec& qd) const {
+  KDL::JntArray c(dof_);
+  if (dyn_solver_->JntToCoriolis(to_jnt(q), to_jnt(qd), c) < 0) throw std::runtime_error("KDL Coriolis failed");
+  return c.data;
+}
+
+Vec ArmModel::forward_dynamics(const Vec& q, const Vec& qd, const Vec& tau) const {
+  const Mat m = mass_matrix(q);
+  const Vec rhs = tau - coriolis(q, qd) - gravity(q);
+  return m.ldlt().solve(rhs);
+}
+
+}  // namespace jaco
