@@ -44,8 +44,11 @@ ArmModel::ArmModel(const std::vector<SegmentSpec>& segments, double payload_kg, 
                                        s.inertia[4]);
     KDL::RigidBodyInertia inertia(s.mass, KDL::Vector(s.com.x(), s.com.y(), s.com.z()), rot_inertia);
     Step step;
-    step.origin = to_eigen(origin);
+    const Eigen::Isometry3d o = to_eigen(origin);
+    step.rot = o.linear();
+    step.pos = o.translation();
     step.axis = s.axis.normalized();
+    step.z_axis = (step.axis - Vec3::UnitZ()).norm() < 1e-15;
     if (s.movable) {
       // As kdl_parser does: the joint sits at the origin with its axis expressed in the parent frame,
       // so that the segment's pose is origin * Rot(axis, q) and its tip frame is the child link frame.
@@ -81,43 +84,74 @@ ArmModel::ArmModel(const std::vector<SegmentSpec>& segments, double payload_kg, 
   dyn_solver_ = std::make_unique<KDL::ChainDynParam>(chain_, KDL::Vector(gravity.x(), gravity.y(), gravity.z()));
 }
 
-Mat4 ArmModel::fk(const Vec& q) const {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  for (const auto& s : steps_) {
-    t = t * s.origin;
-    if (s.q_index >= 0) t.rotate(Eigen::AngleAxisd(q(s.q_index), s.axis));
+namespace {
+
+// R <- R * Rot(axis, angle); for the z axis only two columns change.
+inline void rotate_by(Mat3& r, const Vec3& axis, bool z_axis, double angle) {
+  double s, c;
+  sincos(angle, &s, &c);
+  if (z_axis) {
+    const Vec3 c0 = r.col(0), c1 = r.col(1);
+    r.col(0) = c * c0 + s * c1;
+    r.col(1) = c * c1 - s * c0;
+  } else {
+    r = r * Eigen::AngleAxisd(angle, axis).toRotationMatrix();
   }
-  return t.matrix();
+}
+
+Mat4 compose(const Mat3& r, const Vec3& p) {
+  Mat4 t = Mat4::Identity();
+  t.block<3, 3>(0, 0) = r;
+  t.block<3, 1>(0, 3) = p;
+  return t;
+}
+
+}  // namespace
+
+void ArmModel::fk_raw(const double* q, int upto, Mat3& r, Vec3& p) const {
+  r.setIdentity();
+  p.setZero();
+  for (int i = 0; i < upto; ++i) {
+    const Step& s = steps_[i];
+    p += r * s.pos;
+    r = r * s.rot;
+    if (s.q_index >= 0) rotate_by(r, s.axis, s.z_axis, q[s.q_index]);
+  }
+}
+
+Mat4 ArmModel::fk(const Vec& q) const {
+  Mat3 r;
+  Vec3 p;
+  fk_raw(q.data(), static_cast<int>(steps_.size()), r, p);
+  return compose(r, p);
 }
 
 Mat4 ArmModel::fk_link(const Vec& q, const std::string& link) const {
   auto it = link_index_.find(link);
   if (it == link_index_.end()) throw std::invalid_argument("link: unknown link '" + link + "'");
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  for (int i = 0; i < it->second; ++i) {
-    const auto& s = steps_[i];
-    t = t * s.origin;
-    if (s.q_index >= 0) t.rotate(Eigen::AngleAxisd(q(s.q_index), s.axis));
-  }
-  return t.matrix();
+  Mat3 r;
+  Vec3 p;
+  fk_raw(q.data(), it->second, r, p);
+  return compose(r, p);
 }
 
 void ArmModel::fk_jacobian(const Vec& q, Mat4& pose, Eigen::Matrix<double, 6, Eigen::Dynamic>& jac) const {
   // One forward pass keeps every joint's axis and origin in the base frame; the geometric Jacobian
   // column of a revolute joint is [a x (p_tip - o); a].
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  Mat3 r = Mat3::Identity();
+  Vec3 p = Vec3::Zero();
   Eigen::Matrix<double, 3, Eigen::Dynamic> axes(3, dof_), origins(3, dof_);
-  for (const auto& s : steps_) {
-    t = t * s.origin;
+  for (const Step& s : steps_) {
+    p += r * s.pos;
+    r = r * s.rot;
     if (s.q_index >= 0) {
-      axes.col(s.q_index) = t.linear() * s.axis;
-      origins.col(s.q_index) = t.translation();
-      t.rotate(Eigen::AngleAxisd(q(s.q_index), s.axis));
+      axes.col(s.q_index) = r * s.axis;
+      origins.col(s.q_index) = p;
+      rotate_by(r, s.axis, s.z_axis, q(s.q_index));
     }
   }
-  pose = t.matrix();
+  pose = compose(r, p);
   jac.resize(6, dof_);
-  const Vec3 p = t.translation();
   for (int i = 0; i < dof_; ++i) {
     const Vec3 a = axes.col(i);
     jac.block<3, 1>(0, i) = a.cross(p - origins.col(i));

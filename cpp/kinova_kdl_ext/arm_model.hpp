@@ -63,6 +63,8 @@ class ArmModel {
 
   // Pose of the chain tip (end effector), or of the named link's frame.
   Mat4 fk(const Vec& q) const;
+  // Tip position and rotation for q[0..dof) (no allocation: the batch path's kernel).
+  void fk_tip(const double* q, Mat3& r, Vec3& p) const { fk_raw(q, static_cast<int>(steps_.size()), r, p); }
   Mat4 fk_link(const Vec& q, const std::string& link) const;
   // Tip pose and 6xdof geometric Jacobian (rows vx vy vz wx wy wz) in one pass, own Eigen code.
   void fk_jacobian(const Vec& q, Mat4& pose, Eigen::Matrix<double, 6, Eigen::Dynamic>& jac) const;
@@ -80,10 +82,14 @@ class ArmModel {
 
  private:
   struct Step {            // the fast path's view of one segment: T = origin * Rot(axis, q)
-    Eigen::Isometry3d origin;
+    Mat3 rot;              // origin rotation
+    Vec3 pos;              // origin translation
     Vec3 axis;
-    int q_index;           // -1 for fixed segments
+    bool z_axis = false;   // axis == +z: rotate two columns instead of a full matrix product
+    int q_index = -1;      // -1 for fixed segments
   };
+  // Pose of the frame after the first `upto` segments.
+  void fk_raw(const double* q, int upto, Mat3& r, Vec3& p) const;
 
   KDL::Chain chain_;
   std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk_solver_;

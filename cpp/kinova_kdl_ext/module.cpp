@@ -36,8 +36,15 @@ std::string shape_str(const Arr& a) {
   return s.str();
 }
 
+// x * 0 is NaN exactly when x is NaN or infinite, so one vectorisable sum screens the whole array;
+// only a failing array is searched for the index to report.
+bool all_finite(const double* p, py::ssize_t n) {
+  return std::isfinite((Eigen::Map<const Eigen::ArrayXd>(p, n) * 0.0).sum());
+}
+
 void check_finite(const Arr& a, const char* name) {
   const double* p = a.data();
+  if (all_finite(p, a.size())) return;
   for (py::ssize_t i = 0; i < a.size(); ++i) {
     if (!std::isfinite(p[i])) {
       fail(std::string(name) + ": contains NaN or infinity at flat index " + std::to_string(i));
@@ -45,8 +52,8 @@ void check_finite(const Arr& a, const char* name) {
   }
 }
 
-// A finite array of exactly the given shape (-1 = any length along that axis).
-Arr checked(const py::handle& obj, const char* name, std::initializer_list<py::ssize_t> shape) {
+// An array of exactly the given shape (-1 = any length along that axis), values not inspected.
+Arr checked_shape(const py::handle& obj, const char* name, std::initializer_list<py::ssize_t> shape) {
   Arr a;
   try {
     a = Arr::ensure(obj);
@@ -74,8 +81,30 @@ Arr checked(const py::handle& obj, const char* name, std::initializer_list<py::s
     want << ")";
     fail(std::string(name) + ": expected shape " + want.str() + ", got " + shape_str(a));
   }
+  return a;
+}
+
+// A finite array of exactly the given shape.
+Arr checked(const py::handle& obj, const char* name, std::initializer_list<py::ssize_t> shape) {
+  Arr a = checked_shape(obj, name, shape);
   check_finite(a, name);
   return a;
+}
+
+// Only the lower triangle of a Cholesky factor is used, so only it must be finite.
+void check_lower_finite(const Arr& a, const char* name) {
+  const py::ssize_t n = a.shape(0);
+  const double* p = a.data();
+  bool ok = true;
+  for (py::ssize_t r = 0; r < n && ok; ++r) ok = all_finite(p + r * n, r + 1);
+  if (ok) return;
+  for (py::ssize_t r = 0; r < n; ++r) {
+    for (py::ssize_t c = 0; c <= r; ++c) {
+      if (!std::isfinite(p[r * n + c])) {
+        fail(std::string(name) + ": contains NaN or infinity at (" + std::to_string(r) + ", " + std::to_string(c) + ")");
+      }
+    }
+  }
 }
 
 Eigen::VectorXd as_vec(const Arr& a) { return Eigen::Map<const Eigen::VectorXd>(a.data(), a.size()); }
@@ -221,11 +250,13 @@ PYBIND11_MODULE(kinova_kdl_ext, m) {
              const int dof = a.dof();
              {
                py::gil_scoped_release release;
+               jaco::Mat3 rm;
+               jaco::Vec3 pv;
                for (py::ssize_t i = 0; i < n; ++i) {
-                 const jaco::Mat4 t = a.fk(Eigen::Map<const Eigen::VectorXd>(qp + i * dof, dof));
+                 a.fk_tip(qp + i * dof, rm, pv);
                  for (int r = 0; r < 3; ++r) {
-                   pp[i * 3 + r] = t(r, 3);
-                   for (int c = 0; c < 3; ++c) rp[i * 9 + r * 3 + c] = t(r, c);
+                   pp[i * 3 + r] = pv(r);
+                   for (int c = 0; c < 3; ++c) rp[i * 9 + r * 3 + c] = rm(r, c);
                  }
                }
              }
@@ -244,9 +275,11 @@ PYBIND11_MODULE(kinova_kdl_ext, m) {
              const int dof = a.dof();
              {
                py::gil_scoped_release release;
+               jaco::Mat3 rm;
+               jaco::Vec3 pv;
                for (py::ssize_t i = 0; i < n; ++i) {
-                 const jaco::Mat4 t = a.fk(Eigen::Map<const Eigen::VectorXd>(qp + i * dof, dof));
-                 const Eigen::Vector3d w = t.block<3, 3>(0, 0) * p + t.block<3, 1>(0, 3);
+                 a.fk_tip(qp + i * dof, rm, pv);
+                 const Eigen::Vector3d w = rm * p + pv;
                  for (int r = 0; r < 3; ++r) op[i * 3 + r] = w(r);
                }
              }
@@ -290,6 +323,11 @@ PYBIND11_MODULE(kinova_kdl_ext, m) {
            "IK to a full pose target (4, 4): position and angle-axis error each within tol (m, rad), "
            "joint limits respected, seeded restarts until timeout (s).");
 
+  m.def("simd_level", &jaco::simd_level,
+        "Trajectory evaluation path in use: 0 portable C++, 1 AVX2+FMA, 2 AVX-512F.");
+  m.def("_set_simd_level", &jaco::set_simd_level, py::arg("level"),
+        "Testing aid: cap the evaluation path (0, 1 or 2); the CPU's best path below the cap is used.");
+
   m.def("basis",
         [](const py::object& z, long n_basis, double sigma) {
           const Arr za = checked(z, "z", {-1});
@@ -302,25 +340,32 @@ PYBIND11_MODULE(kinova_kdl_ext, m) {
         "Normalised Gaussian basis at phases z (N,): (phi, dphi/dz, d2phi/dz2), each (N, K).");
 
   m.def("promp_mean",
-        [](const py::object& w, long n_dof, long n_steps, double duration, double sigma) {
+        [](const py::object& w, long n_dof, long n_steps, double duration, double sigma, bool with_velocity) {
           const Arr wa = checked(w, "weights", {-1});
           check_promp_args(n_dof, n_steps, duration, sigma, wa.size());
           const int k = static_cast<int>(wa.size() / n_dof);
           const auto b = cached_basis(k, static_cast<int>(n_steps), sigma);
           Arr pos({py::ssize_t(n_steps), py::ssize_t(n_dof)});
+          if (!with_velocity) {
+            jaco::promp_eval(*b, wa.data(), static_cast<int>(n_dof), duration, pos.mutable_data(), nullptr);
+            return py::make_tuple(time_grid(n_steps, duration), pos, py::none());
+          }
           Arr vel({py::ssize_t(n_steps), py::ssize_t(n_dof)});
           jaco::promp_eval(*b, wa.data(), static_cast<int>(n_dof), duration, pos.mutable_data(), vel.mutable_data());
           return py::make_tuple(time_grid(n_steps, duration), pos, vel);
         },
         py::arg("weights"), py::arg("n_dof"), py::arg("n_steps"), py::arg("duration"), py::arg("sigma"),
-        "Mean trajectory of joint-major weights (D*K,): (t (N,) s, pos (N, D) rad, vel (N, D) rad/s).");
+        py::arg("with_velocity") = true,
+        "Mean trajectory of joint-major weights (D*K,): (t (N,) s, pos (N, D) rad, vel (N, D) rad/s or None "
+        "when with_velocity is False).");
 
   m.def("promp_sample",
         [](const py::object& mean, const py::object& chol, const py::object& eps, long n_dof, long n_steps,
-           double duration, double sigma) {
+           double duration, double sigma, bool with_velocity) {
           const Arr ma = checked(mean, "mean", {-1});
           const py::ssize_t dk = ma.size();
-          const Arr ca = checked(chol, "chol", {dk, dk});
+          const Arr ca = checked_shape(chol, "chol", {dk, dk});
+          check_lower_finite(ca, "chol");
           const Arr ea = checked(eps, "eps", {-1, dk});
           check_promp_args(n_dof, n_steps, duration, sigma, dk);
           const int k = static_cast<int>(dk / n_dof);
@@ -328,25 +373,35 @@ PYBIND11_MODULE(kinova_kdl_ext, m) {
           const auto b = cached_basis(k, static_cast<int>(n_steps), sigma);
           Arr w({s, dk});
           Arr pos({s, py::ssize_t(n_steps), py::ssize_t(n_dof)});
-          Arr vel({s, py::ssize_t(n_steps), py::ssize_t(n_dof)});
+          Arr vel = with_velocity ? Arr({s, py::ssize_t(n_steps), py::ssize_t(n_dof)}) : Arr();
+          double* velp = with_velocity ? vel.mutable_data() : nullptr;
           {
             py::gil_scoped_release release;
-            Eigen::Map<const RowMat> c(ca.data(), dk, dk);
-            Eigen::Map<const RowMat> e(ea.data(), s, dk);
-            Eigen::Map<const Eigen::RowVectorXd> mu(ma.data(), dk);
-            Eigen::Map<RowMat> wm(w.mutable_data(), s, dk);
-            // Only the lower triangle is a Cholesky factor; ignore whatever lies above it.
-            wm.noalias() = e * c.transpose().triangularView<Eigen::Upper>();
-            wm.rowwise() += mu;
+            // w_s = mean + L eps_s with only L's lower triangle read: row r of L against eps_s is one
+            // contiguous dot product (a triangular Eigen product is several times slower here).
+            const double* c = ca.data();
+            const double* e = ea.data();
+            const double* mu = ma.data();
+            double* wm = w.mutable_data();
+            for (py::ssize_t si = 0; si < s; ++si) {
+              const double* es = e + si * dk;
+              double* ws = wm + si * dk;
+              for (py::ssize_t r = 0; r < dk; ++r) {
+                // Eigen's dot keeps several partial sums (a plain loop is one serial FMA chain).
+                ws[r] = mu[r] + Eigen::Map<const Eigen::VectorXd>(c + r * dk, r + 1)
+                                    .dot(Eigen::Map<const Eigen::VectorXd>(es, r + 1));
+              }
+            }
             for (py::ssize_t i = 0; i < s; ++i) {
               jaco::promp_eval(*b, w.data() + i * dk, static_cast<int>(n_dof), duration,
-                               pos.mutable_data() + i * n_steps * n_dof, vel.mutable_data() + i * n_steps * n_dof);
+                               pos.mutable_data() + i * n_steps * n_dof, velp ? velp + i * n_steps * n_dof : nullptr);
             }
           }
+          if (!with_velocity) return py::make_tuple(w, pos, py::none());
           return py::make_tuple(w, pos, vel);
         },
         py::arg("mean"), py::arg("chol"), py::arg("eps"), py::arg("n_dof"), py::arg("n_steps"), py::arg("duration"),
-        py::arg("sigma"),
+        py::arg("sigma"), py::arg("with_velocity") = true,
         "Samples w = mean + L eps (eps (S, D*K) standard normal draws, L lower-triangular (D*K, D*K)) and their "
         "trajectories: (w (S, D*K), pos (S, N, D) rad, vel (S, N, D) rad/s).");
 

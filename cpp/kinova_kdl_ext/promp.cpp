@@ -1,6 +1,13 @@
 #include "promp.hpp"
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace jaco {
@@ -14,6 +21,10 @@ Eigen::VectorXd phase_grid(int n_steps) {
   }
   return z;
 }
+
+namespace {
+void make_band(Basis& out);
+}  // namespace
 
 Basis make_basis(const Eigen::VectorXd& z, int n_basis, double sigma) {
   const int n = static_cast<int>(z.size());
@@ -40,19 +51,252 @@ Basis make_basis(const Eigen::VectorXd& z, int n_basis, double sigma) {
                         2.0 * b(k) * ds * ds / (s * s * s);
     }
   }
+  make_band(out);
   return out;
 }
 
-void promp_eval(const Basis& b, const double* w, int n_dof, double duration, double* pos, double* vel) {
-  const int n = static_cast<int>(b.phi.rows()), k = static_cast<int>(b.phi.cols());
-  // W^T is (K x D) column-major when w is joint-major (D x K) row-major: no copy needed.
-  Eigen::Map<const Eigen::MatrixXd> wt(w, k, n_dof);
-  Eigen::Map<RowMat> p(pos, n, n_dof);
-  p.noalias() = b.phi * wt;
-  if (vel != nullptr) {
-    Eigen::Map<RowMat> v(vel, n, n_dof);
-    v.noalias() = (b.dphi * wt) / duration;
+namespace {
+
+void make_band(Basis& out) {
+  const int n = static_cast<int>(out.phi.rows()), k = static_cast<int>(out.phi.cols());
+  constexpr double kDrop = 1e-18;
+  std::vector<int> first(n), last(n);
+  int len = 1;
+  for (int i = 0; i < n; ++i) {
+    int f = 0, l = k - 1;
+    while (f < k - 1 && out.phi(i, f) < kDrop) ++f;
+    while (l > f && out.phi(i, l) < kDrop) --l;
+    first[i] = f;
+    last[i] = l;
+    len = std::max(len, l - f + 1);
   }
+  out.band_len = len;
+  out.band_start.resize(n);
+  out.phi_band.assign(static_cast<size_t>(n) * len, 0.0);
+  out.dphi_band.assign(static_cast<size_t>(n) * len, 0.0);
+  for (int i = 0; i < n; ++i) {
+    const int s = std::min(first[i], k - len);
+    out.band_start[i] = s;
+    for (int j = 0; j < len; ++j) {
+      out.phi_band[static_cast<size_t>(i) * len + j] = out.phi(i, s + j);
+      out.dphi_band[static_cast<size_t>(i) * len + j] = out.dphi(i, s + j);
+    }
+  }
+}
+
+// wt: (K x dp) row-major, W^T padded with zeros to dp columns (a multiple of 4). DP fixed at compile
+// time lets the compiler keep the accumulators in vector registers (SSE2, NEON) on any CPU.
+template <int DP>
+void eval_fixed(const Basis& b, const double* wt, int n_dof, double inv_dur, double* pos, double* vel) {
+  const int n = static_cast<int>(b.band_start.size()), len = b.band_len;
+  for (int i = 0; i < n; ++i) {
+    double ap[DP] = {}, av[DP] = {};
+    const double* ph = &b.phi_band[static_cast<size_t>(i) * len];
+    const double* dph = &b.dphi_band[static_cast<size_t>(i) * len];
+    const double* w = wt + static_cast<size_t>(b.band_start[i]) * DP;
+    for (int j = 0; j < len; ++j, w += DP) {
+      const double p = ph[j], v = dph[j];
+      for (int d = 0; d < DP; ++d) {
+        ap[d] += p * w[d];
+        av[d] += v * w[d];
+      }
+    }
+    for (int d = 0; d < n_dof; ++d) pos[static_cast<size_t>(i) * n_dof + d] = ap[d];
+    if (vel) {
+      for (int d = 0; d < n_dof; ++d) vel[static_cast<size_t>(i) * n_dof + d] = av[d] * inv_dur;
+    }
+  }
+}
+
+void eval_generic(const Basis& b, const double* wt, int dp, int n_dof, double inv_dur, double* pos, double* vel) {
+  switch (dp) {
+    case 4: eval_fixed<4>(b, wt, n_dof, inv_dur, pos, vel); return;
+    case 8: eval_fixed<8>(b, wt, n_dof, inv_dur, pos, vel); return;
+    case 12: eval_fixed<12>(b, wt, n_dof, inv_dur, pos, vel); return;
+    case 16: eval_fixed<16>(b, wt, n_dof, inv_dur, pos, vel); return;
+    default: break;
+  }
+  const int n = static_cast<int>(b.band_start.size()), len = b.band_len;
+  std::vector<double> ap(dp), av(dp);
+  for (int i = 0; i < n; ++i) {
+    std::fill(ap.begin(), ap.end(), 0.0);
+    std::fill(av.begin(), av.end(), 0.0);
+    const double* ph = &b.phi_band[static_cast<size_t>(i) * len];
+    const double* dph = &b.dphi_band[static_cast<size_t>(i) * len];
+    const double* w0 = wt + static_cast<size_t>(b.band_start[i]) * dp;
+    for (int j = 0; j < len; ++j) {
+      const double* w = w0 + static_cast<size_t>(j) * dp;
+      for (int d = 0; d < dp; ++d) {
+        ap[d] += ph[j] * w[d];
+        av[d] += dph[j] * w[d];
+      }
+    }
+    for (int d = 0; d < n_dof; ++d) {
+      pos[static_cast<size_t>(i) * n_dof + d] = ap[d];
+      if (vel) vel[static_cast<size_t>(i) * n_dof + d] = av[d] * inv_dur;
+    }
+  }
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// Same arithmetic with 4-wide FMA; compiled for AVX2 only in these functions and chosen at run time,
+// so the module still loads on a CPU without AVX2. CHUNKS (4 joints each) is a template argument so
+// that the accumulators stay in registers.
+template <int CHUNKS, bool V>
+__attribute__((target("avx2,fma"))) void eval_avx2(const Basis& b, const double* wt, int n_dof, double inv_dur,
+                                                   double* pos, double* vel) {
+  constexpr int dp = 4 * CHUNKS;
+  const int n = static_cast<int>(b.band_start.size()), len = b.band_len;
+  const __m256d scale = _mm256_set1_pd(inv_dur);
+  const int full = n_dof / 4, rem = n_dof % 4;
+  const __m256i mask = _mm256_setr_epi64x(rem > 0 ? -1 : 0, rem > 1 ? -1 : 0, rem > 2 ? -1 : 0, 0);
+  for (int i = 0; i < n; ++i) {
+    // Two accumulator sets (even and odd band entries): the FMA latency chain is halved.
+    __m256d ap[CHUNKS], av[CHUNKS], ap2[CHUNKS], av2[CHUNKS];
+    for (int c = 0; c < CHUNKS; ++c) ap[c] = av[c] = ap2[c] = av2[c] = _mm256_setzero_pd();
+    const double* ph = &b.phi_band[static_cast<size_t>(i) * len];
+    const double* dph = &b.dphi_band[static_cast<size_t>(i) * len];
+    const double* w = wt + static_cast<size_t>(b.band_start[i]) * dp;
+    int j = 0;
+    for (; j + 1 < len; j += 2, w += 2 * dp) {
+      const __m256d bp = _mm256_set1_pd(ph[j]), bp2 = _mm256_set1_pd(ph[j + 1]);
+      const __m256d bv = V ? _mm256_set1_pd(dph[j]) : bp, bv2 = V ? _mm256_set1_pd(dph[j + 1]) : bp;
+      for (int c = 0; c < CHUNKS; ++c) {
+        const __m256d wv = _mm256_loadu_pd(w + 4 * c);
+        const __m256d wv2 = _mm256_loadu_pd(w + dp + 4 * c);
+        ap[c] = _mm256_fmadd_pd(bp, wv, ap[c]);
+        ap2[c] = _mm256_fmadd_pd(bp2, wv2, ap2[c]);
+        if constexpr (V) {
+          av[c] = _mm256_fmadd_pd(bv, wv, av[c]);
+          av2[c] = _mm256_fmadd_pd(bv2, wv2, av2[c]);
+        }
+      }
+    }
+    if (j < len) {
+      const __m256d bp = _mm256_set1_pd(ph[j]), bv = V ? _mm256_set1_pd(dph[j]) : bp;
+      for (int c = 0; c < CHUNKS; ++c) {
+        const __m256d wv = _mm256_loadu_pd(w + 4 * c);
+        ap[c] = _mm256_fmadd_pd(bp, wv, ap[c]);
+        if constexpr (V) av[c] = _mm256_fmadd_pd(bv, wv, av[c]);
+      }
+    }
+    for (int c = 0; c < CHUNKS; ++c) {
+      ap[c] = _mm256_add_pd(ap[c], ap2[c]);
+      av[c] = _mm256_add_pd(av[c], av2[c]);
+    }
+    // Whole chunks are stored directly; the last one through a mask (no bounce buffer, which would
+    // stall on store forwarding).
+    double* prow = pos + static_cast<size_t>(i) * n_dof;
+    double* vrow = V ? vel + static_cast<size_t>(i) * n_dof : nullptr;
+    for (int c = 0; c < CHUNKS; ++c) {
+      const __m256d vs = _mm256_mul_pd(av[c], scale);
+      if (c < full) {
+        _mm256_storeu_pd(prow + 4 * c, ap[c]);
+        if (vrow) _mm256_storeu_pd(vrow + 4 * c, vs);
+      } else if (c == full && rem) {
+        _mm256_maskstore_pd(prow + 4 * c, mask, ap[c]);
+        if (vrow) _mm256_maskstore_pd(vrow + 4 * c, mask, vs);
+      }
+    }
+  }
+}
+
+// n_dof <= 8: one 8-wide register holds a whole row of positions (and one its velocities).
+template <bool V>
+__attribute__((target("avx512f"))) void eval_avx512(const Basis& b, const double* wt, int n_dof, double inv_dur,
+                                                    double* pos, double* vel) {
+  constexpr int dp = 8;
+  const int n = static_cast<int>(b.band_start.size()), len = b.band_len;
+  const __m512d scale = _mm512_set1_pd(inv_dur);
+  const __mmask8 mask = static_cast<__mmask8>((1u << n_dof) - 1u);
+  for (int i = 0; i < n; ++i) {
+    __m512d ap = _mm512_setzero_pd(), av = _mm512_setzero_pd();
+    __m512d ap2 = _mm512_setzero_pd(), av2 = _mm512_setzero_pd();
+    const double* ph = &b.phi_band[static_cast<size_t>(i) * len];
+    const double* dph = &b.dphi_band[static_cast<size_t>(i) * len];
+    const double* w = wt + static_cast<size_t>(b.band_start[i]) * dp;
+    int j = 0;
+    for (; j + 1 < len; j += 2, w += 2 * dp) {
+      const __m512d wv = _mm512_loadu_pd(w), wv2 = _mm512_loadu_pd(w + dp);
+      ap = _mm512_fmadd_pd(_mm512_set1_pd(ph[j]), wv, ap);
+      ap2 = _mm512_fmadd_pd(_mm512_set1_pd(ph[j + 1]), wv2, ap2);
+      if constexpr (V) {
+        av = _mm512_fmadd_pd(_mm512_set1_pd(dph[j]), wv, av);
+        av2 = _mm512_fmadd_pd(_mm512_set1_pd(dph[j + 1]), wv2, av2);
+      }
+    }
+    if (j < len) {
+      const __m512d wv = _mm512_loadu_pd(w);
+      ap = _mm512_fmadd_pd(_mm512_set1_pd(ph[j]), wv, ap);
+      if constexpr (V) av = _mm512_fmadd_pd(_mm512_set1_pd(dph[j]), wv, av);
+    }
+    _mm512_mask_storeu_pd(pos + static_cast<size_t>(i) * n_dof, mask, _mm512_add_pd(ap, ap2));
+    if constexpr (V) {
+      _mm512_mask_storeu_pd(vel + static_cast<size_t>(i) * n_dof, mask, _mm512_mul_pd(_mm512_add_pd(av, av2), scale));
+    }
+  }
+}
+
+int best_level() {
+  static const int level = __builtin_cpu_supports("avx512f")                                  ? 2
+                           : (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) ? 1
+                                                                                                 : 0;
+  return level;
+}
+#else
+int best_level() { return 0; }
+#endif
+
+std::atomic<int> g_simd_cap{2};
+
+}  // namespace
+
+void set_simd_level(int level) { g_simd_cap = level; }
+int simd_level() { return std::min(g_simd_cap.load(), best_level()); }
+
+void promp_eval(const Basis& b, const double* w, int n_dof, double duration, double* pos, double* vel) {
+  const int k = static_cast<int>(b.phi.cols());
+  const int level = simd_level();
+  const bool wide = level >= 2 && n_dof <= 8;
+  // W^T padded to dp columns so every row is whole vectors (8-wide or 4-wide); small (K x dp).
+  const int dp = wide ? 8 : (n_dof + 3) / 4 * 4;
+  double stack_buf[64 * 8];
+  std::vector<double> heap_buf;
+  double* wt = stack_buf;
+  if (static_cast<size_t>(k) * dp > sizeof(stack_buf) / sizeof(double)) {
+    heap_buf.assign(static_cast<size_t>(k) * dp, 0.0);
+    wt = heap_buf.data();
+  } else {
+    std::fill(wt, wt + static_cast<size_t>(k) * dp, 0.0);
+  }
+  for (int d = 0; d < n_dof; ++d) {
+    for (int kk = 0; kk < k; ++kk) wt[static_cast<size_t>(kk) * dp + d] = w[static_cast<size_t>(d) * k + kk];
+  }
+  const double inv_dur = 1.0 / duration;
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (wide) {
+    if (vel) eval_avx512<true>(b, wt, n_dof, inv_dur, pos, vel);
+    else eval_avx512<false>(b, wt, n_dof, inv_dur, pos, vel);
+    return;
+  }
+  if (dp <= 16 && level >= 1) {
+    if (vel) {
+      switch (dp / 4) {
+        case 1: eval_avx2<1, true>(b, wt, n_dof, inv_dur, pos, vel); return;
+        case 2: eval_avx2<2, true>(b, wt, n_dof, inv_dur, pos, vel); return;
+        case 3: eval_avx2<3, true>(b, wt, n_dof, inv_dur, pos, vel); return;
+        default: eval_avx2<4, true>(b, wt, n_dof, inv_dur, pos, vel); return;
+      }
+    }
+    switch (dp / 4) {
+      case 1: eval_avx2<1, false>(b, wt, n_dof, inv_dur, pos, vel); return;
+      case 2: eval_avx2<2, false>(b, wt, n_dof, inv_dur, pos, vel); return;
+      case 3: eval_avx2<3, false>(b, wt, n_dof, inv_dur, pos, vel); return;
+      default: eval_avx2<4, false>(b, wt, n_dof, inv_dur, pos, vel); return;
+    }
+  }
+#endif
+  eval_generic(b, wt, dp, n_dof, inv_dur, pos, vel);
 }
 
 Eigen::VectorXd promp_fit(const Eigen::VectorXd& t, const RowMat& pos, int n_basis, double sigma, double ridge) {

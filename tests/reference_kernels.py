@@ -1,0 +1,141 @@
+"""Independent NumPy / PyKDL references for every kernel of jaco_teach.kinova_kdl_ext.
+
+The extension is held to these in tests (dmpbbo-style parity): a change to either side that breaks
+agreement fails the suite. Nothing here calls the extension.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+# ----------------------------------------------------------------------------- ProMP kernels
+def basis(z: np.ndarray, n_basis: int, sigma: float):
+    """Normalised Gaussian basis (N, K) and its phase derivatives, by autograd-free algebra."""
+    z = np.asarray(z, float)[:, None]
+    c = np.linspace(0.0, 1.0, n_basis)[None, :] if n_basis > 1 else np.array([[0.5]])
+    d = z - c
+    b = np.exp(-0.5 * d**2 / sigma**2)
+    db = -d / sigma**2 * b
+    ddb = (d**2 / sigma**4 - 1.0 / sigma**2) * b
+    s, ds, dds = b.sum(1, keepdims=True), db.sum(1, keepdims=True), ddb.sum(1, keepdims=True)
+    phi = b / s
+    dphi = db / s - b * ds / s**2
+    ddphi = ddb / s - 2 * db * ds / s**2 - b * dds / s**2 + 2 * b * ds**2 / s**3
+    return phi, dphi, ddphi
+
+
+def promp_mean(w: np.ndarray, n_dof: int, n_steps: int, duration: float, sigma: float):
+    k = w.size // n_dof
+    z = np.linspace(0.0, 1.0, n_steps)
+    phi, dphi, _ = basis(z, k, sigma)
+    W = w.reshape(n_dof, k)
+    return z * duration, phi @ W.T, dphi @ W.T / duration
+
+
+def promp_sample(mean, chol, eps, n_dof, n_steps, duration, sigma):
+    w = mean[None, :] + eps @ np.tril(chol).T
+    pos, vel = [], []
+    for wi in w:
+        _, p, v = promp_mean(wi, n_dof, n_steps, duration, sigma)
+        pos.append(p)
+        vel.append(v)
+    return w, np.array(pos), np.array(vel)
+
+
+def promp_fit(t, pos, n_basis, sigma, ridge):
+    z = (t - t[0]) / (t[-1] - t[0])
+    phi, _, _ = basis(z, n_basis, sigma)
+    wt = np.linalg.solve(phi.T @ phi + ridge * np.eye(n_basis), phi.T @ pos)
+    return wt.T.reshape(-1)
+
+
+# ----------------------------------------------------------------------------- Kinova DH model
+def kinova_dh_fk(q: np.ndarray) -> np.ndarray:
+    """End-effector pose of Kinova's own DH model of the j2n6s300 (kinova_arm_kinematics.cpp)."""
+    D1, D2, D3, D4, D5, D6, e2 = 0.2755, 0.41, 0.2073, 0.0741, 0.0741, 0.160, 0.0098
+    aa = math.radians(30.0)
+    sa, s2a = math.sin(aa), math.sin(2 * aa)
+    a = [0, D2, 0, 0, 0, 0]
+    alpha = [math.pi / 2, math.pi, math.pi / 2, 2 * aa, 2 * aa, math.pi]
+    d = [D1, 0, -e2, -(D3 + sa / s2a * D4), -(sa / s2a * (D4 + D5)), -(sa / s2a * D5 + D6)]
+    sign = [-1, 1, 1, 1, 1, 1]
+    offset = [0, -math.pi / 2, math.pi / 2, 0, -math.pi, math.pi / 2]
+    T = np.eye(4)
+    for i in range(6):
+        th = sign[i] * q[i] + offset[i]
+        ct, st, ca, sal = math.cos(th), math.sin(th), math.cos(alpha[i]), math.sin(alpha[i])
+        A = np.array([[ct, -st * ca, st * sal, a[i] * ct],
+                      [st, ct * ca, -ct * sal, a[i] * st],
+                      [0, sal, ca, d[i]],
+                      [0, 0, 0, 1.0]])
+        T = T @ A
+    return T
+
+
+# ----------------------------------------------------------------------------- PyKDL chain
+class PyKdlArm:
+    """The same URDF chain built with PyKDL by a different construction (origin segment + RotZ).
+
+    Keeps the chain alive beside its solvers: PyKDL solvers hold a reference, not a copy.
+    """
+
+    def __init__(self, spec) -> None:
+        import PyKDL as kdl
+
+        self.kdl = kdl
+        self.chain = kdl.Chain()
+        for s in spec.segments:
+            origin = kdl.Frame(kdl.Rotation.RPY(*s.rpy), kdl.Vector(*s.xyz))
+            ixx, ixy, ixz, iyy, iyz, izz = s.inertia
+            inertia = kdl.RigidBodyInertia(s.mass, kdl.Vector(*s.com),
+                                           kdl.RotationalInertia(ixx, iyy, izz, ixy, ixz, iyz))
+            if s.movable:
+                assert tuple(s.axis) == (0.0, 0.0, 1.0), "reference supports z axes only"
+                self.chain.addSegment(kdl.Segment(s.link + "_origin", kdl.Joint(kdl.Joint.Fixed), origin))
+                self.chain.addSegment(kdl.Segment(s.link, kdl.Joint(kdl.Joint.RotZ), kdl.Frame(), inertia))
+            else:
+                self.chain.addSegment(kdl.Segment(s.link, kdl.Joint(kdl.Joint.Fixed), origin, inertia))
+        self.n = self.chain.getNrOfJoints()
+        self.fk_solver = kdl.ChainFkSolverPos_recursive(self.chain)
+        self.dyn = kdl.ChainDynParam(self.chain, kdl.Vector(0, 0, -9.81))
+
+    def jnt(self, q):
+        j = self.kdl.JntArray(self.n)
+        for i, v in enumerate(q):
+            j[i] = float(v)
+        return j
+
+    def fk(self, q) -> np.ndarray:
+        f = self.kdl.Frame()
+        self.fk_solver.JntToCart(self.jnt(q), f)
+        T = np.eye(4)
+        for r in range(3):
+            for c in range(3):
+                T[r, c] = f.M[r, c]
+            T[r, 3] = f.p[r]
+        return T
+
+    def gravity(self, q) -> np.ndarray:
+        g = self.kdl.JntArray(self.n)
+        self.dyn.JntToGravity(self.jnt(q), g)
+        return np.array([g[i] for i in range(self.n)])
+
+    def mass_matrix(self, q) -> np.ndarray:
+        m = self.kdl.JntSpaceInertiaMatrix(self.n)
+        self.dyn.JntToMass(self.jnt(q), m)
+        return np.array([[m[i, j] for j in range(self.n)] for i in range(self.n)])
+
+    def coriolis(self, q, qd) -> np.ndarray:
+        c = self.kdl.JntArray(self.n)
+        self.dyn.JntToCoriolis(self.jnt(q), self.jnt(qd), c)
+        return np.array([c[i] for i in range(self.n)])
+
+
+def random_configs(model, n: int, seed: int) -> np.ndarray:
+    """Configurations (n, 6) rad: continuous joints in [-pi, pi], joints 2 and 3 within their limits."""
+    rng = np.random.default_rng(seed)
+    lo = np.where(model.limited, model.lower, -np.pi)
+    hi = np.where(model.limited, model.upper, np.pi)
+    return rng.uniform(lo, hi, size=(n, model.n_joints))

@@ -1,0 +1,120 @@
+"""ProMP kernels of the extension held against the NumPy reference in reference_kernels.py."""
+import numpy as np
+import pytest
+
+from jaco_teach import kinova_kdl_ext as ext
+import reference_kernels as ref
+
+
+@pytest.mark.parametrize("k,sigma", [(1, 0.2), (5, 0.1), (20, 0.04), (30, 0.03)])
+def test_basis_matches_reference(k, sigma):
+    z = np.linspace(0, 1, 257)
+    for got, want in zip(ext.basis(z, k, sigma), ref.basis(z, k, sigma)):
+        np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-10)
+
+
+def test_basis_is_a_partition_of_unity_and_derivatives_are_consistent():
+    z = np.linspace(0, 1, 2001)
+    phi, dphi, ddphi = ext.basis(z, 12, 0.06)
+    np.testing.assert_allclose(phi.sum(1), 1.0, atol=1e-12)
+    np.testing.assert_allclose(dphi.sum(1), 0.0, atol=1e-10)
+    h = z[1] - z[0]
+    np.testing.assert_allclose(np.gradient(phi, h, axis=0)[5:-5], dphi[5:-5], atol=2e-3 * np.abs(dphi).max())
+    np.testing.assert_allclose(np.gradient(dphi, h, axis=0)[5:-5], ddphi[5:-5], atol=2e-3 * np.abs(ddphi).max())
+
+
+@pytest.mark.parametrize("k,n", [(20, 100), (20, 1000), (30, 1000), (7, 2)])
+def test_mean_trajectory_matches_reference(k, n):
+    rng = np.random.default_rng(k * n)
+    w = rng.normal(size=6 * k)
+    t, pos, vel = ext.promp_mean(w, 6, n, 2.5, 0.5 / k)
+    t_r, pos_r, vel_r = ref.promp_mean(w, 6, n, 2.5, 0.5 / k)
+    np.testing.assert_allclose(t, t_r, atol=1e-14)
+    np.testing.assert_allclose(pos, pos_r, rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(vel, vel_r, rtol=1e-10, atol=1e-10)
+
+
+def test_velocity_scales_with_duration():
+    w = np.random.default_rng(0).normal(size=60)
+    _, p1, v1 = ext.promp_mean(w, 6, 200, 1.0, 0.05)
+    _, p2, v2 = ext.promp_mean(w, 6, 200, 4.0, 0.05)
+    np.testing.assert_allclose(p1, p2)
+    np.testing.assert_allclose(v1, 4.0 * v2, rtol=1e-12)
+
+
+def test_sampling_matches_reference_and_uses_only_the_lower_triangle():
+    rng = np.random.default_rng(3)
+    dk = 6 * 8
+    mean = rng.normal(size=dk)
+    a = rng.normal(size=(dk, dk))
+    L = np.linalg.cholesky(a @ a.T + dk * np.eye(dk))
+    junk_above = L + np.triu(rng.normal(size=(dk, dk)), 1)
+    eps = rng.normal(size=(2, dk))
+    w, pos, vel = ext.promp_sample(mean, junk_above, eps, 6, 150, 3.0, 0.07)
+    w_r, pos_r, vel_r = ref.promp_sample(mean, L, eps, 6, 150, 3.0, 0.07)
+    np.testing.assert_allclose(w, w_r, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(pos, pos_r, rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(vel, vel_r, rtol=1e-10, atol=1e-10)
+
+
+def test_sample_statistics_follow_the_covariance():
+    rng = np.random.default_rng(4)
+    dk = 6 * 3
+    L = np.tril(rng.normal(size=(dk, dk))) * 0.1 + np.eye(dk) * 0.2
+    w, _, _ = ext.promp_sample(np.zeros(dk), L, rng.normal(size=(20000, dk)), 6, 2, 1.0, 0.2)
+    np.testing.assert_allclose(np.cov(w.T), L @ L.T, atol=0.02)
+
+
+def test_fit_matches_reference_and_recovers_weights():
+    rng = np.random.default_rng(5)
+    k = 10
+    w_true = rng.normal(size=6 * k)
+    t, pos, _ = ext.promp_mean(w_true, 6, 400, 3.0, 0.08)
+    t = t + 7.0  # recordings start at an arbitrary clock time
+    w_fit = ext.promp_fit(t, pos, k, 0.08, 1e-10)
+    np.testing.assert_allclose(w_fit, ref.promp_fit(t, pos, k, 0.08, 1e-10), rtol=1e-6, atol=1e-8)
+    np.testing.assert_allclose(w_fit, w_true, atol=1e-5)
+    w_ridge = ext.promp_fit(t, pos, k, 0.08, 1e-2)
+    np.testing.assert_allclose(w_ridge, ref.promp_fit(t, pos, k, 0.08, 1e-2), rtol=1e-9, atol=1e-10)
+
+
+@pytest.fixture(params=[2, 1, 0], ids=["avx512", "avx2", "portable"])
+def simd_mode(request):
+    # Paths the CPU lacks fall back to the next one down; each available one is held to the reference.
+    ext._set_simd_level(request.param)
+    yield ext.simd_level()
+    ext._set_simd_level(2)
+
+
+@pytest.mark.parametrize("d", [1, 3, 6, 7, 17])
+def test_both_evaluation_paths_match_reference(simd_mode, d):
+    rng = np.random.default_rng(d)
+    k = 15
+    w = rng.normal(size=d * k)
+    _, pos, vel = ext.promp_mean(w, d, 300, 1.7, 0.03)
+    _, pos_r, vel_r = ref.promp_mean(w, d, 300, 1.7, 0.03)
+    np.testing.assert_allclose(pos, pos_r, rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(vel, vel_r, rtol=1e-10, atol=1e-10)
+    L = np.eye(d * k) * 0.1
+    eps = rng.normal(size=(3, d * k))
+    _, ps, vs = ext.promp_sample(w, L, eps, d, 300, 1.7, 0.03)
+    _, ps_r, vs_r = ref.promp_sample(w, L, eps, d, 300, 1.7, 0.03)
+    np.testing.assert_allclose(ps, ps_r, rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(vs, vs_r, rtol=1e-10, atol=1e-10)
+
+
+def test_positions_only_evaluation_matches_the_full_one(simd_mode):
+    rng = np.random.default_rng(9)
+    w = rng.normal(size=6 * 20)
+    t, pos, vel = ext.promp_mean(w, 6, 500, 2.0, 0.025)
+    t2, pos2, none = ext.promp_mean(w, 6, 500, 2.0, 0.025, with_velocity=False)
+    assert none is None
+    np.testing.assert_array_equal(t, t2)
+    np.testing.assert_allclose(pos2, pos, rtol=0, atol=1e-15)
+    L = np.eye(120) * 0.1
+    eps = rng.normal(size=(2, 120))
+    ws, ps, _ = ext.promp_sample(w, L, eps, 6, 500, 2.0, 0.025)
+    ws2, ps2, none = ext.promp_sample(w, L, eps, 6, 500, 2.0, 0.025, with_velocity=False)
+    assert none is None
+    np.testing.assert_array_equal(ws, ws2)
+    np.testing.assert_allclose(ps2, ps, rtol=0, atol=1e-15)
