@@ -1,0 +1,145 @@
+"""The experimenter panel against the fake teach interface."""
+import threading
+
+from PyQt5.QtCore import Qt
+
+from jaco_teach.gui.experimenter import ExperimenterPanel
+from jaco_teach.study.interface import FakeTeachClient, Outcome, Phase
+
+
+def make_panel(qtbot, client, answer=True):
+    asked = []
+
+    def confirm(question):
+        asked.append(question)
+        return answer
+    p = ExperimenterPanel(client, confirm=confirm)
+    qtbot.addWidget(p)
+    p.show()
+    qtbot.waitExposed(p)
+    return p, asked
+
+
+def names(client):
+    return [n for n, _ in client.calls]
+
+
+def test_session_controls_progress_and_journal(qtbot):
+    fake = FakeTeachClient(participant="P07", group=2, n_trials=40)
+    fake.set_state(journal_path="/data/journals/P07.jsonl")
+    p, asked = make_panel(qtbot, fake)
+    assert p.participant_value.text() == "P07"
+    assert p.group_value.text() == "2 (alle Meta-Modalitäten)"
+    assert p.journal_value.text() == "/data/journals/P07.jsonl"
+    assert p.phase_value.text() == "Durchgang 0 von 40: nicht gestartet"
+    assert p.start.isEnabled() and not p.pause.isEnabled() and not p.hit_buttons[0].isEnabled()
+
+    qtbot.mouseClick(p.start, Qt.LeftButton)
+    qtbot.waitUntil(lambda: p.state.phase == Phase.AWAITING_FEEDBACK)
+    assert p.phase_value.text() == "Durchgang 1 von 40: wartet auf Rückmeldung"
+    assert p.progress.maximum() == 40 and p.progress.value() == 0
+
+    # Hit / miss per movement.
+    qtbot.mouseClick(p.hit_buttons[0], Qt.LeftButton)
+    qtbot.mouseClick(p.miss_buttons[1], Qt.LeftButton)
+    qtbot.waitUntil(lambda: p.state.outcomes[1] is not None)
+    assert [a for n, a in fake.calls if n == "mark_hit"] == [(1, True), (2, False)]
+    assert p.outcome_labels[0].text() == "Treffer (von Hand)"
+    assert p.outcome_labels[1].text() == "daneben (von Hand)"
+
+    # Pause, then resume through the same start button.
+    qtbot.mouseClick(p.pause, Qt.LeftButton)
+    qtbot.waitUntil(lambda: p.state.phase == Phase.PAUSED)
+    assert p.start.text() == "Fortsetzen" and not p.pause.isEnabled()
+    qtbot.mouseClick(p.start, Qt.LeftButton)
+    qtbot.waitUntil(lambda: p.state.phase == Phase.AWAITING_FEEDBACK)
+
+    # Stop asks first.
+    qtbot.mouseClick(p.stop, Qt.LeftButton)
+    qtbot.waitUntil(lambda: p.state.phase == Phase.FINISHED)
+    assert len(asked) == 1 and "beenden" in asked[0]
+    assert names(fake) == ["start_session", "mark_hit", "mark_hit", "pause_session", "start_session",
+                           "stop_session"]
+    assert "beendet" in p.phase_value.text()
+
+
+def test_stop_not_confirmed_sends_nothing(qtbot):
+    fake = FakeTeachClient(group=1)
+    fake.start_session()
+    p, asked = make_panel(qtbot, fake, answer=False)
+    qtbot.mouseClick(p.stop, Qt.LeftButton)
+    assert asked and "stop_session" not in names(fake)
+
+
+def test_simulated_outcome_and_hits_are_shown(qtbot):
+    fake = FakeTeachClient(group=2)
+    fake.start_session()
+    fake.set_state(trial=5, hits=3, outcomes=(Outcome(True, 0.021, (1.2, 0.1), "sim"), None))
+    p, _ = make_panel(qtbot, fake)
+    assert p.outcome_labels[0].text() == "Treffer (Simulation, 0.021 m vom Loch)"
+    assert p.outcome_labels[1].text() == "noch kein Ergebnis"
+    assert p.hits_value.text() == "Treffer bisher: 3"
+    assert p.progress.value() == 4
+    assert p.mode_value.text() == "simuliert (Minigolf-Modell bewertet)"
+
+
+def test_refusal_is_logged_and_shown(qtbot):
+    fake = FakeTeachClient(group=1)
+    p, _ = make_panel(qtbot, fake)
+    p._mark(1, True)     # not allowed before the session starts
+    qtbot.waitUntil(lambda: p.error_label.isVisible())
+    assert "mark_hit abgelehnt: mark_hit is not possible in phase idle" in p.error_label.text()
+    assert "mark_hit abgelehnt" in p.log.toPlainText()
+
+
+class BlockingMarkClient(FakeTeachClient):
+    """mark_hit hangs (a node stuck in a service call) until released."""
+
+    def __init__(self, *a, **kw):
+        super().__init__(*a, **kw)
+        self.release = threading.Event()
+        self.entered = threading.Event()
+
+    def mark_hit(self, movement, hit):
+        self.entered.set()
+        assert self.release.wait(10)
+        return super().mark_hit(movement, hit)
+
+
+def test_emergency_stop_is_not_queued_behind_a_hanging_call(qtbot):
+    fake = BlockingMarkClient(group=2)
+    fake.start_session()
+    p, _ = make_panel(qtbot, fake)
+    qtbot.mouseClick(p.hit_buttons[0], Qt.LeftButton)
+    qtbot.waitUntil(fake.entered.is_set)
+    assert p.estop.isEnabled()
+    p.estop.setFocus()
+    qtbot.keyClick(p.estop, Qt.Key_Space)
+    qtbot.waitUntil(lambda: "emergency_stop" in names(fake))
+    qtbot.waitUntil(lambda: p.state.phase == Phase.PAUSED)
+    assert p.runner.pending == 1          # the mark is still waiting
+    fake.release.set()
+    qtbot.waitUntil(lambda: p.runner.pending == 0)
+
+
+def test_emergency_stop_enabled_before_any_state(qtbot):
+    class Silent(FakeTeachClient):
+        def subscribe(self, callback):
+            return lambda: None          # a node that has not published yet
+    fake = Silent(group=1)
+    p, _ = make_panel(qtbot, fake)
+    assert p.state is None and p.estop.isEnabled() and not p.start.isEnabled()
+    qtbot.mouseClick(p.estop, Qt.LeftButton)
+    qtbot.waitUntil(lambda: "emergency_stop" in names(fake))
+
+
+def test_escape_triggers_the_emergency_stop(qtbot):
+    fake = FakeTeachClient(group=2)
+    fake.start_session()
+    p, _ = make_panel(qtbot, fake)
+    with qtbot.waitActive(p):
+        p.activateWindow()
+    qtbot.keyClick(p, Qt.Key_Escape)
+    qtbot.waitUntil(lambda: "emergency_stop" in names(fake))
+    qtbot.waitUntil(lambda: p.state.phase == Phase.PAUSED)
+    assert "NOT-HALT ausgelöst" in p.log.toPlainText()

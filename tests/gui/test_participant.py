@@ -1,0 +1,302 @@
+"""The participant window clicked through against the fake teach interface (pytest-qt, offscreen)."""
+import threading
+
+import pytest
+from PyQt5.QtCore import Qt
+from PyQt5.QtWidgets import QCheckBox, QPushButton, QSlider
+
+from jaco_teach.gui.participant import preference_of
+from jaco_teach.study.interface import FakeTeachClient, Group, Phase, Reply
+
+
+def calls_named(client, name):
+    return [args for n, args in client.calls if n == name]
+
+
+def click(qtbot, button):
+    assert button.isEnabled(), f"{button.objectName()} ({button.text()}) is disabled"
+    qtbot.mouseClick(button, Qt.LeftButton)
+
+
+def wait_idle(qtbot, w):
+    qtbot.waitUntil(lambda: w.runner.pending == 0, timeout=5000)
+
+
+def test_preference_of_covers_all_four():
+    assert [preference_of(a, b) for a, b in ((0, 0), (1, 0), (0, 1), (1, 1))] == \
+        ["none", "first", "second", "both"]
+
+
+def test_group1_full_trial(qtbot, fake_factory, participant):
+    fake = fake_factory(group=1, show_executions=True)
+    w = participant(fake, Group.PREFERENCE_ONLY)
+    p1, p2 = w.panels
+    assert w.trial_label.text() == "Durchgang 1 von 40"
+    assert p1.title.text() == "Bewegung 1" and p2.title.text() == "Bewegung 2"
+
+    # The arm shows movement 1: nothing can be pressed, panel 1 says it is playing.
+    fake.set_state(phase=Phase.EXECUTING_1, playing=1)
+    qtbot.waitUntil(lambda: w.state.phase == Phase.EXECUTING_1)
+    assert not any(b.isEnabled() for b in (p1.replay, p1.heart, p2.replay, p2.heart, w.submit))
+    assert p1.property("playing") is True and p2.property("playing") is False
+    assert "wird gezeigt" in p1.playing_label.text() and p2.playing_label.text() == ""
+    fake.set_state(phase=Phase.EXECUTING_2, playing=2)
+    qtbot.waitUntil(lambda: p2.property("playing") is True)
+    assert p1.property("playing") is False
+    fake.set_state(phase=Phase.AWAITING_FEEDBACK, playing=0)
+    qtbot.waitUntil(lambda: w.submit.isEnabled())
+
+    # Replay movement 2, heart both (either or both may be hearted), then submit.
+    click(qtbot, p2.replay)
+    wait_idle(qtbot, w)
+    assert calls_named(fake, "replay") == [(2,)]
+    click(qtbot, p1.heart)
+    click(qtbot, p2.heart)
+    assert p1.hearted and p2.hearted and p1.heart.text().startswith("\u2665")
+    click(qtbot, w.submit)
+    wait_idle(qtbot, w)
+    assert calls_named(fake, "submit_feedback") == [("both", (False, False), (False, False), (False, False))]
+    # Hearts were journaled as they were clicked.
+    assert [a for a in calls_named(fake, "record_control")] == [("heart", [True, False]), ("heart", [True, True])]
+    # Next pair: trial 2, hearts cleared, no error shown.
+    qtbot.waitUntil(lambda: w.trial_label.text() == "Durchgang 2 von 40")
+    assert not p1.hearted and not p2.hearted
+    assert w.error_label.isHidden()
+
+
+def test_group1_shows_no_meta_modality_control(qtbot, fake_factory, participant):
+    w = participant(fake_factory(group=1), Group.PREFERENCE_ONLY)
+    assert w.findChildren(QSlider) == []
+    assert w.findChildren(QCheckBox) == []
+    names = {b.objectName() for b in w.findChildren(QPushButton)}
+    assert names == {"replay1", "heart", "replay2", "submit"}
+    assert w.central is None and w.demonstration is None and w.load_fallback is None
+    texts = " ".join(b.text() for b in w.findChildren(QPushButton))
+    for word in ("Fallback", "Demonstration", "Führung", "Korrektur"):
+        assert word not in texts
+
+
+def test_group2_full_trial(qtbot, fake_factory, participant):
+    fake = fake_factory(group=2)
+    w = participant(fake, Group.META_MODALITIES)
+    p1, p2 = w.panels
+    c = w.central
+    assert w.load_fallback is not None and not w.load_fallback.isEnabled()   # nothing saved yet
+
+    # Exploration one level up by keyboard, speed one step down.
+    c.exploration.setFocus()
+    qtbot.keyClick(c.exploration, Qt.Key_Right)
+    qtbot.waitUntil(lambda: calls_named(fake, "set_exploration") == [(3,)])   # once the key rests
+    wait_idle(qtbot, w)
+    assert fake.state().exploration == 3 and "Stufe 4 von 5" in c.exploration_value.text()
+    c.speed.setFocus()
+    qtbot.keyClick(c.speed, Qt.Key_Left)
+    qtbot.waitUntil(lambda: len(calls_named(fake, "set_speed")) == 1)
+    wait_idle(qtbot, w)
+    assert calls_named(fake, "set_speed") == [(pytest.approx(0.9),)]
+    assert fake.state().speed == pytest.approx(0.9)
+
+    # Marks follow the heart: guidance and fallback need it, correction needs it off.
+    g1, f1, c2 = p1.marks["guidance"], p1.marks["save_fallback"], p2.marks["correction"]
+    assert not g1.isEnabled() and not f1.isEnabled() and c2.isEnabled()
+    click(qtbot, p1.heart)
+    assert g1.isEnabled() and f1.isEnabled() and not p1.marks["correction"].isEnabled()
+    g1.click()
+    f1.click()
+    c2.click()
+    click(qtbot, w.submit)
+    wait_idle(qtbot, w)
+    assert calls_named(fake, "submit_feedback") == [("first", (True, False), (False, True), (True, False))]
+    qtbot.waitUntil(lambda: fake.state().trial == 2)
+    qtbot.waitUntil(lambda: w.load_fallback.isEnabled())     # a fallback exists now
+    assert not g1.isChecked() and not c2.isChecked()
+
+    # Demonstration: start, then stop (same button), then load the fallback.
+    click(qtbot, w.demonstration)
+    qtbot.waitUntil(lambda: w.state.phase == Phase.DEMONSTRATING)
+    assert w.demonstration.text() == "Demonstration beenden"
+    assert not w.submit.isEnabled() and not p1.heart.isEnabled() and not c.speed.isEnabled()
+    click(qtbot, w.demonstration)
+    qtbot.waitUntil(lambda: w.state.phase == Phase.AWAITING_FEEDBACK)
+    assert w.demonstration.text() == "Demonstration starten"
+    assert w.trial_label.text() == "Durchgang 3 von 40"
+    click(qtbot, w.load_fallback)
+    wait_idle(qtbot, w)
+    assert [n for n, _ in fake.calls if n not in ("record_control",)][-3:] == \
+        ["start_demonstration", "stop_demonstration", "load_fallback"]
+    assert w.trial_label.text() == "Durchgang 4 von 40"
+
+
+def test_unhearting_clears_guidance_and_it_is_recorded(qtbot, fake_factory, participant):
+    fake = fake_factory(group=2)
+    w = participant(fake, 2)
+    p1 = w.panels[0]
+    click(qtbot, p1.heart)
+    p1.marks["guidance"].click()
+    click(qtbot, p1.heart)            # heart off again
+    wait_idle(qtbot, w)
+    assert not p1.marks["guidance"].isChecked() and not p1.marks["guidance"].isEnabled()
+    rec = calls_named(fake, "record_control")
+    assert rec == [("heart", [True, False]), ("guidance", [True, False]), ("heart", [False, False]),
+                   ("guidance", [False, False])]
+
+
+class RefusingClient(FakeTeachClient):
+    """Refuses feedback the way the session does when its journal cannot be written."""
+
+    def submit_feedback(self, *args, **kwargs):
+        self.calls.append(("submit_feedback", args))
+        return Reply.refuse("journal write failed: disk full; feedback not taken")
+
+
+def test_refused_call_shows_its_message(qtbot, fake_factory, participant):
+    fake = fake_factory(group=2, cls=RefusingClient)
+    w = participant(fake, 2)
+    click(qtbot, w.panels[1].heart)
+    with qtbot.waitSignal(w.reply_shown, timeout=5000,
+                          check_params_cb=lambda text, ok: not ok and "disk full" in text):
+        click(qtbot, w.submit)
+    assert w.error_label.isVisible()
+    assert w.error_label.text() == "Nicht möglich: journal write failed: disk full; feedback not taken"
+    # Nothing changed: still trial 1, the heart is kept so the participant can try again.
+    assert w.trial_label.text() == "Durchgang 1 von 40" and w.panels[1].hearted
+    # The next accepted command clears the message.
+    click(qtbot, w.panels[0].replay)
+    qtbot.waitUntil(lambda: w.error_label.isHidden())
+
+
+def test_phase_refusal_from_the_real_rules_is_shown(qtbot, fake_factory, participant):
+    """A command the session refuses by its phase rules (the fake applies them) reaches the screen."""
+    fake = fake_factory(group=2)
+    w = participant(fake, 2)
+    fake.set_state(n_fallbacks=0)
+    w._load_fallback_clicked()       # the button is disabled; call the handler as a stale click would
+    qtbot.waitUntil(lambda: w.error_label.isVisible())
+    assert "load_fallback is not possible in phase awaiting_feedback" in w.error_label.text()
+
+
+class BrokenClient(FakeTeachClient):
+    def replay(self, movement):
+        raise ConnectionError("service /teach/replay is not available")
+
+
+def test_exception_in_a_call_is_shown_not_swallowed(qtbot, fake_factory, participant):
+    w = participant(fake_factory(group=1, cls=BrokenClient), 1)
+    click(qtbot, w.panels[0].replay)
+    qtbot.waitUntil(lambda: w.error_label.isVisible())
+    assert "ConnectionError" in w.error_label.text() and "/teach/replay" in w.error_label.text()
+    assert w.runner.pending == 0 and w.submit.isEnabled()
+
+
+class ClampingClient(FakeTeachClient):
+    """Clamps speeds above 1.42 as the session does at a joint velocity limit."""
+
+    LIMIT = 1.42
+
+    def set_speed(self, factor):
+        self.calls.append(("set_speed", (factor,)))
+        if factor > self.LIMIT:
+            note = f"speed {factor:g} limited to {self.LIMIT:g}: joint 2 velocity limit"
+            self.set_state(speed=self.LIMIT, speed_note=note)
+            return Reply.accept(f"speed {self.LIMIT:g} ({note})")
+        self.set_state(speed=factor, speed_note="")
+        return Reply.accept(f"speed {factor:g}")
+
+
+def test_clamped_speed_shows_a_note_and_the_speed_in_force(qtbot, fake_factory, participant):
+    fake = fake_factory(group=2, cls=ClampingClient)
+    w = participant(fake, 2)
+    s = w.central.speed
+    assert w.notice_label.isHidden()
+    s.setFocus()
+    for _ in range(6):                  # 1.0 -> 1.6 in six arrow steps
+        qtbot.keyClick(s, Qt.Key_Right)
+    qtbot.waitUntil(lambda: w.notice_label.isVisible())
+    # Six quick presses are one request, sent when the keys rest (not six journaled ones).
+    assert calls_named(fake, "set_speed") == [(pytest.approx(1.6),)]
+    assert "joint 2 velocity limit" in w.notice_label.text()
+    assert w.notice_label.text().startswith("Geschwindigkeit angepasst:")
+    assert w.central.speed_value.text() == "1,42 × Normaltempo"     # German number format
+    # Back below the limit: the note goes away.
+    for _ in range(6):
+        qtbot.keyClick(s, Qt.Key_Left)
+    qtbot.waitUntil(lambda: w.notice_label.isHidden())
+    # The slider had moved to the 1.42 in force (notch 9 of 15); six notches down is 0.8.
+    assert w.central.speed_value.text() == "0,80 × Normaltempo"
+    assert fake.state().speed == pytest.approx(0.8)
+
+
+def test_a_settling_speed_is_sent_before_the_feedback(qtbot, fake_factory, participant):
+    fake = fake_factory(group=2)
+    w = participant(fake, 2)
+    w.central.speed.setFocus()
+    qtbot.keyClick(w.central.speed, Qt.Key_Right)
+    click(qtbot, w.submit)                     # at once, before the slider's value was sent
+    wait_idle(qtbot, w)
+    qtbot.waitUntil(lambda: any(n == "submit_feedback" for n, _ in fake.calls))
+    order = [n for n, _ in fake.calls if n in ("set_speed", "submit_feedback")]
+    assert order == ["set_speed", "submit_feedback"]
+
+
+def test_a_refused_speed_puts_the_slider_back(qtbot, fake_factory, participant):
+    fake = fake_factory(group=2)
+    w = participant(fake, 2)
+    fake.set_state(speed_max=1.5)            # the node now accepts less than the slider offers
+    w._set_speed(1.8)
+    qtbot.waitUntil(lambda: w.error_label.isVisible())
+    assert "outside the allowed range" in w.error_label.text()
+    assert w.central.speed_value.text() == "1,00 × Normaltempo"
+
+
+class SlowClient(FakeTeachClient):
+    """submit_feedback blocks until the test releases it (a node busy writing its journal)."""
+
+    def __init__(self, *a, **kw):
+        super().__init__(*a, **kw)
+        self.release = threading.Event()
+        self.entered = threading.Event()
+
+    def submit_feedback(self, *args, **kwargs):
+        self.entered.set()
+        assert self.release.wait(10)
+        return super().submit_feedback(*args, **kwargs)
+
+
+def test_a_slow_call_does_not_block_the_event_loop(qtbot, fake_factory, participant):
+    fake = fake_factory(group=1, cls=SlowClient)
+    w = participant(fake, 1)
+    click(qtbot, w.submit)
+    qtbot.waitUntil(fake.entered.is_set, timeout=5000)
+    # While the call hangs, the GUI keeps processing events and refuses a second submit.
+    assert not w.submit.isEnabled()
+    click(qtbot, w.panels[0].heart)
+    assert w.panels[0].hearted
+    fake.release.set()
+    qtbot.waitUntil(lambda: w.runner.pending == 0, timeout=5000)
+    assert len(calls_named(fake, "submit_feedback")) == 1
+    assert w.trial_label.text() == "Durchgang 2 von 40"
+
+
+def test_state_from_another_thread_reaches_the_widgets(qtbot, fake_factory, participant):
+    fake = fake_factory(group=1)
+    w = participant(fake, 1)
+    t = threading.Thread(target=lambda: fake.set_state(phase=Phase.PAUSED))
+    t.start()
+    t.join()
+    qtbot.waitUntil(lambda: w.status_label.text() == "Pause. Bitte warten.")
+    assert not w.submit.isEnabled()
+
+
+def test_group_mismatch_is_shown(qtbot, fake_factory, participant):
+    w = participant(fake_factory(group=2), 1)
+    assert w.error_label.isVisible() and "Gruppe 1" in w.error_label.text() and "Gruppe 2" in w.error_label.text()
+
+
+def test_finished_session(qtbot, fake_factory, participant):
+    fake = fake_factory(group=1, n_trials=1)
+    w = participant(fake, 1)
+    click(qtbot, w.submit)
+    qtbot.waitUntil(lambda: w.state.phase == Phase.FINISHED)
+    assert w.status_label.text() == "Geschafft! Vielen Dank für Ihre Teilnahme."
+    assert w.trial_label.text() == "Durchgang 1 von 1"
+    assert not w.submit.isEnabled()

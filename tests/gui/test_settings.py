@@ -1,0 +1,61 @@
+"""config/gui.yaml: checked once, clear errors naming the key."""
+import pytest
+
+from jaco_teach.config import ConfigError
+from jaco_teach.gui.app import wait_for_group
+from jaco_teach.gui.settings import GuiSettings, load_settings, settings_from_mapping
+from jaco_teach.study.interface import FakeTeachClient, Group
+
+
+def test_shipped_file_loads():
+    s = load_settings()
+    assert s.font_pt >= 16 and s.button_min_height >= 48 and 0 < s.speed_step <= 1
+
+
+def test_defaults_when_empty():
+    assert settings_from_mapping({}) == GuiSettings()
+
+
+@pytest.mark.parametrize("cfg, match", [
+    ({"font_pt": 2}, "'font_pt' = 2 is below"),
+    ({"font_pt": 20.5}, "'font_pt' must be a whole number"),
+    ({"speed_step": 0}, "'speed_step' = 0 is below"),
+    ({"speed_step": float("nan")}, "'speed_step' must be finite"),
+    ({"button_min_height": "big"}, "'button_min_height' must be a number"),
+    ({"fontsize": 20}, r"unknown key\(s\) \['fontsize'\]"),
+])
+def test_bad_values_are_refused_with_the_key(cfg, match):
+    with pytest.raises(ConfigError, match=match):
+        settings_from_mapping(cfg, where="config/gui.yaml")
+
+
+def test_group_from_the_session_state():
+    fake = FakeTeachClient(group=1)
+    assert wait_for_group(fake, timeout=1.0) == Group.PREFERENCE_ONLY
+
+
+def test_no_state_is_a_clear_error():
+    class Silent(FakeTeachClient):
+        def state(self):
+            return None
+    with pytest.raises(RuntimeError, match="no session state arrived"):
+        wait_for_group(Silent(), timeout=0.1, poll=0.02)
+
+
+def test_run_participant_takes_group_and_language_and_quits(qapp):
+    """The entry point used by participant_gui: group from the state, English, quits when told."""
+    from PyQt5.QtWidgets import QApplication
+
+    from jaco_teach.gui.app import run_participant, run_experimenter
+    from jaco_teach.gui.participant import ParticipantWindow
+
+    fake = FakeTeachClient(group=1)
+    seen = []
+
+    def should_quit():
+        seen.extend(w for w in QApplication.topLevelWidgets()
+                    if isinstance(w, ParticipantWindow) and w.isVisible())
+        return True
+    assert run_participant(fake, None, "en", should_quit=should_quit) == 0
+    assert seen and seen[0].group == Group.PREFERENCE_ONLY and seen[0].submit.text() == "Submit"
+    assert run_experimenter(fake, "de", should_quit=lambda: True) == 0

@@ -1,0 +1,99 @@
+"""The GUI against a real study Session (fake learner, kinematic arm) through LocalTeachClient.
+
+The same clicks as against the fake, but the phases, refusals, speed clamp and journal are the
+session's own: what a participant does on screen must land in the journal.
+"""
+import pytest
+from PyQt5.QtCore import Qt
+
+from jaco_teach.gui.experimenter import ExperimenterPanel
+from jaco_teach.study.fakes import FakeLearnerFactory
+from jaco_teach.study.interface import Group, Outcome, Phase
+from jaco_teach.study.journal import Journal, read_events
+from jaco_teach.study.local_client import LocalTeachClient
+from jaco_teach.study.ports import KinematicArm
+from jaco_teach.study.session import Session, SessionConfig
+
+
+def toy_judge(t, q):
+    end = float(q[-1, 0])
+    return Outcome(hit=end > 0, distance=abs(end), rest=(end, 0.0))
+
+
+@pytest.fixture
+def session_client(tmp_path):
+    made = []
+
+    def make(group):
+        cfg = SessionConfig(participant="P09", group=Group(group), n_trials=3, seed=3)
+        s = Session(cfg, FakeLearnerFactory(), KinematicArm(), Journal(tmp_path / "P09.jsonl"), judge=toy_judge)
+        made.append(s)
+        return s, LocalTeachClient(s)
+    yield make
+    for s in made:
+        s.close()
+
+
+def awaiting(w, trial):
+    return lambda: w.state is not None and w.state.phase == Phase.AWAITING_FEEDBACK and w.state.trial == trial
+
+
+def start(qtbot, client):
+    panel = ExperimenterPanel(client, confirm=lambda q: True)
+    qtbot.addWidget(panel)
+    panel.show()
+    qtbot.waitUntil(lambda: panel.start.isEnabled())
+    qtbot.mouseClick(panel.start, Qt.LeftButton)
+    return panel
+
+
+def test_group2_trial_lands_in_the_journal(qtbot, session_client, participant):
+    session, client = session_client(2)
+    w = participant(client, Group.META_MODALITIES)
+    panel = start(qtbot, client)
+    qtbot.waitUntil(awaiting(w, 1), timeout=10000)
+    assert panel.outcome_labels[0].text().endswith("m vom Loch)")      # the judge's verdict is shown
+    p1, p2 = w.panels
+    qtbot.mouseClick(p1.heart, Qt.LeftButton)
+    p1.marks["guidance"].click()
+    p2.marks["correction"].click()
+    # Ask for 1.8x: the learner caps at 1.5 and the window says so.
+    w.central.speed.setFocus()
+    for _ in range(8):
+        qtbot.keyClick(w.central.speed, Qt.Key_Right)
+    qtbot.waitUntil(lambda: w.runner.pending == 0, timeout=10000)
+    qtbot.waitUntil(lambda: w.notice_label.isVisible(), timeout=10000)
+    assert "limited to 1.5" in w.notice_label.text()
+    # The slider shows the speed the session reports (here the participant's request; the note
+    # says what is in force).
+    shown = f"{session.state().speed:.2f}".replace(".", ",") + " × Normaltempo"
+    assert w.central.speed_value.text() == shown
+    qtbot.mouseClick(w.submit, Qt.LeftButton)
+    qtbot.waitUntil(awaiting(w, 2), timeout=10000)
+    assert not p1.hearted and not p1.mark("guidance")
+    ev = read_events(session.journal.path)
+    fb = [e for e in ev if e["type"] == "feedback"]
+    assert len(fb) == 1 and fb[0]["preference"] == "first"
+    assert fb[0]["guidance"] == [True, False] and fb[0]["correction"] == [False, True]
+    clicks = [(e["name"], e["value"]) for e in ev if e["type"] == "control" and e.get("clicked")]
+    assert clicks[:3] == [("heart", [True, False]), ("guidance", [True, False]), ("correction", [False, True])]
+    assert any(e["type"] == "control" and e["name"] == "speed" for e in ev)
+
+
+def test_group1_trial_and_a_refusal_from_the_session(qtbot, session_client, participant):
+    session, client = session_client(1)
+    w = participant(client, Group.PREFERENCE_ONLY)
+    start(qtbot, client)
+    qtbot.waitUntil(awaiting(w, 1), timeout=10000)
+    # Group 1 prefers movement 2; then a speed request, which Group 1 may not make, is refused.
+    qtbot.mouseClick(w.panels[1].heart, Qt.LeftButton)
+    qtbot.mouseClick(w.submit, Qt.LeftButton)
+    qtbot.waitUntil(lambda: w.runner.pending == 0, timeout=10000)
+    with qtbot.waitSignal(w.reply_shown, timeout=10000, check_params_cb=lambda text, ok: not ok) as sig:
+        w._set_speed(1.2)  # Group 1 has no slider; the session must refuse a speed anyway
+    assert sig.args[0] == "Nicht möglich: speed is not available to group 1 (preference only)"
+    qtbot.waitUntil(awaiting(w, 2), timeout=10000)
+    ev = read_events(session.journal.path)
+    assert [e["preference"] for e in ev if e["type"] == "feedback"] == ["second"]
+    assert [(e["name"], e["value"]) for e in ev if e["type"] == "control" and e.get("clicked")] == \
+        [("heart", [False, True])]
