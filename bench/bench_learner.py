@@ -61,3 +61,8 @@ def main(results: dict) -> None:
                     "feedback_to_pair_max_ms": max(lat) * 1e3, "update_median_ms": statistics.median(upd) * 1e3,
                     "propose_median_ms": statistics.median(prop) * 1e3,
                     "redraws_mean": float(np.mean(redraws)), "n": len(lat)})
+
+
+if __name__ == "__main__":
+    r: dict = {}
+    main(r)

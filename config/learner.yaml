@@ -1,0 +1,48 @@
+# Learner constants: PIBB^2 (defaults are the paper's values), ProMP model, exploration, speed,
+# and the safety check every proposed trajectory passes. Read by jaco_teach.learning.settings.
+
+pibb:
+  reward_preferred: 100.0       # reward of a preferred movement (paper: +100)
+  reward_rejected: -100.0       # reward of a movement not preferred (paper: -100)
+  reward_guidance: 150.0        # preferred movement marked as guidance (paper: +150)
+  reward_correction: -150.0     # rejected movement marked as correction (paper: -150)
+  reward_decay: 0.9             # every update, past rewards *= this, except exemptions (paper: 0.9)
+  guidance_decay: 0.5           # new guidance: past non-correction rewards *= this too (paper: 0.5)
+  covariance_decay: 0.973       # base covariance *= this every update (paper: 0.973)
+  eliteness: 10.0               # h of the normalisation (paper: 10)
+  mark_eliteness_gain: 1.3      # h_i = gain * h for guidance and correction samples (paper: 1.3)
+  # The paper forgets every past sample on a demonstration. We keep the demonstrated weights as the
+  # one remaining sample (an ordinary preferred sample with this reward), so the next update starts
+  # from it instead of averaging two random draws. false = the paper's literal rule.
+  keep_demonstration_sample: true
+  demonstration_reward: 100.0
+
+exploration:
+  levels: [0.25, 0.5, 1.0, 2.0, 4.0]   # five multipliers of the base covariance (dimensionless)
+  default_level: 2                     # index into levels; the middle level is 1.0
+
+speed:
+  min: 0.5                      # slowest accepted execution speed factor (1.0 = as generated)
+  max: 2.0                      # fastest accepted factor
+  default: 1.0
+  limit_policy: clamp           # clamp: lower the factor of a movement to its joints' limits; refuse: redraw it
+
+promp:
+  n_basis: 10                   # Gaussian basis functions per joint (K)
+  basis_width: 0.06             # sigma of each basis function, phase units (phase runs 0..1)
+  duration: 3.0                 # s, duration of a generated movement at speed 1.0
+  n_steps: 151                  # samples per generated trajectory
+  ridge: 1.0e-6                 # ridge of the least-squares fit of a demonstration (rad^2)
+  initial_std: [0.04, 0.03, 0.03, 0.05, 0.05, 0.05]   # rad, std of every weight of joints 1..6
+  correlation_length: 1.5       # basis functions; neighbouring weights of a joint correlate (smooth draws)
+
+proposal:
+  max_redraws: 25               # candidates drawn per movement before giving up on a sample
+
+checker:
+  velocity_margin: 0.98         # a joint may move at most this fraction of its velocity limit
+  joint_margin: 0.0             # rad kept from the joint limits
+  head_clearance: 0.015         # m, club head (its reference point) above the table away from the ball
+  near_ball_radius: 0.15        # m, horizontal radius around the ball where the head may go lower
+  near_ball_clearance: 0.005    # m, the head's lowest height above the table near the ball
+  flange_clearance: 0.10        # m, end-effector origin above the table everywhere

@@ -1,0 +1,103 @@
+"""The safety check every proposed trajectory passes before anyone may execute it.
+
+Checks, in this order: finite values; joint position limits (minus ``joint_margin``); joint velocity
+limits (times ``velocity_margin``) after the speed factor; the end-effector origin above the table by
+``flange_clearance``; and the club head above the table by ``head_clearance``, except within
+``near_ball_radius`` (horizontal) of the ball, where it may go down to ``near_ball_clearance`` to
+strike. Positions come from the arm model's forward kinematics (the compiled extension).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Tuple
+
+import numpy as np
+
+from .promp import Trajectory
+from .settings import CheckerConfig
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """``ok`` True when the trajectory may be executed; ``reason`` says what failed, '' otherwise."""
+
+    ok: bool
+    reason: str = ""
+
+
+class TrajectoryChecker:
+    """Checks joint trajectories of ``arm`` (a :class:`jaco_teach.kinova.model.ArmModel`).
+
+    ``table_z`` m, ``ball`` (x, y) m in the base frame; ``club_head`` (3,) m in the end-effector frame.
+    """
+
+    def __init__(self, arm, cfg: CheckerConfig, table_z: float, ball: Tuple[float, float],
+                 club_head: Tuple[float, float, float]) -> None:
+        self.arm = arm
+        self.cfg = cfg
+        self.table_z = float(table_z)
+        self.ball = np.asarray(ball, dtype=float)
+        self.club_head = np.asarray(club_head, dtype=float)
+        self.lower = np.asarray(arm.lower, dtype=float) + cfg.joint_margin
+        self.upper = np.asarray(arm.upper, dtype=float) - cfg.joint_margin
+        self.vmax = np.asarray(arm.max_velocity, dtype=float) * cfg.velocity_margin
+
+    @classmethod
+    def from_config(cls, arm, cfg: CheckerConfig, task) -> "TrajectoryChecker":
+        """Checker for the table, ball and club of a :class:`jaco_teach.task.settings.TaskConfig`."""
+        return cls(arm, cfg, task.table_z, task.ball, task.club_head)
+
+    def max_speed(self, qd: np.ndarray) -> Tuple[float, int]:
+        """Largest speed factor keeping ``qd`` (N, 6) rad/s (at speed 1.0) within the velocity limits,
+        and the 0-based joint that sets it (inf, -1 for a movement that stands still).
+
+        The factor is shaded by 1e-9 (relative) so that ``qd * factor`` passes :meth:`check` despite
+        rounding; a clamped movement must never be rejected for the last bit.
+        """
+        peak = np.max(np.abs(qd), axis=0)
+        with np.errstate(divide="ignore"):
+            ratio = np.where(peak > 0, self.vmax / np.where(peak > 0, peak, 1.0), np.inf)
+        j = int(np.argmin(ratio))
+        if not np.isfinite(ratio[j]):
+            return float("inf"), -1
+        return float(ratio[j]) * (1.0 - 1e-9), j
+
+    def head_positions(self, q: np.ndarray) -> np.ndarray:
+        """Club head positions (N, 3) m in the base frame for joint angles q (N, 6) rad."""
+        return np.asarray(self.arm.point_batch(np.ascontiguousarray(q, dtype=float), self.club_head))
+
+    def check(self, traj: Trajectory) -> CheckResult:
+        """Check ``traj`` (after its speed factor); see the module docstring for the rules."""
+        t, q, qd = traj.t, traj.q, traj.qd
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
+            return CheckResult(False, "trajectory holds NaN or infinite values")
+        low = q < self.lower
+        high = q > self.upper
+        if low.any() or high.any():
+            i, j = np.argwhere(low | high)[0]
+            lim, side = (self.lower[j], "lower") if low[i, j] else (self.upper[j], "upper")
+            return CheckResult(False, f"joint {j + 1} at {q[i, j]:.3f} rad passes its {side} limit "
+                                      f"{lim:.3f} rad at t={t[i]:.2f} s")
+        over = np.abs(qd) > self.vmax
+        if over.any():
+            i, j = np.argwhere(over)[0]
+            return CheckResult(False, f"joint {j + 1} velocity {abs(qd[i, j]):.3f} rad/s exceeds its limit "
+                                      f"{self.vmax[j]:.3f} rad/s at t={t[i]:.2f} s")
+        flange, _ = self.arm.fk_batch(np.ascontiguousarray(q, dtype=float))
+        fz = np.asarray(flange)[:, 2] - self.table_z
+        bad = fz < self.cfg.flange_clearance
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            return CheckResult(False, f"end effector {fz[i]:.3f} m above the table at t={t[i]:.2f} s "
+                                      f"(needs {self.cfg.flange_clearance:.3f} m)")
+        head = self.head_positions(q)
+        hz = head[:, 2] - self.table_z
+        near = np.hypot(head[:, 0] - self.ball[0], head[:, 1] - self.ball[1]) <= self.cfg.near_ball_radius
+        need = np.where(near, self.cfg.near_ball_clearance, self.cfg.head_clearance)
+        bad = hz < need
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            where = "near the ball" if near[i] else "away from the ball"
+            return CheckResult(False, f"club head {hz[i]:.3f} m above the table {where} at t={t[i]:.2f} s "
+                                      f"(needs {need[i]:.3f} m)")
+        return CheckResult(True)

@@ -1,0 +1,375 @@
+"""The sample-wise PIBB^2 learner over ProMP weights, with every modality of the paper.
+
+One object, a small API (docs/contracts.md): propose a pair, take feedback for it, take a
+demonstration, save and load fallbacks, set exploration and speed, serialise. Every refusal raises
+:class:`errors.FeedbackError` (a ValueError) and leaves the state exactly as it was; the learner changes
+state only after all checks passed. The rules themselves are pure functions in :mod:`pibb` and
+:mod:`feedback`.
+
+Covariance: a base ``cov_scale * Sigma0`` (Sigma0 from ``MovementModel.base_chol``) whose ``cov_scale`` is multiplied by
+``covariance_decay`` at every update; draws use ``levels[exploration] * cov_scale``, so exploration
+decreases over time at every level.
+"""
+from __future__ import annotations
+
+import json
+import math
+import numbers
+from dataclasses import dataclass, field
+from typing import Any, List, Optional, Tuple
+
+import numpy as np
+
+from . import pibb
+from .checker import CheckResult, TrajectoryChecker
+from .errors import FeedbackError, ProposalError, StateError
+from .feedback import CheckedFeedback, Feedback, Kind, pair_rewards, validate_feedback
+from .promp import MovementModel, Trajectory, retime
+from .settings import LearnerConfig
+
+STATE_FORMAT = "jaco_teach.learner"
+STATE_VERSION = 1
+
+
+@dataclass(frozen=True)
+class ProposedPair:
+    """Two checked movements to show. ``weights`` (2, D*K) rad; ``trajectories`` two
+    :class:`Trajectory` after the speed factor; ``redraws`` (2,) candidates rejected per movement and
+    ``rejections`` their reasons; ``from_mean`` (2,) True where the redraw budget ran out and the mean
+    movement was shown instead."""
+
+    pair_id: int
+    weights: np.ndarray
+    trajectories: List[Trajectory]
+    redraws: Tuple[int, int] = (0, 0)
+    rejections: Tuple[str, ...] = ()
+    from_mean: Tuple[bool, bool] = (False, False)
+
+
+@dataclass(frozen=True)
+class UpdateResult:
+    """What one feedback did: the pair's ``rewards`` (2,), the kept samples' ``weights`` (n,) summing
+    to 1, the new ``mean`` (D*K,), ``n_samples`` kept, and the indices of fallbacks saved."""
+
+    pair_id: int
+    rewards: np.ndarray
+    weights: np.ndarray
+    mean: np.ndarray
+    n_samples: int
+    saved_fallbacks: Tuple[int, ...] = ()
+
+
+@dataclass(frozen=True)
+class SpeedResult:
+    """``factor`` in effect for the pending pair (the lowest if a movement was clamped), ``requested``
+    the factor asked for, ``note`` why it was clamped ('' otherwise)."""
+
+    factor: float
+    requested: float
+    note: str = ""
+
+
+@dataclass
+class _Pending:
+    pair_id: int
+    weights: np.ndarray
+    redraws: Tuple[int, int]
+    rejections: Tuple[str, ...]
+    from_mean: Tuple[bool, bool]
+    save: List[bool] = field(default_factory=lambda: [False, False])
+
+
+def _is_int(v: Any) -> bool:
+    return isinstance(v, numbers.Integral) and not isinstance(v, (bool, np.bool_))
+
+
+class Learner:
+    """PIBB^2 over the ProMP weights of ``model``; every proposal passes ``checker``.
+
+    ``initial_mean`` (D*K,) rad: the starting mean; by default the initial swing of config/task.yaml
+    fitted into the model. ``seed`` seeds numpy's PCG64 generator (its state is serialised).
+    """
+
+    def __init__(self, config: LearnerConfig, model: MovementModel, checker: TrajectoryChecker, seed: int,
+                 *, initial_mean: Optional[np.ndarray] = None) -> None:
+        if model.cfg != config.promp:
+            raise ValueError("the movement model was built from other ProMP parameters than the learner's config")
+        self.cfg = config
+        self.model = model
+        self.checker = checker
+        self.rng = np.random.Generator(np.random.PCG64(int(seed)))
+        if initial_mean is None:
+            from jaco_teach.task.settings import load_task_config  # lazy: the task's swing is data
+            task = load_task_config()
+            initial_mean = model.fit_waypoints(task.swing_times, task.swing_joints)
+        mean = np.asarray(initial_mean, dtype=float).reshape(-1)
+        if mean.shape != (model.n_weights,) or not np.all(np.isfinite(mean)):
+            raise ValueError(f"initial_mean must be {model.n_weights} finite weights, got shape {mean.shape}")
+        self.mean = mean.copy()
+        self.chol0 = model.base_chol(config.promp.initial_std)
+        self.cov_scale = 1.0
+        n = model.n_weights
+        self.samples = np.zeros((0, n))
+        self.rewards = np.zeros(0)
+        self.kinds = np.zeros(0, dtype=np.int64)
+        self._fallbacks: List[np.ndarray] = []
+        self.exploration = int(config.exploration.default_level)
+        self.speed = float(config.speed.default)
+        self.n_updates = 0
+        self.next_pair_id = 1
+        self._pending: Optional[_Pending] = None
+
+    # ----------------------------------------------------------------- queries
+    @property
+    def fallbacks(self) -> List[np.ndarray]:
+        """Saved fallback weights, oldest first (copies)."""
+        return [w.copy() for w in self._fallbacks]
+
+    def n_fallbacks(self) -> int:
+        """How many fallbacks have been saved."""
+        return len(self._fallbacks)
+
+    @property
+    def pending_pair_id(self) -> Optional[int]:
+        """Id of the pair awaiting feedback, None when there is none."""
+        return None if self._pending is None else self._pending.pair_id
+
+    def exploration_scale(self) -> float:
+        """Current covariance multiplier of the draws: levels[exploration] * cov_scale."""
+        return self.cfg.exploration.levels[self.exploration] * self.cov_scale
+
+    def trajectories_for(self, weights: np.ndarray) -> List[Trajectory]:
+        """Trajectories of weights (S, D*K) (or (D*K,)) at the current speed factor, not checked."""
+        w = np.atleast_2d(np.asarray(weights, dtype=float))
+        if w.shape[1] != self.model.n_weights or not np.all(np.isfinite(w)):
+            raise FeedbackError(f"weights must be finite with {self.model.n_weights} columns, got {w.shape}")
+        out = []
+        for row in w:
+            _, q, qd = self.model.trajectory(row)
+            out.append(self._timed(q, qd, self.speed))
+        return out
+
+    # ----------------------------------------------------------------- proposal
+    def _timed(self, q: np.ndarray, qd: np.ndarray, speed: float) -> Trajectory:
+        # Clamp policy: lower this movement's factor to its joints' limits and say so. Refuse policy:
+        # keep the asked factor; the checker rejects it and the sample is redrawn.
+        smax, j = self.checker.max_speed(qd)
+        if speed > smax and self.cfg.speed.limit_policy == "clamp":
+            note = f"speed {speed:.2f} limited to {smax:.2f}: joint {j + 1} velocity limit"
+            return retime(self.model.t, q, qd, smax, requested=speed, note=note)
+        return retime(self.model.t, q, qd, speed)
+
+    def _check(self, traj: Trajectory) -> CheckResult:
+        res = self.checker.check(traj)
+        if res.ok and traj.speed < self.cfg.speed.min:
+            return CheckResult(False, f"would need a speed factor of {traj.speed:.2f}, below the minimum "
+                                      f"{self.cfg.speed.min:.2f}, to stay within the velocity limits")
+        return res
+
+    def _pair_from_pending(self) -> ProposedPair:
+        p = self._pending
+        return ProposedPair(p.pair_id, p.weights.copy(), self.trajectories_for(p.weights), p.redraws,
+                            p.rejections, p.from_mean)
+
+    def propose_pair(self) -> ProposedPair:
+        """The next pair to show, each movement checked. While a pair awaits feedback, the same pair
+        (same id and weights) is returned, so a resumed session shows what it showed before.
+
+        A rejected candidate is redrawn up to ``max_redraws`` times; after that the mean movement is used
+        for that slot if it passes; otherwise :class:`ProposalError` (with the reasons) and no change.
+        """
+        if self._pending is not None:
+            return self._pair_from_pending()
+        rng_state = self.rng.bit_generator.state
+        chol = self.chol0 * math.sqrt(self.exploration_scale())
+        n = self.model.n_weights
+        eps = self.rng.standard_normal((2, n))
+        ws, qs, qds = self.model.sample(self.mean, chol, eps)
+        weights = np.empty((2, n))
+        redraws = [0, 0]
+        reasons: List[str] = []
+        from_mean = [False, False]
+        trajs: List[Optional[Trajectory]] = [None, None]
+        for k in range(2):
+            w, q, qd = ws[k], qs[k], qds[k]
+            while True:
+                traj = self._timed(q, qd, self.speed)
+                res = self._check(traj)
+                if res.ok:
+                    break
+                reasons.append(f"movement {k + 1}: {res.reason}")
+                if redraws[k] >= self.cfg.proposal.max_redraws:
+                    w = self.mean.copy()
+                    _, q, qd = self.model.trajectory(w)
+                    traj = self._timed(q, qd, self.speed)
+                    res = self._check(traj)
+                    if not res.ok:
+                        self.rng.bit_generator.state = rng_state
+                        raise ProposalError(
+                            f"no safe movement found for movement {k + 1} after {redraws[k]} redraws, and the "
+                            f"mean movement fails too: {res.reason}", reasons + [f"mean: {res.reason}"])
+                    from_mean[k] = True
+                    break
+                redraws[k] += 1
+                w1, q1, qd1 = self.model.sample(self.mean, chol, self.rng.standard_normal((1, n)))
+                w, q, qd = w1[0], q1[0], qd1[0]
+            weights[k] = w
+            trajs[k] = traj
+        self._pending = _Pending(self.next_pair_id, weights, (redraws[0], redraws[1]), tuple(reasons),
+                                 (from_mean[0], from_mean[1]))
+        self.next_pair_id += 1
+        return ProposedPair(self._pending.pair_id, weights.copy(), list(trajs), tuple(redraws),
+                            tuple(reasons), tuple(from_mean))
+
+    # ----------------------------------------------------------------- feedback
+    def _require_pending(self, pair_id: Any) -> _Pending:
+        if not _is_int(pair_id):
+            raise FeedbackError(f"pair_id must be an integer, got {pair_id!r}")
+        if self._pending is None:
+            raise FeedbackError(f"no pair is awaiting feedback (pair {pair_id} was not proposed or was "
+                                f"already answered)")
+        if int(pair_id) != self._pending.pair_id:
+            raise FeedbackError(f"pair {pair_id} is not the pair awaiting feedback (that is pair "
+                                f"{self._pending.pair_id})")
+        return self._pending
+
+    def save_fallback(self, pair_id: int, movement: int) -> None:
+        """Mark movement 1 or 2 of the pending pair to be saved as a fallback when its feedback comes
+        (the same as ``Feedback.save_fallback``); it counts as a guidance mark on that movement."""
+        p = self._require_pending(pair_id)
+        if not _is_int(movement) or movement not in (1, 2):
+            raise FeedbackError(f"movement must be 1 or 2, got {movement!r}")
+        p.save[int(movement) - 1] = True
+
+    def give_feedback(self, pair_id: int, feedback: Feedback) -> UpdateResult:
+        """Apply the participant's feedback for the pending pair: one PIBB^2 update.
+
+        Order (design.md): rewards of the pair from the preference and marks; past rewards decayed
+        (exemptions: correction samples and the latest guidance sample, counting the new pair); the pair
+        appended; normalisation with per-sample eliteness; exponentiated, normalised weights; the new mean
+        is their weighted average; the base covariance decays. Saved fallbacks are kept.
+        """
+        p = self._require_pending(pair_id)
+        fb = validate_feedback(feedback)
+        save = (fb.save_fallback[0] or p.save[0], fb.save_fallback[1] or p.save[1])
+        fb = validate_feedback(CheckedFeedback(fb.preference, fb.guidance, fb.correction, save))
+        rew, kinds = pair_rewards(fb, self.cfg.pibb)
+        past = pibb.decay_past_rewards(self.rewards, self.kinds, kinds, self.cfg.pibb)
+        R = np.concatenate([past, rew])
+        K = np.concatenate([self.kinds, kinds])
+        W = np.vstack([self.samples, p.weights])
+        weights, mean = pibb.update(W, R, K, self.cfg.pibb)
+        if not (np.all(np.isfinite(mean)) and np.all(np.isfinite(weights))):
+            raise FeedbackError("the update produced non-finite values; nothing was changed")
+        saved = []
+        for k in range(2):
+            if save[k]:
+                self._fallbacks.append(p.weights[k].copy())
+                saved.append(len(self._fallbacks) - 1)
+        self.samples, self.rewards, self.kinds = W, R, K
+        self.mean = mean
+        self.cov_scale *= self.cfg.pibb.covariance_decay
+        self.n_updates += 1
+        self._pending = None
+        return UpdateResult(p.pair_id, rew.copy(), weights, mean.copy(), int(R.size), tuple(saved))
+
+    # ----------------------------------------------------------------- demonstration and fallback
+    def _restart_from(self, w: np.ndarray) -> None:
+        self.mean = w.copy()
+        if self.cfg.pibb.keep_demonstration_sample:
+            self.samples = w.reshape(1, -1).copy()
+            self.rewards = np.array([self.cfg.pibb.demonstration_reward])
+            self.kinds = np.array([Kind.DEMONSTRATION], dtype=np.int64)
+        else:
+            self.samples = np.zeros((0, self.model.n_weights))
+            self.rewards = np.zeros(0)
+            self.kinds = np.zeros(0, dtype=np.int64)
+        self._pending = None
+
+    def demonstrate(self, t: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """Fit a recorded demonstration (t (M,) s, q (M, 6) rad) by ridge regression on normalised time;
+        it becomes the new mean and every past sample is forgotten (a pending pair is dropped).
+
+        Refused (FeedbackError, nothing changed) when the recording is malformed or the fitted movement
+        fails the safety check. Returns the fitted weights (D*K,).
+        """
+        w = self.model.fit(t, q)
+        _, qq, qqd = self.model.trajectory(w)
+        res = self._check(self._timed(qq, qqd, self.speed))
+        if not res.ok:
+            raise FeedbackError(f"demonstration refused: the fitted movement is not safe to replay: {res.reason}")
+        self._restart_from(w)
+        return w.copy()
+
+    def load_fallback(self, index: int = -1) -> np.ndarray:
+        """Restart from saved fallback ``index`` (default the latest), as a demonstration of its weights.
+        Returns those weights (D*K,)."""
+        if not self._fallbacks:
+            raise FeedbackError("no fallback has been saved yet")
+        if not _is_int(index) or not -len(self._fallbacks) <= index < len(self._fallbacks):
+            raise FeedbackError(f"fallback index {index!r} out of range (there are {len(self._fallbacks)})")
+        w = self._fallbacks[int(index)]
+        self._restart_from(w)
+        return w.copy()
+
+    # ----------------------------------------------------------------- controls
+    def set_exploration(self, level: int) -> None:
+        """Exploration level 0..4 (multiplier ``levels[level]`` of the base covariance) for later draws."""
+        n = len(self.cfg.exploration.levels)
+        if not _is_int(level) or not 0 <= level < n:
+            raise FeedbackError(f"exploration level must be an integer 0..{n - 1}, got {level!r}")
+        self.exploration = int(level)
+
+    def set_speed(self, factor: float) -> SpeedResult:
+        """Execution speed factor in [speed.min, speed.max] for the pending and later movements.
+
+        A movement whose joints would pass their velocity limits is clamped to the fastest factor they
+        allow (policy clamp; the note says so) or, with policy refuse, the call is refused when the
+        pending pair would break a limit.
+        """
+        lo, hi = self.cfg.speed.min, self.cfg.speed.max
+        if isinstance(factor, (bool, np.bool_)) or not isinstance(factor, numbers.Real) \
+                or not math.isfinite(float(factor)) or not lo <= float(factor) <= hi:
+            raise FeedbackError(f"speed factor must be a number in [{lo}, {hi}], got {factor!r}")
+        factor = float(factor)
+        applied, notes = factor, []
+        if self._pending is not None:
+            for k, row in enumerate(self._pending.weights):
+                _, q, qd = self.model.trajectory(row)
+                traj = self._timed(q, qd, factor)
+                res = self._check(traj)
+                if not res.ok:
+                    raise FeedbackError(f"speed {factor:.2f} refused: movement {k + 1} {res.reason}")
+                applied = min(applied, traj.speed)
+                if traj.note:
+                    notes.append(f"movement {k + 1}: {traj.note}")
+        self.speed = factor
+        return SpeedResult(applied, factor, "; ".join(notes))
+
+    # ----------------------------------------------------------------- serialisation
+    def to_json(self) -> str:
+        """The whole state as JSON (versioned). Floats are written with repr, so they read back bit for
+        bit; the random generator's state is included."""
+        p = self._pending
+        d = {
+            "format": STATE_FORMAT, "version": STATE_VERSION,
+            "config": self.cfg.to_dict(),
+            "n_dof": self.model.n_dof, "n_basis": self.model.n_basis,
+            "mean": self.mean.tolist(), "cov_scale": self.cov_scale,
+            "samples": self.samples.tolist(), "rewards": self.rewards.tolist(),
+            "kinds": [int(k) for k in self.kinds],
+            "fallbacks": [w.tolist() for w in self._fallbacks],
+            "exploration": self.exploration, "speed": self.speed,
+            "n_updates": self.n_updates, "next_pair_id": self.next_pair_id,
+            "pending": None if p is None else {
+                "pair_id": p.pair_id, "weights": p.weights.tolist(), "redraws": list(p.redraws),
+                "rejections": list(p.rejections), "from_mean": list(p.from_mean), "save": list(p.save)},
+            "rng": self.rng.bit_generator.state,
+        }
+        return json.dumps(d, allow_nan=False)
+
+    @classmethod
+    def from_json(cls, s: str, model: MovementModel, checker: TrajectoryChecker) -> "Learner":
+        """Rebuild a learner from :meth:`to_json`; StateError names what is wrong with a bad state."""
+        from .state import decode_state  # one job per module: the reader's checks live there
+        return decode_state(cls, s, model, checker)

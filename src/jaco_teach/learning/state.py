@@ -1,0 +1,114 @@
+"""Reading a serialised learner state back (the writer is ``Learner.to_json``), with checks.
+
+Format ``jaco_teach.learner`` version 1: a JSON object with the config, the mean, the base spread, the
+kept samples with rewards and kinds, the fallbacks, the controls, the pending pair, and numpy's PCG64
+state. Anything missing, mis-shaped or non-finite raises :class:`errors.StateError`.
+"""
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+import numpy as np
+
+from jaco_teach.config import ConfigError
+
+from .errors import StateError
+from .feedback import Kind
+from .settings import LearnerConfig
+
+_KEYS = {"format", "version", "config", "n_dof", "n_basis", "mean", "cov_scale", "samples",
+         "rewards", "kinds", "fallbacks", "exploration", "speed", "n_updates", "next_pair_id", "pending", "rng"}
+
+
+def _array(v: Any, shape: tuple, what: str) -> np.ndarray:
+    try:
+        a = np.array(v, dtype=float)
+    except (TypeError, ValueError):
+        raise StateError(f"learner state: '{what}' is not an array of numbers") from None
+    if a.size == 0 and shape[0] == 0:
+        a = a.reshape(shape)
+    if a.shape != shape:
+        raise StateError(f"learner state: '{what}' has shape {a.shape}, expected {shape}")
+    if not np.all(np.isfinite(a)):
+        raise StateError(f"learner state: '{what}' holds non-finite values")
+    return a
+
+
+def decode_state(cls, s: str, model, checker):
+    """A ``cls`` (Learner) instance holding the state serialised in ``s``."""
+    try:
+        d = json.loads(s)
+    except (TypeError, ValueError) as exc:
+        raise StateError(f"learner state is not valid JSON: {exc}") from None
+    if not isinstance(d, dict) or d.get("format") != "jaco_teach.learner":
+        raise StateError("learner state: not a jaco_teach.learner state")
+    if d.get("version") != 1:
+        raise StateError(f"learner state: version {d.get('version')!r} is not supported (this reader knows 1)")
+    missing = _KEYS - set(d)
+    if missing:
+        raise StateError(f"learner state: missing keys {sorted(missing)}")
+    try:
+        cfg = LearnerConfig.from_dict(d["config"], where="learner state config")
+    except ConfigError as exc:
+        raise StateError(str(exc)) from None
+    if d["n_dof"] != model.n_dof or d["n_basis"] != model.n_basis or cfg.promp != model.cfg:
+        raise StateError(f"learner state: made for a ProMP of {d['n_dof']} joints x {d['n_basis']} basis "
+                         f"functions with other parameters than the given model")
+    n = model.n_weights
+    obj = cls.__new__(cls)
+    obj.cfg, obj.model, obj.checker = cfg, model, checker
+    obj.mean = _array(d["mean"], (n,), "mean")
+    obj.chol0 = model.base_chol(cfg.promp.initial_std)
+    cov = d["cov_scale"]
+    if not isinstance(cov, float) or not (math.isfinite(cov) and cov > 0):
+        raise StateError("learner state: 'cov_scale' must be a positive float")
+    obj.cov_scale = cov
+    rewards = d["rewards"]
+    m = len(rewards) if isinstance(rewards, list) else -1
+    if m < 0:
+        raise StateError("learner state: 'rewards' must be a list")
+    obj.rewards = _array(rewards, (m,), "rewards")
+    obj.samples = _array(d["samples"], (m, n), "samples")
+    kinds = d["kinds"]
+    valid = {int(k) for k in Kind}
+    if not isinstance(kinds, list) or len(kinds) != m or any(type(k) is not int or k not in valid for k in kinds):
+        raise StateError(f"learner state: 'kinds' must be {m} integers among {sorted(valid)}")
+    obj.kinds = np.array(kinds, dtype=np.int64)
+    if not isinstance(d["fallbacks"], list):
+        raise StateError("learner state: 'fallbacks' must be a list")
+    obj._fallbacks = [_array(w, (n,), f"fallbacks[{i}]") for i, w in enumerate(d["fallbacks"])]
+    lv = d["exploration"]
+    if type(lv) is not int or not 0 <= lv < len(cfg.exploration.levels):
+        raise StateError(f"learner state: exploration level {lv!r} out of range")
+    obj.exploration = lv
+    sp = d["speed"]
+    if not isinstance(sp, (int, float)) or isinstance(sp, bool) or not cfg.speed.min <= sp <= cfg.speed.max:
+        raise StateError(f"learner state: speed {sp!r} outside [{cfg.speed.min}, {cfg.speed.max}]")
+    obj.speed = float(sp)
+    for key in ("n_updates", "next_pair_id"):
+        if type(d[key]) is not int or d[key] < 0:
+            raise StateError(f"learner state: '{key}' must be a non-negative integer")
+    obj.n_updates, obj.next_pair_id = d["n_updates"], d["next_pair_id"]
+    obj._pending = None
+    p = d["pending"]
+    if p is not None:
+        from .learner import _Pending
+        try:
+            obj._pending = _Pending(int(p["pair_id"]), _array(p["weights"], (2, n), "pending.weights"),
+                                    tuple(int(x) for x in p["redraws"]), tuple(str(x) for x in p["rejections"]),
+                                    tuple(bool(x) for x in p["from_mean"]), [bool(x) for x in p["save"]])
+        except (KeyError, TypeError, ValueError) as exc:
+            if isinstance(exc, StateError):
+                raise
+            raise StateError(f"learner state: malformed pending pair: {exc}") from None
+        if len(obj._pending.save) != 2 or obj._pending.pair_id >= obj.next_pair_id:
+            raise StateError("learner state: malformed pending pair")
+    try:
+        bg = np.random.PCG64()
+        bg.state = d["rng"]
+    except (TypeError, ValueError, KeyError) as exc:
+        raise StateError(f"learner state: bad random generator state: {exc}") from None
+    obj.rng = np.random.Generator(bg)
+    return obj

@@ -1,0 +1,113 @@
+"""The trajectory check and the bounded redraw."""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from jaco_teach.learning.checker import CheckResult, TrajectoryChecker
+from jaco_teach.learning.errors import ProposalError
+from jaco_teach.learning.factory import default_parts
+from jaco_teach.learning.learner import Learner
+from jaco_teach.learning.promp import Trajectory, retime
+
+
+@pytest.fixture(scope="module")
+def parts():
+    return default_parts()
+
+
+@pytest.fixture(scope="module")
+def mean_traj(parts):
+    t, q, qd = parts.model.trajectory(parts.initial_mean)
+    return retime(t, q, qd, 1.0)
+
+
+def test_initial_swing_passes(parts, mean_traj):
+    assert parts.checker.check(mean_traj) == CheckResult(True, "")
+
+
+def test_joint_limit(parts, mean_traj):
+    q = mean_traj.q.copy()
+    q[40, 2] = parts.arm.lower[2] - 0.01
+    r = parts.checker.check(Trajectory(mean_traj.t, q, mean_traj.qd))
+    assert not r.ok and "joint 3" in r.reason and "lower limit" in r.reason
+
+
+def test_velocity_limit_after_the_speed_factor(parts, mean_traj):
+    smax, j = parts.checker.max_speed(mean_traj.qd)
+    ok = retime(mean_traj.t, mean_traj.q, mean_traj.qd, smax * 0.999)
+    assert parts.checker.check(ok).ok
+    bad = retime(mean_traj.t, mean_traj.q, mean_traj.qd, smax * 1.01)
+    r = parts.checker.check(bad)
+    assert not r.ok and f"joint {j + 1} velocity" in r.reason
+
+
+def test_club_head_clearance_except_near_the_ball(parts, mean_traj):
+    chk = parts.checker
+    head = chk.head_positions(mean_traj.q)
+    # The swing strikes the ball at ball-centre height (0.021 m): with a 0.025 m clearance it is low
+    # only near the ball, which is allowed ...
+    assert (head[:, 2] - chk.table_z).min() < 0.025
+    strict = replace(chk.cfg, head_clearance=0.025)
+    mk = lambda cfg, dz=0.0: TrajectoryChecker(chk.arm, cfg, chk.table_z + dz, tuple(chk.ball), tuple(chk.club_head))
+    assert mk(strict).check(mean_traj).ok
+    # ... and refused once there is no allowance around the ball.
+    r = mk(replace(strict, near_ball_radius=0.0)).check(mean_traj)
+    assert not r.ok and "club head" in r.reason and "away from the ball" in r.reason
+    # Near the ball the head may not go below the floor clearance: lift the table by 2 cm.
+    r = mk(chk.cfg, dz=0.02).check(mean_traj)
+    assert not r.ok and "club head" in r.reason
+
+
+def test_nan_is_rejected(parts, mean_traj):
+    q = mean_traj.q.copy()
+    q[3, 0] = np.nan
+    assert "NaN" in parts.checker.check(Trajectory(mean_traj.t, q, mean_traj.qd)).reason
+
+
+class RejectFirst(TrajectoryChecker):
+    """The real checker, but rejecting the first ``n`` candidates it is shown."""
+
+    def __init__(self, base, n):
+        super().__init__(base.arm, base.cfg, base.table_z, tuple(base.ball), tuple(base.club_head))
+        self.left = n
+
+    def check(self, traj):
+        if self.left > 0:
+            self.left -= 1
+            return CheckResult(False, "rejected for the test")
+        return super().check(traj)
+
+
+def test_rejected_candidates_are_redrawn_and_reported(parts):
+    lr = Learner(parts.config, parts.model, RejectFirst(parts.checker, 3), 4, initial_mean=parts.initial_mean.copy())
+    p = lr.propose_pair()
+    assert sum(p.redraws) >= 3
+    assert sum("rejected for the test" in r for r in p.rejections) == 3
+    assert not any(p.from_mean)
+
+
+def test_budget_exhausted_falls_back_to_the_mean_then_refuses(parts):
+    n = parts.config.proposal.max_redraws + 1
+    lr = Learner(parts.config, parts.model, RejectFirst(parts.checker, n), 4, initial_mean=parts.initial_mean.copy())
+    p = lr.propose_pair()
+    assert p.from_mean[0] and np.array_equal(p.weights[0], lr.mean)
+    never = Learner(parts.config, parts.model, RejectFirst(parts.checker, 10 ** 9), 4,
+                    initial_mean=parts.initial_mean.copy())
+    before = never.to_json()
+    with pytest.raises(ProposalError) as e:
+        never.propose_pair()
+    assert len(e.value.reasons) == parts.config.proposal.max_redraws + 2
+    assert never.to_json() == before          # random generator rewound, no pair pending
+
+
+def test_clamped_factor_always_passes(parts):
+    # Many random movements clamped at their own limit: none may fail the check by rounding.
+    rng = np.random.default_rng(1)
+    lr_chol = parts.model.base_chol(parts.config.promp.initial_std)
+    w, q, qd = parts.model.sample(parts.initial_mean, lr_chol, rng.standard_normal((200, parts.model.n_weights)))
+    for k in range(200):
+        s, j = parts.checker.max_speed(qd[k])
+        tr = retime(parts.model.t, q[k], qd[k], s)
+        assert np.all(np.abs(tr.qd) <= parts.checker.vmax)
+        assert np.max(np.abs(tr.qd[:, j])) > parts.checker.vmax[j] * (1 - 1e-8)

@@ -1,0 +1,64 @@
+"""The simulated study end to end with a small N: real learner, minigolf, parallel workers, outputs."""
+import csv
+import json
+
+import pytest
+
+from jaco_teach.task import simulate
+from jaco_teach.task.stats import compare, first_hit
+
+
+def test_first_hit_coding():
+    assert first_hit([False, True, True], never=4) == 2
+    assert first_hit([False] * 3, never=4) == 4
+
+
+def test_compare_handles_ties_with_the_permutation_test():
+    # Heavy ties (many "never hit"): both tests run; the permutation p is exact for small groups.
+    x = [41, 41, 41, 5, 7, 9]
+    y = [41, 41, 41, 41, 41, 30]
+    r = compare(x, y, n_resamples=10 ** 6)
+    assert r["p_permutation_method"] == "exact"
+    assert 0 < r["p_permutation"] <= 1 and 0 < r["p_exact_mwu"] <= 1
+    # U by hand: each x = 41 ties five y = 41 (2.5) and beats y = 30 (1): 3 * 3.5 = 10.5; 5, 7, 9 add 0.
+    assert r["U"] == pytest.approx(10.5)
+    assert compare(x, x)["p_permutation"] == pytest.approx(1.0)
+
+
+def test_run_participant_is_deterministic():
+    a = simulate.run_participant(2, 1, 123, n_trials=4)
+    b = simulate.run_participant(2, 1, 123, n_trials=4)
+    assert a == b
+    assert len(a["movements"]) == 8 and len(a["trials"]) == 4
+    assert 1 <= a["first_hit_movement"] <= 9 and 1 <= a["first_hit_trial"] <= 5
+
+
+def test_simulate_study_main_writes_csv_and_json(tmp_path, capsys):
+    out = tmp_path / "sim"
+    rc = simulate.main(["--n1", "2", "--n2", "2", "--trials", "3", "--jobs", "2", "--out", str(out),
+                        "--no-progress"])
+    assert rc == 0
+    text = capsys.readouterr().out
+    assert "Group 1 (n=2)" in text and "Group 2 (n=2)" in text and "never hit coded as" in text
+    rows = list(csv.DictReader(open(out / "participants.csv")))
+    assert [r["group"] for r in rows] == ["1", "1", "2", "2"]
+    moves = list(csv.DictReader(open(out / "movements.csv")))
+    assert len(moves) == 4 * 3 * 2
+    summary = json.load(open(out / "summary.json"))["summary"]
+    for g in ("1", "2"):
+        s = summary["groups"][g]
+        assert set(s) >= {"first_hit_movement", "first_hit_trial", "hits", "share_hitting_per_trial"}
+        assert len(s["share_hitting_per_trial"]) == 3
+        assert s["first_hit_movement"]["max"] <= 7 and s["first_hit_trial"]["max"] <= 4
+    assert set(summary["tests"]) >= {"hits", "first_hit_movement", "first_hit_trial"}
+    # per-trial counts agree with per-movement hits
+    recs = json.load(open(out / "summary.json"))["participants"]
+    for r in recs:
+        per_trial = [any(m["hit"] for m in r["movements"] if m["trial"] == k) for k in (1, 2, 3)]
+        assert per_trial == [t["hit"] for t in r["trials"]]
+        assert r["hits"] == sum(m["hit"] for m in r["movements"])
+
+
+def test_bad_arguments_are_refused():
+    with pytest.raises(SystemExit):
+        simulate.main(["--trials", "0", "--no-progress"])
