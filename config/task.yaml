@@ -40,16 +40,16 @@ participants:
   noise_rel: 0.15          # [-] perception noise sd per metre of distance
   indifference: 0.03       # [m] two results closer than this look alike
   propensity_min: 0.5      # [-] each Group-2 modality is used with a personal probability in [this, 1]
-  guidance_margin: 0.02    # [m] guidance: preferred result beats the best so far by this
-  save_margin: 0.05        # [m] save: preferred result beats the saved fallback by this
+  guidance_margin: 0.02    # [m] guidance: preferred result beats the best so far by this (or a new hit)
+  save_margin: 0.05        # [m] save: preferred result beats the saved fallback by this (a hit beats a miss)
   correction_margin: 0.25  # [m] correction: rejected result is worse than the best so far by this
   speed_deadband: 0.12     # [m] ball short/long by less than this: speed left alone
   speed_step: 0.1          # [-] smallest speed change
   speed_gain: 0.5          # [1/m] speed change per metre short (long)
   speed_step_max: 0.3      # [-] largest speed change per trial
   explore_close: 0.12      # [m] a result this close (or a hit): exploration one level down
-  explore_patience: 6      # [trials] without a new best: exploration one level up
-  load_patience: 5         # [trials] nothing within load_margin of the saved fallback: load it
+  explore_patience: 6      # [trials] without a new best or a hit: exploration one level up
+  load_patience: 3         # [trials] nothing within load_margin of the saved fallback: load it
   load_margin: 0.15        # [m]
   demo_after: 10           # [trial] earliest demonstration
   demo_probability: 0.05   # [-] per trial, at most once, only while nothing was hit

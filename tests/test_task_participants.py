@@ -80,3 +80,70 @@ def test_bad_participant_constants_are_refused():
         participant_params({"courage": 1})
     with pytest.raises(ConfigError, match="probabilit"):
         participant_params({"demo_probability": 2.0})
+
+
+def _long(task, by):
+    # a rest point ``by`` m past the hole along ball -> hole
+    d = np.subtract(task.hole, task.ball) / task.hole_distance
+    return tuple(np.asarray(task.hole) + by * d)
+
+
+def test_group2_marks_news_not_every_hit(quiet):
+    p = SimulatedParticipant(2, 0, load_task_config(), quiet)
+    hit = outcome(0.0, hit=True)
+    ans, _ = p.answer((hit, outcome(0.4)), 1, False)
+    assert ans.guidance == (True, False) and ans.save_fallback == (True, False)      # the first hit
+    ans, _ = p.answer((hit, outcome(0.4)), 2, True)
+    assert ans.guidance == (False, False) and ans.save_fallback == (False, False)    # the same again
+    ans, _ = p.answer((outcome(0.3), outcome(0.4)), 3, True)
+    assert ans.guidance == (False, False) and ans.correction == (False, True)        # 0.4 > 0 + 0.25
+    ans, _ = p.answer((outcome(0.4), hit), 4, True)
+    assert ans.guidance == (False, True) and ans.save_fallback == (False, False)     # found again; a hit is saved
+
+
+def test_group2_saves_the_better_of_two_liked(quiet):
+    p = SimulatedParticipant(2, 0, load_task_config(), dict(quiet, indifference=0.05))
+    ans, _ = p.answer((outcome(0.32), outcome(0.30)), 1, False)
+    assert ans.preference == "both" and ans.save_fallback == (False, True)
+
+
+def test_group2_speed_follows_what_the_ball_and_the_speed_note_show(quiet):
+    task = load_task_config()
+    far = outcome(0.3, rest=_long(task, 0.3))
+    p = SimulatedParticipant(2, 0, task, quiet)
+    p.speed = 1.8
+    # Long, and the GUI said the movement ran at 1.2 (joint limits): down from 1.2, not from 1.8.
+    ans, _ = p.answer((far, outcome(0.9)), 1, False, applied=(1.2, 1.8))
+    assert ans.preference == "first" and ans.speed == pytest.approx(1.2 - 0.15)
+    # One ball short, the other long, both liked: the speed is not the problem.
+    p = SimulatedParticipant(2, 0, task, dict(quiet, indifference=0.1))
+    ans, _ = p.answer((far, outcome(0.3)), 1, False)
+    assert ans.preference == "both" and ans.speed is None
+    # Neither liked (both no better than the best so far), one short, one long: no change either.
+    ans, _ = p.answer((far, outcome(0.3)), 2, False)
+    assert ans.preference == "none" and ans.speed is None
+    # Short although limited: the slider still goes up (the next movements have their own limits).
+    p = SimulatedParticipant(2, 0, task, quiet)
+    ans, _ = p.answer((outcome(0.5), outcome(0.9)), 1, False, applied=(0.9, 0.9))
+    assert ans.speed == pytest.approx(1.0 + 0.256, abs=1e-3)
+
+
+def test_group2_exploration_rules(quiet):
+    task = load_task_config()
+    p = SimulatedParticipant(2, 0, task, dict(quiet, explore_patience=2))
+    levels = [p.answer((outcome(0.0, hit=True), outcome(0.5)), k, True)[0].exploration for k in range(1, 6)]
+    assert levels == [1, 0, None, None, None]          # down after hits; hitting is never "no progress"
+    p = SimulatedParticipant(2, 0, task, dict(quiet, explore_patience=2))
+    p.answer((outcome(0.3), outcome(0.4)), 1, False)
+    ups = [p.answer((outcome(0.5), outcome(0.6)), k, False)[0].exploration for k in (2, 3, 4, 5)]
+    assert ups == [None, 3, None, 4]                   # up after two trials without a new best
+    ans, _ = p.answer((outcome(0.5), outcome(1.0, contact=False)), 6, False)
+    assert ans.exploration == 3                        # raised, and the robot swung past the ball: down
+
+
+def test_group2_load_keeps_a_low_exploration(quiet):
+    task = load_task_config()
+    p = SimulatedParticipant(2, 0, task, dict(quiet, load_patience=1))
+    p.answer((outcome(0.0, hit=True), outcome(0.3)), 1, False)          # saved; exploration 2 -> 1
+    ans, _ = p.answer((outcome(0.6), outcome(0.7)), 2, True)
+    assert ans.load_fallback and ans.exploration is None and p.exploration == 1

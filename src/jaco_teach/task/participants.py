@@ -1,8 +1,11 @@
 """Simulated participants: how a person of Group 1 or Group 2 answers a pair, each by a stated rule.
 
-A participant sees where each ball went, with noisy perception, and remembers the best result seen so
-far. Every rule below has its constants in config/task.yaml (section ``participants``); every random
-choice comes from the participant's own seeded generator.
+A participant sees where each ball went, with noisy perception, remembers the best result seen so far
+and what they saved as a fallback, and reads the GUI's speed note; nothing else (not the learner's
+state, not the hole's position beyond where the balls stopped relative to it). Every rule below has its
+constants in config/task.yaml (section ``participants``); every random choice comes from the
+participant's own seeded generator. docs/learner.md ("Simulated participants") says which of the
+paper's observations each Group-2 rule follows.
 
 Perception: a movement that missed the ball is seen for what it is; a hit is seen as a hit; otherwise
 the participant perceives a score = mean of the closest approach and the rest distance to the hole (m),
@@ -15,21 +18,32 @@ Group 1 (preference only):
   score so far, else none.
 Group 2 (all modalities), in addition, each used only with the participant's own propensity (drawn once
 from [propensity_min, 1]) when its rule fires:
-  guidance   on a preferred movement that is a hit or beats the best score so far by ``guidance_margin``.
-  save       a preferred movement that is a hit or beats the saved fallback's score by ``save_margin``
-             (saving counts as guidance in the learner).
+  guidance   on a preferred movement that is news: a result beating the best so far by
+             ``guidance_margin``, the first hit, or a hit after a trial without one (the robot found it
+             again). A hit like the one before is not marked again.
+  save       the better preferred movement, when it beats the saved fallback: a hit beats a saved miss,
+             a miss must be ``save_margin`` closer than the saved one; a second hit is not saved again.
+             (Saving counts as guidance in the learner.)
   correction on a rejected movement that missed the ball or is worse than the best so far by
              ``correction_margin``.
-  speed      after the feedback: the preferred (else the better) ball stopped short (long) by more than
-             ``speed_deadband`` m -> speed up (down) by ``speed_gain`` x the shortfall (per m), at least
-             ``speed_step`` and at most ``speed_step_max``; the slider stays within the learner's speed range.
-  exploration after a hit or a score under ``explore_close`` m: one level lower; after
-             ``explore_patience`` trials without a new best: one level higher.
+  speed      after the feedback, from the preferred balls (none preferred: both; else the better one):
+             all short (long) by more than ``speed_deadband`` m -> slider up (down) by ``speed_gain`` x
+             the distance of the ball nearest the hole (per m), at least ``speed_step`` and at most
+             ``speed_step_max``, within the learner's speed range. Up from the slider's value (each
+             movement has its own joint limit, so a higher slider still lets later movements run
+             faster); down from the speed the movement actually ran at (the GUI notes when joint limits
+             slowed it below the slider). Balls on both sides of the hole: no change.
+  exploration one level lower after a hit or a score under ``explore_close`` m, and from a raised level
+             (above the middle) when a movement swung past the ball; one level higher after
+             ``explore_patience`` trials without a new best or a hit.
   load       when a fallback exists and for ``load_patience`` trials no movement came within
-             ``load_margin`` of the saved fallback's score: load it (exploration back to the middle).
+             ``load_margin`` of the saved fallback's score: load it (and a raised exploration back to
+             the middle, to stay near the good movement).
   demonstration at most once, from trial ``demo_after`` on, with probability ``demo_probability`` per
              trial while no hit has happened: the participant guides the arm through the best movement
              seen so far, with hand tremor (smooth noise of sd ``demo_tremor`` rad) and their own timing.
+A load or a demonstration takes the place of nothing: the participant gives feedback on the pair first,
+then uses the controls, which act on the next pair.
 """
 from __future__ import annotations
 
@@ -45,8 +59,9 @@ from .minigolf import PuttOutcome
 DEFAULTS = {
     "noise_abs": 0.03, "noise_rel": 0.15, "indifference": 0.03, "propensity_min": 0.5,
     "guidance_margin": 0.02, "save_margin": 0.05, "correction_margin": 0.25,
-    "speed_deadband": 0.12, "speed_step": 0.1, "speed_gain": 0.5, "speed_step_max": 0.3, "explore_close": 0.12, "explore_patience": 6,
-    "load_patience": 5, "load_margin": 0.15, "demo_after": 10, "demo_probability": 0.05,
+    "speed_deadband": 0.12, "speed_step": 0.1, "speed_gain": 0.5, "speed_step_max": 0.3,
+    "explore_close": 0.12, "explore_patience": 6,
+    "load_patience": 3, "load_margin": 0.15, "demo_after": 10, "demo_probability": 0.05,
     "demo_tremor": 0.01,
 }
 
@@ -105,6 +120,8 @@ class SimulatedParticipant:
                            ("guidance", "save", "correction", "speed", "exploration", "load")}
         self.best = np.inf          # best perceived score so far
         self.saved_score = np.inf   # perceived score of the latest saved fallback
+        self.saved_hit = False      # the latest saved fallback was a hit
+        self.hit_last_trial = False
         self.speed = 1.0
         self.speed_range = (float(speed_range[0]), float(speed_range[1]))
         self.exploration = 2
@@ -131,37 +148,51 @@ class SimulatedParticipant:
     def _use(self, modality: str) -> bool:
         return bool(self.rng.random() < self.propensity[modality])
 
-    def answer(self, outcomes: Tuple[PuttOutcome, PuttOutcome], trial: int,
-               has_fallback: bool) -> Tuple[Answer, Tuple[Seen, Seen]]:
-        """The participant's answer to a pair whose movements had ``outcomes`` in trial ``trial`` (1-based)."""
+    def answer(self, outcomes: Tuple[PuttOutcome, PuttOutcome], trial: int, has_fallback: bool,
+               applied: Optional[Tuple[float, float]] = None) -> Tuple[Answer, Tuple[Seen, Seen]]:
+        """The participant's answer to a pair whose movements had ``outcomes`` in trial ``trial`` (1-based).
+
+        ``has_fallback``: a fallback is saved (the GUI's load button is enabled). ``applied``: the speed
+        factor each movement actually ran at (the GUI's speed note; default: the slider's value).
+        Returns the answer and what was perceived of each movement.
+        """
         s = (self.perceive(outcomes[0]), self.perceive(outcomes[1]))
         pref = self._preference(s)
         ans = Answer(pref)
         liked = {"none": (False, False), "first": (True, False), "second": (False, True),
                  "both": (True, True)}[pref]
         best_before = self.best
+        hit_now = any(x.hit for x in s)
         if self.group == 2:
             g, c, sv = [False, False], [False, False], [False, False]
             for i in range(2):
                 if liked[i]:
-                    if (s[i].hit or s[i].score < best_before - self.p["guidance_margin"]) and self._use("guidance"):
+                    # A hit is news the first time, and again when the robot finds it after losing it.
+                    news = (not self.hit_last_trial) if s[i].hit else \
+                        s[i].score < best_before - self.p["guidance_margin"]
+                    if news and self._use("guidance"):
                         g[i] = True
-                    if (s[i].hit or s[i].score < self.saved_score - self.p["save_margin"]) and self._use("save"):
-                        sv[i] = True
                 elif (not s[i].contact or s[i].score > best_before + self.p["correction_margin"]) \
                         and self._use("correction"):
                     c[i] = True
+            # Save the better liked movement if it beats what is saved (a hit beats a saved miss).
+            cand = [i for i in range(2) if liked[i]]
+            if cand:
+                i = min(cand, key=lambda j: s[j].score)
+                better = (not self.saved_hit) if s[i].hit else s[i].score < self.saved_score - self.p["save_margin"]
+                if better and self._use("save"):
+                    sv[i] = True
+                    self.saved_score, self.saved_hit = s[i].score, s[i].hit
             ans.guidance, ans.correction, ans.save_fallback = tuple(g), tuple(c), tuple(sv)
-            saved = [s[i].score for i in range(2) if sv[i]]
-            if saved:
-                self.saved_score = min(saved)   # the learner's latest fallback is what "load" restores
         trial_best = min(x.score for x in s)
         improved = trial_best < self.best
         self.best = min(self.best, trial_best)
-        self.any_hit = self.any_hit or any(x.hit for x in s)
-        self.since_best = 0 if improved else self.since_best + 1
+        self.any_hit = self.any_hit or hit_now
+        # A hit is as good as it gets: it is progress, not a reason to explore more.
+        self.since_best = 0 if (improved or hit_now) else self.since_best + 1
         if self.group == 2:
-            self._controls(ans, s, liked, trial, has_fallback or any(ans.save_fallback))
+            self._controls(ans, s, liked, trial, has_fallback or any(ans.save_fallback), applied)
+        self.hit_last_trial = hit_now
         return ans, s
 
     def _preference(self, s: Tuple[Seen, Seen]) -> str:
@@ -176,18 +207,33 @@ class SimulatedParticipant:
             return "both" if max(a.score, b.score) < self.best else "none"
         return "first" if a.score < b.score else "second"
 
-    def _controls(self, ans: Answer, s, liked, trial: int, has_fallback: bool) -> None:
+    def _controls(self, ans: Answer, s, liked, trial: int, has_fallback: bool,
+                  applied: Optional[Tuple[float, float]] = None) -> None:
         p = self.p
-        # Speed: judge the movement they liked (else the better one) for length.
-        idx = [i for i in range(2) if liked[i]] or [int(np.argmin([x.score for x in s]))]
-        ref = s[idx[0]]
-        if ref.contact and not ref.hit and abs(ref.short) > p["speed_deadband"] and self._use("speed"):
-            step = min(max(p["speed_gain"] * abs(ref.short), p["speed_step"]), p["speed_step_max"])
-            self.speed = float(np.clip(self.speed - np.sign(ref.short) * step, *self.speed_range))
-            ans.speed = round(self.speed, 6)
-        # Exploration.
+        # Speed: judge the movements they liked (else the better one) for length. Short: slider up
+        # (each movement has its own joint limit, so a higher slider lets the next ones run faster even
+        # when this one was limited). Long: down from the speed it actually ran at (the GUI notes when
+        # joint limits slowed a movement below the slider; lowering only the slider would change nothing
+        # that the participant sees). Balls on both sides of the hole: the speed is not the problem.
+        idx = [k for k in range(2) if liked[k]] or [int(np.argmin([x.score for x in s]))]
+        if len(idx) == 1 and not liked[idx[0]] and s[1 - idx[0]].contact and not s[1 - idx[0]].hit:
+            idx = [0, 1]                         # neither liked: both balls tell the length
+        refs = [s[k] for k in idx if s[k].contact and not s[k].hit]
+        ran = min([self.speed] + ([float(applied[k]) for k in idx] if applied is not None else []))
+        sides = {bool(r.short < 0) for r in refs if abs(r.short) > p["speed_deadband"]}
+        if refs and len(sides) == 1 and all(abs(r.short) > p["speed_deadband"] for r in refs) \
+                and self._use("speed"):
+            short = min((r.short for r in refs), key=abs)     # the ball nearest the hole sets the step
+            step = min(max(p["speed_gain"] * abs(short), p["speed_step"]), p["speed_step_max"])
+            new = float(np.clip((self.speed + step) if short < 0 else (ran - step), *self.speed_range))
+            if abs(new - self.speed) > 1e-9:
+                self.speed = new
+                ans.speed = round(self.speed, 6)
+        # Exploration: down after a hit or a close result; down from a raised level when the robot
+        # swung past the ball (too wild); up after explore_patience trials without progress.
         close = any(x.hit for x in s) or min(x.score for x in s) < p["explore_close"]
-        if close and self.exploration > 0 and self._use("exploration"):
+        wild = self.exploration > 2 and not all(x.contact for x in s)
+        if (close or wild) and self.exploration > 0 and self._use("exploration"):
             self.exploration -= 1
             ans.exploration = self.exploration
         elif self.since_best >= p["explore_patience"] and self.exploration < 4 and self._use("exploration"):
@@ -200,7 +246,7 @@ class SimulatedParticipant:
         if has_fallback and self.since_saved_close >= p["load_patience"] and self._use("load"):
             ans.load_fallback = True
             self.since_saved_close = 0
-            if self.exploration != 2:
+            if self.exploration > 2:     # back to a good movement: stay near it
                 self.exploration = 2
                 ans.exploration = 2
             return

@@ -1,7 +1,9 @@
 """The simulated study: N participants per group x T trials through the real learner and the minigolf
-model with kinematic execution (no ROS), in parallel over the cores; statistics; CSV and JSON out.
+model with kinematic execution (no ROS), in parallel over the cores; statistics; CSV and JSON out, and
+one session journal per participant (docs/contracts.md format) for ``analyze_study``.
 
-Run: ``scripts/simulate_study --n1 15 --n2 18`` (writes results/sim_study/). See docs/learner.md.
+Run: ``scripts/simulate_study --n1 15 --n2 18`` (writes results/sim_study/, journals in
+results/sim_study/journals/). See docs/learner.md.
 """
 from __future__ import annotations
 
@@ -21,21 +23,72 @@ from jaco_teach.learning.errors import LearnerError, ProposalError
 from jaco_teach.learning.factory import default_parts, make_learner
 from jaco_teach.learning.feedback import Feedback
 
+from jaco_teach.study.journal import Journal, JournalError, journal_path
+
 from .execution import judge
 from .participants import SimulatedParticipant, participant_params
 from .stats import compare, describe, first_hit
 
 
-def run_participant(group: int, index: int, seed: int, n_trials: int = 40) -> dict:
+class _SimJournal:
+    """The session journal of one simulated participant (``study.journal.Journal``, contracts.md), on a
+    simulated clock: ``t`` is the run's start (``t0``, unix s) plus the executed movements' durations
+    (and a demonstration's); the participant's thinking and the ball's reset take no simulated time.
+    ``None`` as the directory writes nothing. Not fsynced: a simulation cut short is simply run again."""
+
+    def __init__(self, journal_dir: Optional[Path], participant: str, t0: float) -> None:
+        self.now = float(t0)
+        self.j = None
+        if journal_dir is not None:
+            path = journal_path(journal_dir, participant)
+            if path.exists():
+                _check_simulated(path)  # never overwrite a real participant's journal
+                path.unlink()
+            self.j = Journal(path, clock=lambda: self.now, fsync=False)
+
+    def __call__(self, type_: str, trial: int, **fields) -> None:
+        if self.j is not None:
+            self.j.append(type_, trial, **fields)
+
+    def state(self, trial: int, learner) -> None:
+        # As the session snapshots it: the learner's JSON plus the controls in effect.
+        if self.j is not None:
+            self.j.append("learner_state", trial, state=learner.to_json(), exploration=learner.exploration,
+                          speed=learner.speed)
+
+    def close(self) -> None:
+        if self.j is not None:
+            self.j.close()
+
+
+def run_participant(group: int, index: int, seed: int, n_trials: int = 40,
+                    journal_dir: Optional[os.PathLike] = None, t0: Optional[float] = None,
+                    all_states: bool = False) -> dict:
     """One simulated participant's whole session; returns a JSON-able record.
 
     Per movement (2 per trial): hit, closest distance (m), rest (x, y) m, contact; per trial: the
-    preference and every control used. Seeds: the learner gets ``seed``, the participant ``seed + 1``.
+    preference, the settings after the answer and ``uses`` (the modality uses of that trial, counted as
+    docs/analysis.md counts them). Seeds: the learner gets ``seed``, the participant ``seed + 1``.
+
+    With ``journal_dir``, the session is also journaled there as ``<participant>.jsonl`` in the format
+    of docs/contracts.md (see docs/learner.md, "Journals of simulated sessions"): per trial
+    ``pair_proposed``, per movement ``execution`` (with ``outcome``) and ``hit_mark`` (source sim), the
+    ``feedback`` with its marks, then the controls the participant used after seeing the pair
+    (``control`` speed / exploration / load_fallback, a demonstration), journaled under that trial.
+    ``learner_state`` is written at the start and the end (``all_states``: after every change, as the
+    session does). ``t0``: the simulated session's start, unix s (default now).
     """
     parts = default_parts()
     learner = make_learner(seed, parts)
     person = SimulatedParticipant(group, seed + 1, parts.task, participant_params(parts.task.participants),
                                   (parts.config.speed.min, parts.config.speed.max))
+    pid = f"g{group}_{index:02d}"
+    jr = _SimJournal(Path(journal_dir) if journal_dir is not None else None, pid,
+                     time.time() if t0 is None else t0)
+    jr("session_started", 0, participant=pid, group=group, lang="de", trials=n_trials,
+       config={"simulated": True, "seed": seed, "participant_seed": seed + 1,
+               "participant": dict(person.p), "propensity": dict(person.propensity)})
+    jr.state(0, learner)
     movements, trials = [], []
     best_traj, best_score = None, np.inf
     usage = {k: 0 for k in ("guidance", "correction", "save_fallback", "load_fallback", "speed",
@@ -43,12 +96,31 @@ def run_participant(group: int, index: int, seed: int, n_trials: int = 40) -> di
     for trial in range(1, n_trials + 1):
         try:
             pair = learner.propose_pair()
-        except ProposalError:
+        except ProposalError as exc:
+            # The session would pause; the experimenter resets the speed slider and resumes.
             usage["proposal_failed"] += 1
-            learner.set_speed(1.0)
+            jr("session_paused", trial - 1, reason=f"no safe movement pair could be drawn: {exc}",
+               phase="proposing")
+            changed = learner.speed != 1.0
+            res = learner.set_speed(1.0)
+            person.speed = 1.0          # the participant sees the slider back at 1.0
+            jr("control", trial - 1, name="speed", value=1.0, applied=res.factor, note=res.note,
+               by="experimenter")
+            if changed and trials:      # counted with the previous trial, as analyze_study counts it
+                trials[-1]["uses"]["speed"] += 1
+                usage["speed"] += 1
+            jr("session_resumed", trial - 1)
             pair = learner.propose_pair()
+        jr("pair_proposed", trial, pair_id=pair.pair_id, weights=pair.weights)
         outs = [judge(tr.t, tr.q, parts.arm, parts.task) for tr in pair.trajectories]
-        ans, seen = person.answer((outs[0], outs[1]), trial, learner.n_fallbacks() > 0)
+        for k, (tr, o) in enumerate(zip(pair.trajectories, outs)):
+            t_start = jr.now
+            jr.now += float(tr.t[-1])
+            jr("execution", trial, movement=k + 1, replay=False, t_start=t_start, t_end=jr.now,
+               speed=learner.speed, applied_speed=tr.speed, ok=True, outcome=o.to_dict())
+            jr("hit_mark", trial, movement=k + 1, hit=o.hit, source="sim", distance=o.closest)
+        ans, seen = person.answer((outs[0], outs[1]), trial, learner.n_fallbacks() > 0,
+                                  applied=(pair.trajectories[0].speed, pair.trajectories[1].speed))
         for k in range(2):
             o = outs[k]
             movements.append({"trial": trial, "movement": k + 1, "hit": o.hit, "contact": o.contact,
@@ -58,31 +130,57 @@ def run_participant(group: int, index: int, seed: int, n_trials: int = 40) -> di
                 best_score, best_traj = seen[k].score, pair.trajectories[k]
         learner.give_feedback(pair.pair_id, Feedback(ans.preference, ans.guidance, ans.correction,
                                                      ans.save_fallback))
-        usage["guidance"] += sum(ans.guidance)
-        usage["correction"] += sum(ans.correction)
-        usage["save_fallback"] += sum(ans.save_fallback)
-        if ans.speed is not None:
-            learner.set_speed(ans.speed)
-            usage["speed"] += 1
-        if ans.exploration is not None:
+        jr("feedback", trial, pair_id=pair.pair_id, preference=ans.preference, guidance=list(ans.guidance),
+           correction=list(ans.correction), save_fallback=list(ans.save_fallback))
+        if all_states:
+            jr.state(trial, learner)
+        uses = {"guidance": sum(ans.guidance), "correction": sum(ans.correction),
+                "save_fallback": sum(ans.save_fallback), "speed": 0, "exploration": 0, "load_fallback": 0,
+                "demonstration": 0}
+        if ans.speed is not None and ans.speed != learner.speed:
+            res = learner.set_speed(ans.speed)
+            jr("control", trial, name="speed", value=ans.speed, applied=res.factor, note=res.note)
+            uses["speed"] = 1
+        if ans.exploration is not None and ans.exploration != learner.exploration:
             learner.set_exploration(ans.exploration)
-            usage["exploration"] += 1
+            jr("control", trial, name="exploration", value=ans.exploration)
+            uses["exploration"] = 1
         if ans.load_fallback:
             learner.load_fallback()
-            usage["load_fallback"] += 1
+            jr("control", trial, name="load_fallback", value=True)
+            uses["load_fallback"] = 1
+            if all_states:
+                jr.state(trial, learner)
         elif ans.demonstrate_best and best_traj is not None:
             t, q = person.demonstration(best_traj.t, best_traj.q)
+            jr("control", trial, name="demonstration_start", value=True)
+            jr.now += float(t[-1] - t[0])
+            jr("control", trial, name="demonstration_stop", value=True)
             try:
                 learner.demonstrate(t, q)
-                usage["demonstration"] += 1
-            except LearnerError:
+            except LearnerError as exc:
                 usage["demonstration_refused"] += 1
+                jr("demonstration", trial, n_samples=int(len(t)), used=False, reason=str(exc),
+                   duration=float(t[-1] - t[0]))
+            else:
+                usage["demonstration"] += 1
+                jr("demonstration", trial, n_samples=int(len(t)), duration=float(t[-1] - t[0]), used=True,
+                   t_rec=t, q_rec=q)
+                if all_states:
+                    jr.state(trial, learner)
+            uses["demonstration"] = 1      # a demonstration given, whether the learner took it or not
+        for k in ("guidance", "correction", "save_fallback", "speed", "exploration", "load_fallback"):
+            usage[k] += uses[k]
         trials.append({"trial": trial, "preference": ans.preference, "speed": learner.speed,
                        "exploration": learner.exploration, "redraws": list(pair.redraws),
-                       "hit": bool(outs[0].hit or outs[1].hit)})
+                       "hit": bool(outs[0].hit or outs[1].hit), "uses": uses})
+    if not all_states:
+        jr.state(n_trials, learner)
+    jr("session_finished", n_trials, reason="all trials done", completed_trials=n_trials)
+    jr.close()
     hits_m = [m["hit"] for m in movements]
     hits_t = [t["hit"] for t in trials]
-    return {"group": group, "participant": f"g{group}_{index:02d}", "seed": seed,
+    return {"group": group, "participant": pid, "seed": seed,
             "first_hit_movement": first_hit(hits_m, 2 * n_trials + 1),
             "first_hit_trial": first_hit(hits_t, n_trials + 1),
             "hits": int(sum(hits_m)), "trials_with_hit": int(sum(hits_t)),
@@ -90,14 +188,51 @@ def run_participant(group: int, index: int, seed: int, n_trials: int = 40) -> di
 
 
 def _job(args):
-    return run_participant(*args)
+    return run_participant(*args[:4], **args[4])
+
+
+def _check_simulated(path: Path) -> None:
+    """Raise JournalError unless the journal at ``path`` was written by simulate_study (its first event
+    is a ``session_started`` whose ``config`` says ``simulated: true``)."""
+    try:
+        with open(path, "rb") as fh:
+            first = json.loads(fh.readline().decode("utf-8"))
+    except (OSError, ValueError) as exc:
+        raise JournalError(f"{path}: not a simulated journal ({exc}); it is not deleted: move it away or "
+                           f"use another --journal-dir") from None
+    if not (isinstance(first, dict) and first.get("type") == "session_started"
+            and isinstance(first.get("config"), dict) and first["config"].get("simulated") is True):
+        raise JournalError(f"{path}: a journal that simulate_study did not write; it is not deleted: move "
+                           f"it away or use another --journal-dir")
+
+
+def clear_journal_dir(journal_dir: os.PathLike) -> Path:
+    """Make ``journal_dir`` ready for a new simulated study: create it, and delete the ``*.jsonl`` of an
+    earlier simulated run. If any journal there is not a simulated one (a real participant's, or
+    unreadable), JournalError names it and nothing is deleted."""
+    d = Path(journal_dir)
+    d.mkdir(parents=True, exist_ok=True)
+    old = sorted(d.glob("*.jsonl"))
+    for p in old:
+        _check_simulated(p)
+    for p in old:
+        p.unlink()
+    return d
 
 
 def run_study(n1: int, n2: int, n_trials: int = 40, seed: int = 0, jobs: Optional[int] = None,
-              progress: bool = True) -> List[dict]:
-    """All participants (Group 1 first), in parallel over ``jobs`` processes (default: all cores)."""
-    tasks = [(1, i + 1, seed * 100003 + 1000 + 2 * i, n_trials) for i in range(n1)]
-    tasks += [(2, i + 1, seed * 100003 + 5000 + 2 * i, n_trials) for i in range(n2)]
+              progress: bool = True, journal_dir: Optional[os.PathLike] = None,
+              all_states: bool = False) -> List[dict]:
+    """All participants (Group 1 first), in parallel over ``jobs`` processes (default: all cores).
+
+    ``journal_dir``: also write one journal per participant there (earlier simulated journals in it are
+    replaced, see :func:`clear_journal_dir`); every session starts at the run's start time.
+    """
+    kw = {}
+    if journal_dir is not None:
+        kw = {"journal_dir": str(clear_journal_dir(journal_dir)), "t0": time.time(), "all_states": all_states}
+    tasks = [(1, i + 1, seed * 100003 + 1000 + 2 * i, n_trials, kw) for i in range(n1)]
+    tasks += [(2, i + 1, seed * 100003 + 5000 + 2 * i, n_trials, kw) for i in range(n2)]
     jobs = max(1, jobs or os.cpu_count() or 1)
     bar = None
     if progress:
@@ -201,15 +336,28 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--jobs", type=int, default=0, help="processes (0 = all cores)")
     ap.add_argument("--out", type=Path, default=Path("results/sim_study"), help="output folder")
+    ap.add_argument("--journal-dir", type=Path, default=None,
+                    help="folder for the session journals, one <participant>.jsonl each (default OUT/journals)")
+    ap.add_argument("--no-journals", action="store_true", help="write no journals")
+    ap.add_argument("--all-states", action="store_true",
+                    help="journal the learner state after every change, as the session does (large files)")
     ap.add_argument("--no-progress", action="store_true")
     a = ap.parse_args(argv)
     if a.n1 < 0 or a.n2 < 0 or a.trials < 1:
         ap.error("--n1/--n2 must be >= 0 and --trials >= 1")
     t0 = time.monotonic()
-    recs = run_study(a.n1, a.n2, a.trials, a.seed, a.jobs or None, progress=not a.no_progress)
+    jdir = None if a.no_journals else (a.journal_dir or a.out / "journals")
+    try:
+        recs = run_study(a.n1, a.n2, a.trials, a.seed, a.jobs or None, progress=not a.no_progress,
+                         journal_dir=jdir, all_states=a.all_states)
+    except JournalError as exc:
+        print(f"simulate_study: {exc}", file=sys.stderr)
+        return 2
     summary = summarise(recs, a.trials, a.seed)
     summary["wall_time_s"] = round(time.monotonic() - t0, 2)
     write_outputs(recs, summary, a.out)
     print(_report(summary))
     print(f"wrote {a.out}/participants.csv, movements.csv, summary.json ({summary['wall_time_s']} s)")
+    if jdir is not None:
+        print(f"wrote {len(recs)} journals to {jdir} (analyse with: analyze_study {jdir})")
     return 0
