@@ -1,0 +1,9 @@
+# How a trajectory execution ended (published on ~result, and returned by ~execute when wait is set).
+uint32 goal_id
+bool ok
+bool cancelled
+string message              # empty when ok; otherwise the reason (tracking error, silent arm, fault...)
+float64 max_tracking_error  # [rad] largest |measured - commanded| over the execution
+float64[] time_from_start   # (M,) [s]
+float64[] positions         # (M*6,) measured joints [rad], row-major: sample i, joint j at [6*i + j]
+float64[] commanded         # (M*6,) commanded joints [rad], same layout

@@ -1,0 +1,99 @@
+"""Value types of the driver's API (samples, results, recordings, status) and its error."""
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import Callable
+
+import numpy as np
+
+from . import protocol as p
+from .trajectory import JointTrajectory
+
+ADDR = p.JOINT_ADDRESSES
+STATE_CMDS = (p.Command.SEND_ALL_VALUES_1, p.Command.SEND_ACTUALPOSITION)
+
+
+class DriverError(RuntimeError):
+    """The driver cannot do what was asked (wrong mode, silent or faulty arm, refused switch...)."""
+
+
+class Mode(str, Enum):
+    """What the driver is doing."""
+
+    DISCONNECTED = "disconnected"
+    HOLD = "hold"
+    EXECUTING = "executing"
+    DEMONSTRATION = "demonstration"
+    LOST = "lost"
+    FAULT = "fault"
+
+
+@dataclass(frozen=True)
+class JointSample:
+    """Measured joints at driver time ``t`` (s, the driver's clock): ``q`` rad, ``qd`` rad/s, ``tau`` N m, (6,)."""
+
+    t: float
+    q: np.ndarray
+    qd: np.ndarray
+    tau: np.ndarray
+
+
+@dataclass
+class ExecutionResult:
+    """What the arm did: ``t`` (M,) s from the start, measured ``q`` (M, 6) rad, commanded ``q_cmd`` (M, 6)."""
+
+    t: np.ndarray
+    q: np.ndarray
+    q_cmd: np.ndarray
+    ok: bool
+    error: str = ""
+    cancelled: bool = False
+    max_tracking_error: float = 0.0  # rad
+
+
+@dataclass
+class Recording:
+    """A kinesthetic demonstration: ``t`` (M,) s from its start, ``q`` (M, 6) rad, and how it ended."""
+
+    t: np.ndarray
+    q: np.ndarray
+    message: str = ""
+
+
+@dataclass(frozen=True)
+class DriverStatus:
+    """Health for the operator: ``mode``, whether the link answers, fault flag, and the latest reason."""
+
+    mode: Mode
+    link_ok: bool
+    fault: bool
+    message: str
+    cycles: int = 0
+    missed_replies: int = 0
+    rejected_replies: int = 0
+    overruns: int = 0
+    rate_hz: float = 0.0
+
+
+@dataclass
+class _Execution:
+    traj: JointTrajectory
+    on_progress: Callable | None
+    done: threading.Event = field(default_factory=threading.Event)
+    t0: float | None = None
+    cancel: bool = False
+    finished_t: float | None = None
+    ts: list = field(default_factory=list)
+    qs: list = field(default_factory=list)
+    cmds: list = field(default_factory=list)
+    max_err: float = 0.0
+    result: ExecutionResult | None = None
+
+
+@dataclass
+class _Demo:
+    t0: float
+    ts: list = field(default_factory=list)
+    qs: list = field(default_factory=list)

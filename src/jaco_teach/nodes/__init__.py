@@ -1,0 +1,1 @@
+"""jaco_teach.nodes"""

@@ -1,0 +1,332 @@
+"""ROS node around :class:`jaco_teach.kinova.driver.Driver`: parameters in, topics and services out.
+
+Topics: ``/joint_states`` (sensor_msgs/JointState, URDF names, every control cycle), ``~status``
+(jaco_teach/DriverStatus, latched, ``~status_rate``), ``~progress`` (DriverProgress, every cycle while
+executing), ``~result`` (DriverResult, latched).
+Services: ``~execute`` (DriverExecute; ``wait`` blocks until done), ``~cancel`` (DriverCancel),
+``~home``, ``~stop``, ``~start_demonstration``, ``~clear_fault`` (std_srvs/Trigger),
+``~stop_demonstration`` (DemoStop, returns the recording), ``~set_gravity_scale`` (DriverSetGravityScale).
+With ``~link: fake`` the fake arm runs in this process on a python-can virtual bus and adds
+``~fake_arm/state`` (DriverFakeArmState) and ``~fake_arm/inject`` (DriverFakeArmFault).
+
+Parameters: ``~link`` (fake | can | sdk, see ``kinova.link_factory``), ``~interface`` (python-can
+interface, e.g. socketcan), ``~channel``, ``~config``/``~transport``/``~library`` (sdk link), ``~rate`` (Hz, overrides driver.yaml; 0 = keep), ``~driver_config`` and
+``~fake_arm_config`` (YAML paths; empty = the package's), ``~payload`` (kg), ``~gravity_scale``
+(-1 = driver.yaml), ``~status_rate`` (Hz), ``~publish_fingers`` (finger joints at 0 for the URDF).
+"""
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import sys
+import threading
+
+import numpy as np
+import rospy
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger, TriggerResponse
+
+from jaco_teach.msg import DriverFakeArmState, DriverProgress, DriverResult, DriverStatus, JointRecording
+from jaco_teach.srv import (DemoStop, DemoStopResponse, DriverCancel, DriverCancelResponse, DriverExecute,
+                            DriverExecuteResponse, DriverFakeArmFault, DriverFakeArmFaultResponse,
+                            DriverSetGravityScale, DriverSetGravityScaleResponse)
+
+from jaco_teach.config import ConfigError
+from jaco_teach.kinova import protocol as p
+from jaco_teach.kinova.driver import Driver, DriverError, ExecutionResult, Mode
+from jaco_teach.kinova.link import LinkError
+from jaco_teach.kinova.settings import load_driver_config, load_fake_arm_config
+from jaco_teach.kinova.trajectory import TrajectoryError
+
+FINGER_JOINTS = [f"j2n6s300_joint_finger_{i}" for i in (1, 2, 3)] + \
+                [f"j2n6s300_joint_finger_tip_{i}" for i in (1, 2, 3)]
+
+
+def trajectory_from_msg(msg, joint_names: list[str]) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """trajectory_msgs/JointTrajectory -> ``t`` (N,) s, ``q`` (N, 6) rad, ``qd`` (N, 6) or None, in
+    ``joint_names`` order; TrajectoryError for missing, unknown or repeated names and ragged points."""
+    names = list(msg.joint_names)
+    if sorted(names) != sorted(joint_names) or len(set(names)) != len(names):
+        raise TrajectoryError(f"joint_names must be the six arm joints {joint_names} (any order), got {names}")
+    if len(msg.points) < 2:
+        raise TrajectoryError(f"a trajectory needs at least 2 points, got {len(msg.points)}")
+    order = [names.index(n) for n in joint_names]
+    t = np.array([pt.time_from_start.to_sec() for pt in msg.points])
+    q = np.full((len(msg.points), 6), np.nan)
+    with_vel = all(len(pt.velocities) for pt in msg.points)
+    qd = np.full((len(msg.points), 6), np.nan) if with_vel else None
+    for i, pt in enumerate(msg.points):
+        if len(pt.positions) != 6:
+            raise TrajectoryError(f"point {i} has {len(pt.positions)} positions, expected 6")
+        q[i] = np.asarray(pt.positions, float)[order]
+        if qd is not None:
+            if len(pt.velocities) != 6:
+                raise TrajectoryError(f"point {i} has {len(pt.velocities)} velocities, expected 6 or none")
+            qd[i] = np.asarray(pt.velocities, float)[order]
+    return t, q, qd
+
+
+def result_to_msg(goal_id: int, res: ExecutionResult) -> DriverResult:
+    """ExecutionResult -> DriverResult (flattened row-major arrays)."""
+    return DriverResult(goal_id=goal_id, ok=res.ok, cancelled=res.cancelled, message=res.error,
+                        max_tracking_error=res.max_tracking_error, time_from_start=list(map(float, res.t)),
+                        positions=list(map(float, np.ravel(res.q))), commanded=list(map(float, np.ravel(res.q_cmd))))
+
+
+class DriverNode:
+    """Owns the link (and the fake arm in simulation), the Driver, and the ROS interfaces."""
+
+    def __init__(self) -> None:
+        from jaco_teach.kinova.model import ArmModel, load_urdf_spec
+
+        cfg_path = rospy.get_param("~driver_config", "") or None
+        self.cfg = load_driver_config(cfg_path)
+        rate = float(rospy.get_param("~rate", 0.0))
+        if rate:
+            self.cfg = self.cfg.with_rate(rate)
+        gscale = float(rospy.get_param("~gravity_scale", -1.0))
+        payload = float(rospy.get_param("~payload", 0.0))
+        self.model = ArmModel(load_urdf_spec(), payload=payload)
+        self.joint_names = list(self.model.joint_names)
+        self.publish_fingers = bool(rospy.get_param("~publish_fingers", True))
+        kind = rospy.get_param("~link", "fake")
+        self.sim = None
+        if kind == "fake":
+            from jaco_teach.kinova.sim import SimArm
+
+            fcfg = load_fake_arm_config(rospy.get_param("~fake_arm_config", "") or None)
+            channel = rospy.get_param("~channel", "jaco_sim")
+            self.sim = SimArm(channel, fcfg, driver_model=self.model)
+            self.fake_cfg = fcfg
+            link = self.sim.host_link()
+        else:
+            # real transports (python-can bus, Kinova's library) come from the link factory
+            from jaco_teach.kinova.link_factory import make_link
+
+            params = {k: rospy.get_param(f"~{k}", "") for k in ("interface", "channel", "config", "transport",
+                                                                 "library")}
+            link = make_link(kind, params, logger=rospy.logwarn)
+        self.link = link
+        self.driver = Driver(link, self.model, self.cfg)
+        if gscale >= 0:
+            self.driver.set_gravity_scale(gscale)
+        self._goal_ids = itertools.count(1)
+        self._goal = 0
+        self._goal_lock = threading.Lock()
+
+        self.js_pub = rospy.Publisher("/joint_states", JointState, queue_size=10)
+        self.status_pub = rospy.Publisher("~status", DriverStatus, queue_size=2, latch=True)
+        self.progress_pub = rospy.Publisher("~progress", DriverProgress, queue_size=10)
+        self.result_pub = rospy.Publisher("~result", DriverResult, queue_size=2, latch=True)
+        self._js = JointState(name=self.joint_names + (FINGER_JOINTS if self.publish_fingers else []))
+        self._pad = [0.0] * (len(FINGER_JOINTS) if self.publish_fingers else 0)
+
+    # -- start-up --------------------------------------------------------------------------------
+    def connect(self) -> bool:
+        """Try until the arm answers (or ROS shuts down); then start the loop and the interfaces."""
+        while not rospy.is_shutdown():
+            try:
+                self.driver.connect()
+                break
+            except (DriverError, LinkError) as exc:
+                rospy.logwarn_throttle(5.0, f"driver: waiting for the arm: {exc}")
+                self._publish_status()
+                rospy.sleep(0.5)
+        if rospy.is_shutdown():
+            return False
+        self.driver.add_listener(self._on_cycle)
+        self.driver.start()
+        rospy.loginfo(f"driver: connected at {self.cfg.rate_hz:.0f} Hz; joints "
+                      f"{np.round(np.rad2deg(self.driver.joint_state().q), 1).tolist()} deg")
+        srv = rospy.Service
+        srv("~execute", DriverExecute, self._execute)
+        srv("~cancel", DriverCancel, self._cancel)
+        srv("~home", Trigger, lambda req: self._trigger(self._home))
+        srv("~stop", Trigger, lambda req: self._trigger(self.driver.stop))
+        srv("~start_demonstration", Trigger, lambda req: self._trigger(self.driver.start_demonstration))
+        srv("~clear_fault", Trigger, lambda req: self._trigger(self.driver.clear_fault))
+        srv("~stop_demonstration", DemoStop, self._stop_demo)
+        srv("~set_gravity_scale", DriverSetGravityScale, self._set_gscale)
+        if self.sim is not None:
+            self.fake_pub = rospy.Publisher("~fake_arm/state", DriverFakeArmState, queue_size=5)
+            srv("~fake_arm/inject", DriverFakeArmFault, self._inject)
+            rospy.Timer(rospy.Duration(0.02), lambda ev: self._publish_fake())
+        rate = float(rospy.get_param("~status_rate", 10.0))
+        rospy.Timer(rospy.Duration(1.0 / max(rate, 0.1)), lambda ev: self._publish_status())
+        return True
+
+    def shutdown(self) -> None:
+        """Leave torque mode, stop the loop, close the link and the fake arm."""
+        self.driver.close()
+        self.link.close()
+        if self.sim is not None:
+            self.sim.close()
+
+    # -- publishing ------------------------------------------------------------------------------
+    def _on_cycle(self, s) -> None:
+        js = self._js
+        js.header.stamp = rospy.Time.now()
+        js.position = list(s.q) + self._pad
+        js.velocity = list(s.qd) + self._pad
+        js.effort = list(s.tau) + self._pad
+        self.js_pub.publish(js)
+
+    def _publish_status(self) -> None:
+        st = self.driver.status()
+        msg = DriverStatus(mode=st.mode.value, link_ok=st.link_ok, fault=st.fault, message=st.message,
+                           rate_hz=st.rate_hz, cycles=st.cycles, missed_replies=st.missed_replies,
+                           rejected_replies=st.rejected_replies, overruns=st.overruns)
+        msg.header.stamp = rospy.Time.now()
+        self.status_pub.publish(msg)
+
+    def _publish_fake(self) -> None:
+        f = self.sim.fake
+        with f._lock:
+            lg = f.log
+            msg = DriverFakeArmState(
+                time=f.time, position=list(f.plant.q), velocity=list(f.plant.qd),
+                torque_mode=[a.torque_mode for a in f.actuators], fault=[a.fault.name for a in f.actuators],
+                commands_received=lg.received, last_motion_time=lg.last_motion_t,
+                commands_at_last_motion=lg.last_motion_received, last_target_change_time=lg.last_target_change_t,
+                commands_at_last_target_change=lg.last_target_change_received, dropped=lg.dropped, corrupted=lg.corrupted,
+                limit_violations=lg.limit_violations, max_torque_command=list(lg.max_torque_seen),
+                mode_events=[f"{t:.3f} {j} {m} {r}" for t, j, m, r in lg.mode_events])
+        self.fake_pub.publish(msg)
+
+    # -- services --------------------------------------------------------------------------------
+    @staticmethod
+    def _trigger(fn) -> TriggerResponse:
+        try:
+            fn()
+        except (DriverError, TrajectoryError, ValueError) as exc:
+            return TriggerResponse(success=False, message=str(exc))
+        return TriggerResponse(success=True, message="ok")
+
+    def _home(self) -> None:
+        res = self.driver.home()
+        if not res.ok:
+            raise DriverError(f"home failed: {res.error}")
+
+    def _execute(self, req) -> DriverExecuteResponse:
+        try:
+            t, q, qd = trajectory_from_msg(req.trajectory, self.joint_names)
+        except TrajectoryError as exc:
+            return DriverExecuteResponse(ok=False, message=str(exc))
+        gid = next(self._goal_ids)
+
+        def progress(fraction, sample):
+            self.progress_pub.publish(DriverProgress(goal_id=gid, fraction=fraction, position=list(sample.q),
+                                                     time_from_start=fraction * float(t[-1] - t[0])))
+
+        outcome: dict = {}
+
+        def run():
+            with self._goal_lock:
+                self._goal = gid
+            try:
+                res = self.driver.execute((t, q, qd), on_progress=progress, approach=req.approach)
+                outcome["result"] = res
+                self.result_pub.publish(result_to_msg(gid, res))
+            except (DriverError, TrajectoryError) as exc:
+                outcome["error"] = str(exc)
+            finally:
+                with self._goal_lock:
+                    if self._goal == gid:
+                        self._goal = 0
+
+        if req.wait:
+            run()
+        else:
+            th = threading.Thread(target=run, daemon=True)
+            th.start()
+            # answer once the driver took it (or refused it)
+            end = rospy.get_time() + 2.0
+            while th.is_alive() and self.driver.status().mode != Mode.EXECUTING and rospy.get_time() < end:
+                rospy.sleep(0.005)
+            if not th.is_alive() and "error" in outcome:
+                return DriverExecuteResponse(ok=False, message=outcome["error"], goal_id=gid)
+            return DriverExecuteResponse(ok=True, message="accepted", goal_id=gid)
+        if "error" in outcome:
+            return DriverExecuteResponse(ok=False, message=outcome["error"], goal_id=gid)
+        res = outcome["result"]
+        return DriverExecuteResponse(ok=res.ok, message=res.error, goal_id=gid, result=result_to_msg(gid, res))
+
+    def _cancel(self, req) -> DriverCancelResponse:
+        with self._goal_lock:
+            current = self._goal
+        if current == 0:
+            return DriverCancelResponse(ok=False, message="no execution is running")
+        if req.goal_id not in (0, current):
+            return DriverCancelResponse(ok=False, message=f"goal {req.goal_id} is not running (goal {current} is)")
+        self.driver.cancel()
+        return DriverCancelResponse(ok=True, message=f"goal {current} cancelled")
+
+    def _stop_demo(self, req) -> DemoStopResponse:
+        try:
+            rec = self.driver.stop_demonstration()
+        except DriverError as exc:
+            return DemoStopResponse(ok=False, message=str(exc))
+        msg = JointRecording(joint_names=self.joint_names, time_from_start=list(map(float, rec.t)),
+                             positions=list(map(float, np.ravel(rec.q))), message=rec.message)
+        return DemoStopResponse(ok=True, message=rec.message, recording=msg)
+
+    def _set_gscale(self, req) -> DriverSetGravityScaleResponse:
+        try:
+            self.driver.set_gravity_scale(req.scale)
+        except ValueError as exc:
+            return DriverSetGravityScaleResponse(ok=False, message=str(exc))
+        return DriverSetGravityScaleResponse(ok=True, message=f"gravity scale {req.scale}")
+
+    def _inject(self, req) -> DriverFakeArmFaultResponse:
+        f = self.sim.fake
+        try:
+            kind = req.fault
+            if kind in ("drop_rate", "corrupt_rate"):
+                if not 0.0 <= req.value <= 1.0:
+                    raise ValueError(f"{kind} must be within 0..1, got {req.value}")
+                f.set_faults(**{kind: req.value})
+            elif kind == "latency":
+                if not 0.0 <= req.value <= 1.0:
+                    raise ValueError(f"latency must be within 0..1 s, got {req.value}")
+                f.set_faults(latency=req.value)
+            elif kind in ("silent", "deaf"):
+                f.set_faults(**{kind: bool(req.value)})
+            elif kind == "torque_sensor_offset":
+                f.set_faults(torque_sensor_offset=list(req.values))
+            elif kind == "external_torque":
+                f.set_external_torque(list(req.values))
+            elif kind == "watchdog_timeout":
+                if not 0.001 <= req.value <= 5.0:
+                    raise ValueError(f"watchdog timeout must be within 0.001..5 s, got {req.value}")
+                with f._lock:
+                    f.cfg = dataclasses.replace(f.cfg, watchdog_timeout=float(req.value))
+            elif kind == "hardware_error":
+                f.inject_hardware_error(req.joint, p.ErrorKind[req.kind or "CURRENT"])
+            elif kind == "clear":
+                with f._lock:
+                    f.faults = type(f.faults)()
+                    f.cfg = self.fake_cfg
+                f.set_external_torque(np.zeros(6))
+            else:
+                raise ValueError(f"unknown fault {kind!r}")
+        except (ValueError, KeyError) as exc:
+            return DriverFakeArmFaultResponse(ok=False, message=str(exc))
+        return DriverFakeArmFaultResponse(ok=True, message=f"{kind} set", time=f.time,
+                                          commands_received=f.log.received)
+
+
+def main(argv=None) -> int:
+    """Entry point of ``scripts/driver_node``."""
+    rospy.init_node("driver")
+    # the control loop shares the interpreter with rospy's threads: switch threads more often than the
+    # default 5 ms so a 3 ms cycle is not held up by another thread's time slice
+    sys.setswitchinterval(0.0005)
+    try:
+        node = DriverNode()
+    except (ConfigError, LinkError, ValueError) as exc:
+        rospy.logfatal(f"driver: {exc}")
+        return 1
+    rospy.on_shutdown(node.shutdown)
+    if node.connect():
+        rospy.spin()
+    return 0
