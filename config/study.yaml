@@ -1,0 +1,40 @@
+# The study session (jaco_teach.study.settings reads and checks this file).
+# Launch arguments (launch/study.launch) and node parameters override the values marked (param).
+
+session:
+  n_trials: 40                  # [pairs] evaluated pairs per participant (paper: 40) (param ~n_trials)
+  group: 2                      # 1 = preference only, 2 = all meta-modalities (param ~group)
+  lang: de                      # de | en, GUI language journaled with the session (param ~lang)
+  # Seed of the participant's learner; null = derived from the participant id (crc32), so the same
+  # participant id always starts from the same generator state. (param ~seed, -1 = null)
+  seed: null
+  # Journals (<participant>.jsonl) and exports (.bag, .csv). Relative paths are relative to ROS_HOME
+  # (~/.ros by default). (param ~journal_dir)
+  journal_dir: jaco_teach/journals
+  export_on_finish: true        # write <participant>.bag and .csv beside the journal when finished
+
+execution:
+  # What executes the movements (param ~arm):
+  #   sim       = fake arm + driver inside the teach node on a python-can virtual bus (real protocol bytes)
+  #   can       = the driver inside the teach node on a real bus (params ~can_interface, ~can_channel)
+  #   driver    = the driver node's ROS interface (~driver_ns)
+  #   kinematic = an ideal in-process arm, no driver (tests and quick desk runs)
+  arm: sim
+  kinematic_time_scale: 1.0     # [s/s] wall seconds per trajectory second for the kinematic arm (0 = instant)
+  # [deg] driver's tracking check for arm: sim only (the driver's own default, 5 deg, stays for real
+  # arms). The fake arm is a Python plant: on a busy 2-core machine it lags its commands by 5 deg and
+  # more on fast swings that it follows within 3 deg when the machine is idle. (param ~sim_tracking_tolerance_deg)
+  sim_tracking_tolerance_deg: 10.0
+  driver_ns: /driver            # namespace of the driver node's services and topics
+  driver_timeout: 5.0           # [s] waiting for the driver's services at start-up
+  # Judge (param ~judge): sim = the minigolf model rates every executed movement from the joint
+  # trajectory the arm followed; none = the experimenter marks hits (real arm).
+  judge: sim
+
+demo:
+  participant: DEMO01           # pseudonymous id of the demo's simulated participant
+  group: 2
+  n_trials: 40
+  seed: 1                       # seed of the simulated participant's choices
+  call_timeout: 30.0            # [s] per service call
+  trial_timeout: 120.0          # [s] longest wait for one trial's movements

@@ -1,0 +1,47 @@
+<!-- The lab: the real Jaco2 on a CAN bus through the driver node, the teach node (the experimenter
+     marks hits; no simulation judge), robot_state_publisher, and optionally the GUI.
+       ./run.sh roslaunch jaco_teach lab.launch participant:=P07 group:=2 channel:=can0
+     Usually started through launch/study.launch. -->
+<launch>
+  <arg name="participant" doc="pseudonymous participant id (letters, digits, - and _); its journal is resumed if it exists"/>
+  <arg name="group" doc="1 = preference only, 2 = preference plus all meta-modalities"/>
+  <arg name="lang" default="de" doc="GUI language: de | en"/>
+  <arg name="n_trials" default="40" doc="evaluated pairs in the session (the paper: 40)"/>
+  <arg name="seed" default="-1" doc="learner seed; -1 = derived from the participant id"/>
+  <arg name="journal_dir" default="" doc="folder of the journals; empty = config/study.yaml (under ROS_HOME)"/>
+  <arg name="link" default="can" doc="driver link to the arm: can (python-can bus) or sdk (Kinova SDK pass-through)"/>
+  <arg name="interface" default="socketcan" doc="python-can interface (socketcan, pcan, ...)"/>
+  <arg name="channel" default="can0" doc="bus channel of the arm"/>
+  <arg name="rate" default="0" doc="control rate in Hz, 1..333; 0 = config/driver.yaml (100)"/>
+  <arg name="payload" default="0.0" doc="kg held at the end effector (the putter), for gravity compensation"/>
+  <arg name="gui" default="true" doc="open the participant window and the experimenter panel"/>
+  <arg name="export_on_finish" default="true" doc="write the bag and CSV beside the journal when the session ends"/>
+
+  <include file="$(find jaco_teach)/launch/driver.launch">
+    <arg name="link" value="$(arg link)"/>
+    <arg name="interface" value="$(arg interface)"/>
+    <arg name="channel" value="$(arg channel)"/>
+    <arg name="rate" value="$(arg rate)"/>
+    <arg name="payload" value="$(arg payload)"/>
+    <arg name="required" value="true"/>
+  </include>
+
+  <node name="teach" pkg="jaco_teach" type="teach_node" output="screen" respawn="true" respawn_delay="2">
+    <param name="participant" value="$(arg participant)"/>
+    <param name="group" value="$(arg group)"/>
+    <param name="lang" value="$(arg lang)"/>
+    <param name="n_trials" value="$(arg n_trials)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="journal_dir" value="$(arg journal_dir)"/>
+    <param name="arm" value="driver"/>
+    <param name="driver_ns" value="/driver"/>
+    <param name="driver_timeout" value="15.0"/>
+    <param name="judge" value="none"/>
+    <param name="export_on_finish" value="$(arg export_on_finish)"/>
+  </node>
+
+  <include if="$(arg gui)" file="$(find jaco_teach)/launch/gui.launch">
+    <arg name="group" value="$(arg group)"/>
+    <arg name="lang" value="$(arg lang)"/>
+  </include>
+</launch>

@@ -1,0 +1,41 @@
+<!-- One participant's study session: the lab arm (default) or the simulation, with the GUI.
+       ./run.sh roslaunch jaco_teach study.launch group:=2 participant:=P07 lang:=de
+       ./run.sh roslaunch jaco_teach study.launch group:=1 participant:=P08 sim:=true
+     Starting it again with the same participant resumes the session from its journal. -->
+<launch>
+  <arg name="group" doc="study condition: 1 = preference only (baseline GUI), 2 = preference plus guidance, correction, demonstration, exploration, speed and fallback"/>
+  <arg name="participant" doc="pseudonymous participant id (letters, digits, - and _; no names); names the journal file"/>
+  <arg name="lang" default="de" doc="GUI language: de (the paper's) | en"/>
+  <arg name="sim" default="false" doc="true = fake arm with the minigolf judge (launch/sim.launch); false = the real arm (launch/lab.launch)"/>
+  <arg name="n_trials" default="40" doc="evaluated pairs in the session (the paper: 40)"/>
+  <arg name="journal_dir" default="" doc="folder of the journals; empty = config/study.yaml (jaco_teach/journals under ROS_HOME)"/>
+  <arg name="channel" default="can0" doc="lab only: CAN channel of the arm"/>
+  <arg name="interface" default="socketcan" doc="lab only: python-can interface"/>
+  <arg name="payload" default="0.0" doc="lab only: kg of the putter at the end effector"/>
+  <arg name="gui" default="true" doc="open the participant window and the experimenter panel"/>
+
+  <group if="$(arg sim)">
+    <include file="$(find jaco_teach)/launch/sim.launch">
+      <arg name="participant" value="$(arg participant)"/>
+      <arg name="group" value="$(arg group)"/>
+      <arg name="lang" value="$(arg lang)"/>
+      <arg name="n_trials" value="$(arg n_trials)"/>
+      <arg name="journal_dir" value="$(arg journal_dir)"/>
+      <arg name="respawn_teach" value="true"/>
+      <arg name="gui" value="$(arg gui)"/>
+    </include>
+  </group>
+  <group unless="$(arg sim)">
+    <include file="$(find jaco_teach)/launch/lab.launch">
+      <arg name="participant" value="$(arg participant)"/>
+      <arg name="group" value="$(arg group)"/>
+      <arg name="lang" value="$(arg lang)"/>
+      <arg name="n_trials" value="$(arg n_trials)"/>
+      <arg name="journal_dir" value="$(arg journal_dir)"/>
+      <arg name="channel" value="$(arg channel)"/>
+      <arg name="interface" value="$(arg interface)"/>
+      <arg name="payload" value="$(arg payload)"/>
+      <arg name="gui" value="$(arg gui)"/>
+    </include>
+  </group>
+</launch>

@@ -1,0 +1,1 @@
+"""The study: session state machine, journal, bag/CSV export, analysis."""

@@ -1,0 +1,48 @@
+"""The simulation's judge: the minigolf model applied to the joint trajectory the arm followed.
+
+The followed joint positions go through forward kinematics (the extension, via ArmModel) to the club
+head, and ``task.minigolf.simulate_putt`` says whether the ball dropped, how close it came and where it
+stopped. Deterministic for a given followed trajectory.
+"""
+from __future__ import annotations
+
+from typing import Any, Optional
+
+import numpy as np
+
+from .interface import Outcome
+
+
+class MinigolfJudge:
+    """Callable judge: ``judge(t (M,) s, q (M, 6) rad) -> Outcome`` (distance m, rest (x, y) m, base frame).
+
+    ``task``: a TaskConfig (config/task.yaml by default); ``model``: an ArmModel (the URDF's by default).
+    ``last``: the full PuttOutcome of the latest call (contact, launch velocity, ...).
+    """
+
+    def __init__(self, task: Any = None, model: Any = None) -> None:
+        if task is None:
+            from jaco_teach.task.settings import load_task_config
+            task = load_task_config()
+        if model is None:
+            from jaco_teach.kinova.model import ArmModel
+            model = ArmModel.default()
+        self.task = task
+        self.model = model
+        self.last: Optional[Any] = None
+
+    def head_path(self, q: np.ndarray) -> np.ndarray:
+        """Club head positions (M, 3) m in the base frame for joint positions ``q`` (M, 6) rad."""
+        return np.asarray(self.model.point_batch(np.asarray(q, float), np.asarray(self.task.club_head, float)))
+
+    def __call__(self, t: np.ndarray, q: np.ndarray) -> Optional[Outcome]:
+        from jaco_teach.task.minigolf import simulate_putt
+        t = np.asarray(t, float)
+        q = np.asarray(q, float)
+        if t.ndim != 1 or q.ndim != 2 or q.shape != (t.size, 6) or t.size < 2 or not np.all(np.isfinite(q)):
+            return None
+        out = simulate_putt(t, self.head_path(q), self.task)
+        self.last = out
+        return Outcome(hit=bool(out.hit), distance=float(out.closest),
+                       rest=(float(out.rest[0]), float(out.rest[1])), source="sim",
+                       contact=bool(out.contact))

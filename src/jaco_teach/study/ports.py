@@ -1,0 +1,239 @@
+"""The session's collaborators, as small interfaces: a learner, an arm, a judge.
+
+The session talks to these and nothing else, so its tests use simple fakes, the teach node hands it
+the real learner and an arm that speaks to the driver node, and a fast run may use the kinematic arm.
+``RealLearner`` adapts ``jaco_teach.learning.learner.Learner`` (docs/contracts.md) to ``LearnerPort``.
+"""
+from __future__ import annotations
+
+import threading
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import Any, Callable, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from .interface import Outcome
+
+
+@dataclass
+class Pair:
+    """A proposed pair: ``weights`` (2, D*K); ``trajectories`` two objects with ``t`` (N,) s,
+    ``q`` (N, 6) rad and ``qd`` (N, 6) rad/s (after the speed factor)."""
+
+    pair_id: int
+    weights: np.ndarray
+    trajectories: Sequence[Any]
+
+
+@dataclass
+class Followed:
+    """What the arm did: ``ok`` False when cancelled or faulted (``error`` says why); ``t`` (M,) s from
+    the start of the movement, ``q`` (M, 6) rad as measured (the judge uses this)."""
+
+    ok: bool
+    t: np.ndarray
+    q: np.ndarray
+    error: str = ""
+    cancelled: bool = False
+
+
+class LearnerPort(ABC):
+    """What the session needs of the learner. Refusals raise ValueError and change nothing."""
+
+    @abstractmethod
+    def propose(self) -> Pair: ...
+
+    @abstractmethod
+    def feedback(self, pair_id: int, preference: str, guidance: Tuple[bool, bool],
+                 correction: Tuple[bool, bool], save_fallback: Tuple[bool, bool]) -> None: ...
+
+    @abstractmethod
+    def demonstrate(self, t: np.ndarray, q: np.ndarray) -> None:
+        """Fit the recording (t (M,) s, q (M, 6) rad) as the new mean; forget the past."""
+
+    @abstractmethod
+    def load_fallback(self) -> None: ...
+
+    @abstractmethod
+    def set_exploration(self, level: int) -> None: ...
+
+    @abstractmethod
+    def set_speed(self, factor: float) -> Tuple[float, str]:
+        """Set the speed factor; return (factor in effect, note saying why it was clamped or '')."""
+
+    @abstractmethod
+    def retime(self, pair: Pair) -> Pair:
+        """The same pair's trajectories at the current speed factor (for replays after a speed change)."""
+
+    @abstractmethod
+    def n_fallbacks(self) -> int: ...
+
+    @abstractmethod
+    def to_json(self) -> str: ...
+
+
+class LearnerFactory(ABC):
+    """Makes the session's learner: fresh (seeded) or restored from the journal's learner_state."""
+
+    @abstractmethod
+    def new(self, seed: int) -> LearnerPort: ...
+
+    @abstractmethod
+    def from_json(self, state: str) -> LearnerPort: ...
+
+
+class Arm(ABC):
+    """What the session needs of the arm (the driver, in this process or behind the driver node)."""
+
+    def prepare(self, trajectory: Any) -> None:
+        """Bring the arm to the trajectory's start (blocks; not part of the judged movement).
+        Raise ArmError when that fails. Default: nothing to do."""
+
+    @abstractmethod
+    def execute(self, trajectory: Any) -> Followed:
+        """Run the trajectory, blocking until done, cancelled or faulted."""
+
+    @abstractmethod
+    def cancel(self) -> None:
+        """Cancel a running ``execute`` (from another thread); the arm holds where it is."""
+
+    @abstractmethod
+    def stop(self) -> None:
+        """Emergency stop: cancel anything, leave torque mode, hold."""
+
+    @abstractmethod
+    def start_demonstration(self) -> None:
+        """Float under gravity compensation and record; raise ArmError with the reason if refused."""
+
+    @abstractmethod
+    def stop_demonstration(self) -> Tuple[np.ndarray, np.ndarray]:
+        """Back to holding; return the recording (t (M,) s, q (M, 6) rad)."""
+
+    def close(self) -> None:
+        pass
+
+
+class ArmError(RuntimeError):
+    """The arm refused or failed a request; the message is shown to the experimenter."""
+
+
+Judge = Callable[[np.ndarray, np.ndarray], Optional[Outcome]]
+"""Judge of one executed movement: (t (M,) s, q (M, 6) rad followed) -> Outcome, or None if unknown."""
+
+
+class KinematicArm(Arm):
+    """An ideal arm that follows every trajectory exactly (no ROS, no fake arm).
+
+    ``time_scale``: wall seconds per trajectory second (0 = instant); used by ROS-free tests and for
+    fast simulated studies. Demonstrations replay ``demo_recording`` (t (M,), q (M, 6)) when given.
+    """
+
+    def __init__(self, time_scale: float = 0.0,
+                 demo_recording: Optional[Tuple[np.ndarray, np.ndarray]] = None) -> None:
+        self.time_scale = time_scale
+        self.demo_recording = demo_recording
+        self._cancel = threading.Event()
+        self.demonstrating = False
+        self.executed: List[Any] = []
+        self.fail_next: str = ""      # tests: the next execute faults with this message
+
+    def execute(self, trajectory: Any) -> Followed:
+        self._cancel.clear()
+        t = np.asarray(trajectory.t, dtype=float)
+        q = np.asarray(trajectory.q, dtype=float)
+        if self.fail_next:
+            msg, self.fail_next = self.fail_next, ""
+            return Followed(False, t[:1], q[:1], error=msg)
+        if self.time_scale > 0:
+            if self._cancel.wait(float(t[-1] - t[0]) * self.time_scale):
+                return Followed(False, t[:1], q[:1], error="cancelled", cancelled=True)
+        elif self._cancel.is_set():
+            return Followed(False, t[:1], q[:1], error="cancelled", cancelled=True)
+        self.executed.append(trajectory)
+        return Followed(True, t.copy(), q.copy())
+
+    def cancel(self) -> None:
+        self._cancel.set()
+
+    def stop(self) -> None:
+        self._cancel.set()
+        self.demonstrating = False
+
+    def start_demonstration(self) -> None:
+        if self.demo_recording is None:
+            raise ArmError("this arm has no demonstration recording to play back")
+        self.demonstrating = True
+
+    def stop_demonstration(self) -> Tuple[np.ndarray, np.ndarray]:
+        if not self.demonstrating:
+            raise ArmError("no demonstration is running")
+        self.demonstrating = False
+        t, q = self.demo_recording
+        return np.asarray(t, float), np.asarray(q, float)
+
+
+class RealLearner(LearnerPort):
+    """``jaco_teach.learning.learner.Learner`` behind the LearnerPort interface."""
+
+    def __init__(self, learner: Any) -> None:
+        self.learner = learner
+
+    def propose(self) -> Pair:
+        p = self.learner.propose_pair()
+        return Pair(int(p.pair_id), np.asarray(p.weights, dtype=float), list(p.trajectories))
+
+    def feedback(self, pair_id, preference, guidance, correction, save_fallback) -> None:
+        from jaco_teach.learning.feedback import Feedback, Preference
+        fb = Feedback(preference=Preference.parse(preference), guidance=tuple(guidance),
+                      correction=tuple(correction), save_fallback=tuple(save_fallback))
+        self.learner.give_feedback(pair_id, fb)
+
+    def demonstrate(self, t, q) -> None:
+        self.learner.demonstrate(np.asarray(t, float), np.asarray(q, float))
+
+    def load_fallback(self) -> None:
+        self.learner.load_fallback()
+
+    def set_exploration(self, level: int) -> None:
+        self.learner.set_exploration(level)
+
+    def set_speed(self, factor: float) -> Tuple[float, str]:
+        res = self.learner.set_speed(factor)
+        return float(res.factor), str(res.note)
+
+    def retime(self, pair: Pair) -> Pair:
+        return Pair(pair.pair_id, pair.weights, list(self.learner.trajectories_for(pair.weights)))
+
+    def n_fallbacks(self) -> int:
+        return int(self.learner.n_fallbacks())
+
+    def to_json(self) -> str:
+        return self.learner.to_json()
+
+
+class RealLearnerFactory(LearnerFactory):
+    """Builds the PIBB^2 learner from config/learner.yaml and config/task.yaml (or given configs).
+
+    The movement model, checker and arm model are built once and shared by every learner it makes.
+    """
+
+    def __init__(self, learner_config: Any = None, task: Any = None, arm_model: Any = None) -> None:
+        from jaco_teach.kinova.model import ArmModel
+        from jaco_teach.learning.checker import TrajectoryChecker
+        from jaco_teach.learning.promp import MovementModel
+        from jaco_teach.learning.settings import load_learner_config
+        from jaco_teach.task.settings import load_task_config
+        self.cfg = learner_config or load_learner_config()
+        self.task = task or load_task_config()
+        self.arm_model = arm_model or ArmModel.default()
+        self.model = MovementModel(self.cfg.promp)
+        self.checker = TrajectoryChecker.from_config(self.arm_model, self.cfg.checker, self.task)
+
+    def new(self, seed: int) -> RealLearner:
+        from jaco_teach.learning.learner import Learner
+        return RealLearner(Learner(self.cfg, self.model, self.checker, seed))
+
+    def from_json(self, state: str) -> RealLearner:
+        from jaco_teach.learning.learner import Learner
+        return RealLearner(Learner.from_json(state, self.model, self.checker))

@@ -1,0 +1,132 @@
+"""The session's Arm over the driver node's ROS interface (nodes/driver_node.py, namespace ~driver_ns).
+
+Executions go through ``~execute`` (wait: the call returns with the followed trajectory); the approach
+to a movement's start is a separate hold-at-start execution, so the judged and journaled movement is the
+movement alone. Cancel, stop and the demonstration use the driver's services of the same names.
+"""
+from __future__ import annotations
+
+import threading
+import time
+from typing import Any, Tuple
+
+import numpy as np
+
+from .ports import Arm, ArmError, Followed
+
+JOINT_NAMES = [f"j2n6s300_joint_{i}" for i in range(1, 7)]
+
+
+def trajectory_to_msg(t: np.ndarray, q: np.ndarray, qd: Any = None):
+    """``t`` (N,) s, ``q`` (N, 6) rad, ``qd`` (N, 6) rad/s or None -> trajectory_msgs/JointTrajectory."""
+    import rospy
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+    msg = JointTrajectory(joint_names=list(JOINT_NAMES))
+    for i in range(len(t)):
+        pt = JointTrajectoryPoint(positions=[float(x) for x in q[i]],
+                                  time_from_start=rospy.Duration.from_sec(float(t[i] - t[0])))
+        if qd is not None:
+            pt.velocities = [float(x) for x in qd[i]]
+        msg.points.append(pt)
+    return msg
+
+
+class RosDriverArm(Arm):
+    """Arm over the driver node. ``ns``: its namespace (/driver); ``timeout``: s to wait for its services."""
+
+    def __init__(self, ns: str = "/driver", timeout: float = 5.0) -> None:
+        import rospy
+        from std_srvs.srv import Trigger
+        from jaco_teach.srv import DemoStop, DriverCancel, DriverExecute
+        self._rospy = rospy
+        self.ns = ns.rstrip("/")
+        self.timeout = timeout
+        self._types = {"execute": DriverExecute, "cancel": DriverCancel, "stop": Trigger,
+                       "start_demonstration": Trigger, "stop_demonstration": DemoStop}
+        self._cancelled = threading.Event()
+        self._qd = None
+        from sensor_msgs.msg import JointState
+        self._js_sub = rospy.Subscriber("/joint_states", JointState, self._on_joints, queue_size=1)
+        try:
+            rospy.wait_for_service(f"{self.ns}/execute", timeout=timeout)
+        except rospy.ROSException:
+            raise ArmError(f"the driver node's {self.ns}/execute did not appear within {timeout:.0f} s") from None
+
+    def _call(self, name: str, *args: Any) -> Any:
+        rospy = self._rospy
+        full = f"{self.ns}/{name}"
+        try:
+            rospy.wait_for_service(full, timeout=self.timeout)
+            return rospy.ServiceProxy(full, self._types[name])(*args)
+        except (rospy.ROSException, rospy.ServiceException) as exc:
+            raise ArmError(f"driver {full}: {exc}") from exc
+
+    def _on_joints(self, msg: Any) -> None:
+        if len(msg.velocity) >= 6:
+            self._qd = np.asarray(msg.velocity[:6], float)
+
+    def settle(self, max_wait: float = 1.5, speed: float = 0.02) -> None:
+        """Wait (at most ``max_wait`` s) until every joint moves slower than ``speed`` rad/s: an arm still
+        catching up with the end of a fast swing would trip the driver's tracking check on the approach."""
+        end = time.monotonic() + max_wait
+        while time.monotonic() < end and not self._cancelled.is_set():
+            qd = self._qd
+            if qd is not None and float(np.max(np.abs(qd))) < speed:
+                return
+            time.sleep(0.02)
+
+    def prepare(self, trajectory: Any) -> None:
+        self.settle()
+        q0 = np.asarray(trajectory.q, float)[0]
+        hold = trajectory_to_msg(np.array([0.0, 0.05]), np.vstack([q0, q0]))
+        self._cancelled.clear()
+        resp = self._call("execute", hold, True, True)
+        if not resp.ok:
+            raise ArmError(f"cannot reach the movement's start: {resp.message}")
+
+    def execute(self, trajectory: Any) -> Followed:
+        t = np.asarray(trajectory.t, float)
+        msg = trajectory_to_msg(t, np.asarray(trajectory.q, float),
+                                getattr(trajectory, "qd", None))
+        if self._cancelled.is_set():
+            return Followed(False, np.zeros(0), np.zeros((0, 6)), error="cancelled", cancelled=True)
+        resp = self._call("execute", msg, True, True)
+        r = resp.result
+        tt = np.asarray(r.time_from_start, float)
+        qq = np.asarray(r.positions, float).reshape(-1, 6) if len(r.positions) else np.zeros((0, 6))
+        if tt.size:
+            tt = tt - tt[0]
+        ok = bool(resp.ok and r.ok)
+        return Followed(ok, tt, qq, error="" if ok else (resp.message or r.message), cancelled=bool(r.cancelled))
+
+    def cancel(self) -> None:
+        self._cancelled.set()
+        try:
+            self._call("cancel", 0)
+        except ArmError:
+            pass          # nothing running is fine
+
+    def stop(self) -> None:
+        self._cancelled.set()
+        resp = self._call("stop")
+        if not resp.success:
+            raise ArmError(f"driver stop: {resp.message}")
+
+    def start_demonstration(self) -> None:
+        resp = self._call("start_demonstration")
+        if not resp.success:
+            raise ArmError(resp.message)
+
+    def stop_demonstration(self) -> Tuple[np.ndarray, np.ndarray]:
+        resp = self._call("stop_demonstration")
+        if not resp.ok:
+            raise ArmError(resp.message)
+        rec = resp.recording
+        names = list(rec.joint_names)
+        t = np.asarray(rec.time_from_start, float)
+        q = np.asarray(rec.positions, float).reshape(len(t), len(names)) if names else np.zeros((0, 6))
+        order = [names.index(n) for n in JOINT_NAMES]
+        return (t - t[0] if t.size else t), q[:, order]
+
+    def close(self) -> None:
+        self._js_sub.unregister()

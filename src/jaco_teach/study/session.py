@@ -1,0 +1,707 @@
+"""The study session: a state machine over one participant's trials, driving learner, arm and judge.
+
+ROS-free. Commands (the TeachClient calls) arrive from any thread; each is checked against the phase
+and the group, refused with a reason and no change when it does not fit, otherwise journaled
+(fsynced) and then acknowledged. Executions run on one worker thread, so a command never waits for
+the arm; pause and emergency stop cancel the running movement.
+
+Trials: trial k starts when its pair is proposed and ends with the feedback on that pair. A
+demonstration or a loaded fallback replaces the pair of the current trial (the trial counts pairs
+that were evaluated, as the paper's 40 evaluations do). After ``n_trials`` feedbacks the session is
+finished.
+
+Resume: the journal's last ``learner_state`` restores the learner bit for bit; the pair of the
+interrupted trial is proposed again from that state (same generator state, so the same weights;
+checked against the journal) and the exploration/speed controls used after it are applied again.
+The resumed session waits, paused, until ``start_session``, then shows the pair again.
+"""
+from __future__ import annotations
+
+import functools
+import queue
+import threading
+import time
+import zlib
+from dataclasses import dataclass
+from typing import Any, Callable, List, Optional, Tuple
+
+import numpy as np
+
+from .interface import (ArgumentError, Controls, Group, Outcome, Phase, RECORDABLE_CONTROLS, Reply,
+                        SessionState, _Subscribers, allowed_controls, check_exploration,
+                        check_movement, check_pair_flags, check_preference, check_speed)
+from .journal import Journal, JournalError
+from .ports import Arm, ArmError, Followed, Judge, LearnerFactory, LearnerPort, Pair
+from .resume import ResumeError, find_resume_point
+
+META_ONLY = {"guidance", "correction", "save_fallback", "exploration", "speed", "start_demonstration",
+             "load_fallback"}
+
+
+@dataclass(frozen=True)
+class SessionConfig:
+    """One participant's session. ``seed`` None: derived from the participant id (crc32), so a
+    participant's run is reproducible. ``speed_min``/``speed_max``: accepted speed factors."""
+
+    participant: str
+    group: Group
+    n_trials: int = 40
+    lang: str = "de"
+    seed: Optional[int] = None
+    exploration_default: int = 2
+    speed_default: float = 1.0
+    speed_min: float = 0.5
+    speed_max: float = 2.0
+    extra: Optional[dict] = None          # journaled with session_started (config used)
+
+    @property
+    def effective_seed(self) -> int:
+        return int(self.seed) if self.seed is not None else zlib.crc32(self.participant.encode()) & 0x7FFFFFFF
+
+
+def _command(fn: Callable[..., Reply]) -> Callable[..., Reply]:
+    """Public command: run it, then publish the new state outside the session lock."""
+    @functools.wraps(fn)
+    def wrapper(self: "Session", *args: Any, **kwargs: Any) -> Reply:
+        reply = fn(self, *args, **kwargs)
+        self._publish()
+        return reply
+    return wrapper
+
+
+class Session:
+    """One participant's study session.
+
+    ``learners`` makes or restores the learner; ``arm`` executes; ``judge`` (simulation) rates every
+    followed movement; ``journal`` holds every event. ``log(level, text)`` receives diagnostics.
+    """
+
+    def __init__(self, config: SessionConfig, learners: LearnerFactory, arm: Arm, journal: Journal,
+                 judge: Optional[Judge] = None, clock: Callable[[], float] = time.time,
+                 log: Callable[[str, str], None] = lambda level, text: None) -> None:
+        self.cfg = config
+        self.arm = arm
+        self.judge = judge
+        self.journal = journal
+        self._clock = clock
+        self._log = log
+        self._lock = threading.RLock()
+        self._subs = _Subscribers()
+        self._outcome_subs = _Subscribers()
+        self._emit_lock = threading.Lock()
+        self._jobs: "queue.Queue[Optional[tuple]]" = queue.Queue()
+        self._gen = 0                      # bumped by pause/stop/e-stop: stale jobs give up
+        self._phase = Phase.IDLE
+        self._trial = 0
+        self._pair: Optional[Pair] = None
+        self._playing = 0
+        self._exploration = config.exploration_default
+        self._speed = config.speed_default
+        self._speed_note = ""
+        self._last_error = ""
+        self._last_message = ""
+        self._outcomes: List[Optional[Outcome]] = [None, None]
+        self._hits: dict = {}              # (trial, movement) -> bool, last mark wins
+        self._resume_phase: Optional[Phase] = None
+        self._resumed = False
+        self._learners = learners
+        if journal.events:
+            self.learner = self._restore(journal.events)
+        else:
+            self.learner = learners.new(config.effective_seed)
+            self.learner.set_exploration(self._exploration)
+            _, self._speed_note = self.learner.set_speed(self._speed)
+        self._worker = threading.Thread(target=self._work, name="session-worker", daemon=True)
+        self._worker.start()
+
+    # ------------------------------------------------------------------ resume
+    def _restore(self, events: List[dict]) -> LearnerPort:
+        point = find_resume_point(events, self.cfg.participant, int(self.cfg.group), str(self.journal.path))
+        if point.state_index is None:
+            # Killed between session_started and the first snapshot: nothing was learned yet, so the
+            # seeded fresh learner is the state; journal it now so later resumes find it.
+            learner = self._learners.new(self.cfg.effective_seed)
+            learner.set_exploration(self._exploration)
+            learner.set_speed(self._speed)
+            self.journal.append("learner_state", 0, state=learner.to_json(), exploration=self._exploration,
+                                speed=self._speed)
+            point = find_resume_point(self.journal.events, self.cfg.participant, int(self.cfg.group))
+        learner = self._learners.from_json(self.journal.events[point.state_index]["state"])
+        self._hits = dict(point.hits)
+        self._trial = point.trial
+        if point.exploration is not None:
+            self._exploration = int(point.exploration)
+        if point.speed is not None:
+            self._speed = float(point.speed)
+        self._resumed = True
+        if point.finished:
+            self._phase = Phase.FINISHED
+            return learner
+        if point.pending_weights is not None:
+            pair = learner.propose()
+            want = point.pending_weights
+            if pair.weights.shape != want.shape or not np.array_equal(pair.weights, want):
+                raise ResumeError("the restored learner proposes a pair different from the journal's: "
+                                  "the learner state or its generator did not round-trip")
+            for name, value in point.controls:
+                if name == "exploration":
+                    learner.set_exploration(int(value))
+                    self._exploration = int(value)
+                else:
+                    self._speed = float(value)
+                    _, self._speed_note = learner.set_speed(self._speed)
+            self._pair = learner.retime(pair)
+        self._phase = Phase.PAUSED
+        self._resume_phase = Phase.EXECUTING_1 if self._pair is not None else Phase.PROPOSING
+        self._last_message = (f"resumed from journal at trial {self._trial} "
+                              f"(last event: {self.journal.events[-1]['type']}); press start to continue")
+        return learner
+
+    # ------------------------------------------------------------------ state
+    def state(self) -> SessionState:
+        """Snapshot of the session now."""
+        with self._lock:
+            return SessionState(
+                participant=self.cfg.participant, group=self.cfg.group, trial=self._trial,
+                n_trials=self.cfg.n_trials, phase=self._phase, playing=self._playing,
+                controls=self._controls(), exploration=self._exploration, speed=self._speed,
+                last_error=self._last_error, last_message=self._last_message,
+                speed_note=self._speed_note, journal_path=str(self.journal.path), lang=self.cfg.lang,
+                speed_min=self.cfg.speed_min, speed_max=self.cfg.speed_max,
+                n_fallbacks=self.learner.n_fallbacks(),
+                pair_id=self._pair.pair_id if self._pair is not None else -1,
+                outcomes=tuple(self._outcomes), hits=sum(1 for v in self._hits.values() if v),
+                simulated=self.judge is not None, resumed=self._resumed)
+
+    def _controls(self) -> Controls:
+        return allowed_controls(self.cfg.group, self._phase, n_fallbacks=self.learner.n_fallbacks())
+
+    def subscribe(self, callback: Callable[[SessionState], None]) -> Callable[[], None]:
+        """``callback(state)`` on every change and once now; returns the unsubscribe function."""
+        unsub = self._subs.add(callback)
+        callback(self.state())
+        return unsub
+
+    def subscribe_outcomes(self, callback: Callable[[int, int, bool, Outcome], None]) -> Callable[[], None]:
+        """``callback(trial, movement, replay, outcome)`` for every judged execution."""
+        return self._outcome_subs.add(lambda args: callback(*args))
+
+    def _publish(self) -> None:
+        with self._emit_lock:           # subscribers see states in the order they happened
+            self._subs.emit(self.state())
+
+    # ------------------------------------------------------------------ command helpers
+    # _refuse/_accept only record; @_command publishes once the lock is released (publishing under
+    # the lock could deadlock against a worker that holds the emit lock and wants the state).
+    def _refuse(self, message: str) -> Reply:
+        with self._lock:
+            self._last_error = message
+        self._log("warn", f"refused: {message}")
+        return Reply.refuse(message)
+
+    def _accept(self, message: str) -> Reply:
+        with self._lock:
+            self._last_error = ""
+            self._last_message = message
+        return Reply.accept(message)
+
+    def _check(self, control: str) -> Optional[str]:
+        """Reason why ``control`` is not allowed now, or None (caller holds the lock)."""
+        if getattr(self._controls(), control):
+            return None
+        if self.cfg.group == Group.PREFERENCE_ONLY and control in META_ONLY:
+            return f"{control} is not available to group 1 (preference only)"
+        if control == "load_fallback" and self._phase == Phase.AWAITING_FEEDBACK:
+            return "no fallback movement has been saved yet"
+        return f"{control} is not possible in phase {self._phase.value}"
+
+    def _event(self, type_: str, **fields: Any) -> dict:
+        return self.journal.append(type_, self._trial, **fields)
+
+    def _snapshot(self) -> None:
+        self._event("learner_state", state=self.learner.to_json(), exploration=self._exploration,
+                    speed=self._speed)
+
+    # ------------------------------------------------------------------ commands
+    @_command
+    def start_session(self) -> Reply:
+        """Start (idle) or resume (paused)."""
+        with self._lock:
+            why = self._check("start_session")
+            if why:
+                return self._refuse(why)
+            try:
+                if self._phase == Phase.IDLE:
+                    self._event("session_started", participant=self.cfg.participant,
+                                group=int(self.cfg.group), lang=self.cfg.lang, trials=self.cfg.n_trials,
+                                config=dict(self.cfg.extra or {}, seed=self.cfg.effective_seed))
+                    self._snapshot()
+                    nxt, msg = Phase.PROPOSING, "session started"
+                else:
+                    self._event("session_resumed")
+                    nxt, msg = self._resume_phase or Phase.AWAITING_FEEDBACK, "session resumed"
+            except JournalError as exc:
+                return self._refuse(str(exc))
+            self._gen += 1
+            if nxt == Phase.PROPOSING:
+                self._set_phase(Phase.PROPOSING)
+                self._jobs.put(("trial", self._gen))
+            elif nxt in (Phase.EXECUTING_1, Phase.EXECUTING_2):
+                self._set_phase(nxt)
+                self._jobs.put(("show", self._gen, (1, 2), False))
+            else:
+                self._set_phase(nxt)
+        return self._accept(msg)
+
+    @_command
+    def pause_session(self) -> Reply:
+        """Pause; a running movement is cancelled and shown again on resume."""
+        with self._lock:
+            why = self._check("pause_session")
+            if why:
+                return self._refuse(why)
+            return self._halt("session_paused", "session paused", estop=False)
+
+    @_command
+    def emergency_stop(self) -> Reply:
+        """Stop the arm now whatever the phase; pause an active session. Always accepted."""
+        with self._lock:
+            try:
+                self.arm.stop()
+            except Exception as exc:   # the stop must be reported, never swallowed
+                self._log("error", f"arm stop failed: {exc}")
+            self._gen += 1
+            self._playing = 0
+            try:
+                self._event("control", name="emergency_stop", value=True)
+            except JournalError as exc:
+                self._log("error", str(exc))
+            if self._phase in (Phase.IDLE, Phase.PAUSED, Phase.FINISHED):
+                return self._accept("arm stopped")
+            return self._halt("session_paused", "emergency stop: arm stopped, session paused", estop=True)
+
+    def _halt(self, event: str, message: str, estop: bool) -> Reply:
+        # caller holds the lock
+        was = self._phase
+        if was in (Phase.EXECUTING_1, Phase.EXECUTING_2):
+            self._resume_phase = Phase.EXECUTING_1
+        elif was == Phase.DEMONSTRATING:
+            self._resume_phase = Phase.AWAITING_FEEDBACK
+            if not estop:
+                try:
+                    self.arm.stop_demonstration()   # recording discarded: a pause is no demonstration
+                except ArmError as exc:
+                    self._log("warn", str(exc))
+        elif was in (Phase.PROPOSING, Phase.UPDATING):
+            self._resume_phase = Phase.PROPOSING    # the queued proposal is dropped; draw on resume
+        else:
+            self._resume_phase = was
+        if was in (Phase.EXECUTING_1, Phase.EXECUTING_2):
+            self.arm.cancel()
+        self._gen += 1
+        self._playing = 0
+        try:
+            self._event(event, reason=message, phase=was.value)
+        except JournalError as exc:
+            self._log("error", str(exc))
+        self._set_phase(Phase.PAUSED)
+        return self._accept(message)
+
+    @_command
+    def stop_session(self) -> Reply:
+        """End early; the journal is kept and says so."""
+        with self._lock:
+            why = self._check("stop_session")
+            if why:
+                return self._refuse(why)
+            if self._phase in (Phase.EXECUTING_1, Phase.EXECUTING_2):
+                self.arm.cancel()
+            if self._phase == Phase.DEMONSTRATING:
+                try:
+                    self.arm.stop_demonstration()
+                except ArmError as exc:
+                    self._log("warn", str(exc))
+            self._gen += 1
+            self._playing = 0
+            if self._phase != Phase.IDLE:
+                try:
+                    self._event("session_finished", reason="stopped by the experimenter",
+                                completed_trials=self._completed())
+                except JournalError as exc:
+                    return self._refuse(str(exc))
+            self._set_phase(Phase.FINISHED)
+        return self._accept("session stopped")
+
+    @_command
+    def submit_feedback(self, preference: Any, guidance: Any = (False, False), correction: Any = (False, False),
+                        save_fallback: Any = (False, False)) -> Reply:
+        """Feedback on the current pair; starts the next trial (or finishes the session)."""
+        try:
+            pref = check_preference(preference)
+            g = check_pair_flags("guidance", guidance)
+            c = check_pair_flags("correction", correction)
+            s = check_pair_flags("save_fallback", save_fallback)
+        except ArgumentError as exc:
+            return self._refuse(str(exc))
+        with self._lock:
+            why = self._check("feedback")
+            for name, flags in (("guidance", g), ("correction", c), ("save_fallback", s)):
+                if why is None and any(flags):
+                    why = self._check(name)
+            if why:
+                return self._refuse(why)
+            assert self._pair is not None
+            try:
+                self.learner.feedback(self._pair.pair_id, pref, g, c, s)
+            except ValueError as exc:           # learner refused: it changed nothing
+                return self._refuse(f"feedback refused: {exc}")
+            try:
+                self._event("feedback", pair_id=self._pair.pair_id, preference=pref, guidance=list(g),
+                            correction=list(c), save_fallback=list(s))
+                self._snapshot()
+            except JournalError as exc:
+                return self._refuse(str(exc))
+            self._gen += 1
+            if self._trial >= self.cfg.n_trials:
+                self._finish()
+                return self._accept("feedback accepted; session finished")
+            self._set_phase(Phase.PROPOSING)
+            self._jobs.put(("trial", self._gen))
+        return self._accept("feedback accepted")
+
+    def _finish(self) -> None:
+        self._event("session_finished", reason="all trials done", completed_trials=self._completed())
+        self._pair = None
+        self._set_phase(Phase.FINISHED)
+
+    def _completed(self) -> int:
+        return sum(1 for e in self.journal.events if e["type"] == "feedback")
+
+    @_command
+    def replay(self, movement: Any) -> Reply:
+        """Show movement 1 or 2 of the current pair again (returns once queued)."""
+        try:
+            m = check_movement(movement)
+        except ArgumentError as exc:
+            return self._refuse(str(exc))
+        with self._lock:
+            why = self._check("replay")
+            if why:
+                return self._refuse(why)
+            try:
+                self._event("control", name="replay", value=m)
+            except JournalError as exc:
+                return self._refuse(str(exc))
+            self._gen += 1
+            self._set_phase(Phase.EXECUTING_1 if m == 1 else Phase.EXECUTING_2)
+            self._jobs.put(("show", self._gen, (m,), True))
+        return self._accept(f"replaying movement {m}")
+
+    @_command
+    def set_exploration(self, level: Any) -> Reply:
+        try:
+            lv = check_exploration(level)
+        except ArgumentError as exc:
+            return self._refuse(str(exc))
+        with self._lock:
+            why = self._check("exploration")
+            if why:
+                return self._refuse(why)
+            try:
+                self.learner.set_exploration(lv)
+            except ValueError as exc:
+                return self._refuse(f"exploration refused: {exc}")
+            self._exploration = lv
+            try:
+                self._event("control", name="exploration", value=lv)
+            except JournalError as exc:
+                return self._refuse(str(exc))
+        return self._accept(f"exploration level {lv}")
+
+    @_command
+    def set_speed(self, factor: Any) -> Reply:
+        try:
+            v = check_speed(factor, self.cfg.speed_min, self.cfg.speed_max)
+        except ArgumentError as exc:
+            return self._refuse(str(exc))
+        with self._lock:
+            why = self._check("speed")
+            if why:
+                return self._refuse(why)
+            try:
+                applied, note = self.learner.set_speed(v)
+            except ValueError as exc:
+                return self._refuse(f"speed refused: {exc}")
+            self._speed, self._speed_note = v, note   # the slider's value; the note tells the clamp
+            if self._pair is not None:
+                self._pair = self.learner.retime(self._pair)
+            try:
+                self._event("control", name="speed", value=v, applied=applied, note=note)
+            except JournalError as exc:
+                return self._refuse(str(exc))
+        return self._accept(f"speed {applied:g}" + (f" ({note})" if note else ""))
+
+    @_command
+    def start_demonstration(self) -> Reply:
+        with self._lock:
+            why = self._check("start_demonstration")
+            if why:
+                return self._refuse(why)
+            try:
+                self.arm.start_demonstration()
+            except ArmError as exc:
+                return self._refuse(f"demonstration refused by the arm: {exc}")
+            try:
+                self._event("control", name="demonstration_start", value=True)
+            except JournalError as exc:
+                self.arm.stop_demonstration()
+                return self._refuse(str(exc))
+            self._gen += 1
+            self._set_phase(Phase.DEMONSTRATING)
+        return self._accept("demonstration started: move the arm, then press stop")
+
+    @_command
+    def stop_demonstration(self) -> Reply:
+        """End the demonstration; its fit becomes the new mean and a new pair of this trial is shown."""
+        with self._lock:
+            why = self._check("stop_demonstration")
+            if why:
+                return self._refuse(why)
+            try:
+                t, q = self.arm.stop_demonstration()
+            except ArmError as exc:
+                self._set_phase(Phase.AWAITING_FEEDBACK)
+                self._event("control", name="demonstration_stop", value=False, error=str(exc))
+                msg = f"demonstration lost: {exc}"
+                self._last_error, self._last_message = msg, msg
+                return Reply.accept(msg)
+            self._event("control", name="demonstration_stop", value=True)
+            t = np.asarray(t, float)
+            q = np.asarray(q, float)
+            try:
+                self.learner.demonstrate(t, q)
+            except ValueError as exc:
+                # The arm did stop (journaled); only the learner declined the recording: the command
+                # succeeded, the participant is told why nothing was learned, the pair stays.
+                self._set_phase(Phase.AWAITING_FEEDBACK)
+                msg = f"demonstration stopped but not used: {exc}"
+                self._event("demonstration", n_samples=int(len(t)), used=False, reason=str(exc),
+                            duration=float(t[-1] - t[0]) if len(t) else 0.0)
+                self._last_error, self._last_message = msg, msg
+                return Reply.accept(msg)
+            duration = float(t[-1] - t[0]) if len(t) else 0.0
+            self._event("demonstration", n_samples=int(len(t)), duration=duration, used=True,
+                        t_rec=t.tolist(), q_rec=q.tolist())
+            self._snapshot()
+            self._gen += 1
+            self._set_phase(Phase.PROPOSING)
+            self._jobs.put(("trial", self._gen))
+        return self._accept(f"demonstration of {duration:.1f} s taken; new movements follow")
+
+    @_command
+    def load_fallback(self) -> Reply:
+        with self._lock:
+            why = self._check("load_fallback")
+            if why:
+                return self._refuse(why)
+            try:
+                self.learner.load_fallback()
+            except ValueError as exc:
+                return self._refuse(f"fallback refused: {exc}")
+            self._event("control", name="load_fallback", value=True)
+            self._snapshot()
+            self._gen += 1
+            self._set_phase(Phase.PROPOSING)
+            self._jobs.put(("trial", self._gen))
+        return self._accept("fallback loaded; new movements follow")
+
+    @_command
+    def mark_hit(self, movement: Any, hit: Any) -> Reply:
+        """Experimenter's mark of a movement of the current pair (overrides the simulation's)."""
+        try:
+            m = check_movement(movement)
+            if not isinstance(hit, bool) and type(hit).__name__ != "bool_":
+                raise ArgumentError(f"hit must be true or false, got {hit!r}")
+        except ArgumentError as exc:
+            return self._refuse(str(exc))
+        with self._lock:
+            why = self._check("mark_hit")
+            if why:
+                return self._refuse(why)
+            prev = self._outcomes[m - 1]
+            dist = prev.distance if prev is not None else None
+            self._event("hit_mark", movement=m, hit=bool(hit), source="experimenter", distance=dist)
+            self._hits[(self._trial, m)] = bool(hit)
+            self._outcomes[m - 1] = Outcome(bool(hit), dist, prev.rest if prev else None, "experimenter")
+        return self._accept(f"movement {m} marked {'hit' if hit else 'miss'}")
+
+    @_command
+    def record_control(self, name: Any, value: Any) -> Reply:
+        """Journal a GUI click (heart toggled, box ticked) as it happens."""
+        if name not in RECORDABLE_CONTROLS:
+            return self._refuse(f"unknown control {name!r}; expected one of {list(RECORDABLE_CONTROLS)}")
+        with self._lock:
+            if self._phase in (Phase.IDLE, Phase.FINISHED):
+                return self._refuse(f"no click is recorded in phase {self._phase.value}")
+            if self.cfg.group == Group.PREFERENCE_ONLY and name in META_ONLY:
+                return self._refuse(f"{name} is not available to group 1 (preference only)")
+            self._event("control", name=name, value=value, clicked=True)
+        return Reply.accept("recorded")
+
+    # ------------------------------------------------------------------ worker
+    def _set_phase(self, phase: Phase) -> None:
+        self._phase = phase
+
+    def _work(self) -> None:
+        while True:
+            job = self._jobs.get()
+            if job is None:
+                return
+            try:
+                if job[0] == "trial":
+                    self._run_trial(job[1])
+                elif job[0] == "show":
+                    self._show(job[1], job[2], job[3])
+            except Exception as exc:  # a worker failure pauses the session and says why
+                self._log("error", f"session worker: {type(exc).__name__}: {exc}")
+                with self._lock:
+                    self._playing = 0
+                    self._last_error = f"internal error: {exc}"
+                    self._resume_phase = Phase.PROPOSING if self._pair is None else Phase.EXECUTING_1
+                    self._gen += 1
+                    self._set_phase(Phase.PAUSED)
+                self._publish()
+
+    def _run_trial(self, gen: int) -> None:
+        with self._lock:
+            if gen != self._gen:
+                return
+            try:
+                pair = self.learner.propose()
+            except ValueError as exc:
+                self._pair = None
+                self._last_error = f"no safe movement pair could be drawn: {exc}"
+                self._resume_phase = Phase.PROPOSING
+                self._set_phase(Phase.PAUSED)
+                self._event("session_paused", reason=self._last_error, phase=Phase.PROPOSING.value)
+                gen = -1
+            else:
+                self._pair = pair
+                if self._trial == 0 or self._completed_in_trial():
+                    self._trial += 1
+                self._outcomes = [None, None]
+                self._speed_note = "; ".join(f"movement {k + 1}: {tr.note}" for k, tr in
+                                             enumerate(pair.trajectories) if getattr(tr, "note", ""))
+                self._event("pair_proposed", pair_id=pair.pair_id, weights=pair.weights.tolist())
+                self._set_phase(Phase.EXECUTING_1)
+        self._publish()
+        if gen >= 0:
+            self._show(gen, (1, 2), False)
+
+    def _completed_in_trial(self) -> bool:
+        # True once the current trial got its feedback (then the next pair opens a new trial).
+        for e in reversed(self.journal.events):
+            if e["trial"] != self._trial:
+                return False
+            if e["type"] == "feedback":
+                return True
+        return False
+
+    def _show(self, gen: int, movements: Tuple[int, ...], replay: bool) -> None:
+        for m in movements:
+            with self._lock:
+                if gen != self._gen or self._pair is None:
+                    return
+                traj = self._pair.trajectories[m - 1]
+                self._playing = m
+                self._set_phase(Phase.EXECUTING_1 if m == 1 else Phase.EXECUTING_2)
+                speed = self._speed
+            self._publish()
+            try:
+                self.arm.prepare(traj)
+                prepared = True
+            except ArmError as exc:
+                prepared, err = False, str(exc)
+            t0 = self._clock()
+            if prepared and gen == self._gen:
+                try:
+                    res = self.arm.execute(traj)
+                except ArmError as exc:
+                    res = Followed(False, np.zeros(0), np.zeros((0, 6)), error=str(exc))
+            else:
+                res = Followed(False, np.zeros(0), np.zeros((0, 6)),
+                               error=err if not prepared else "cancelled", cancelled=prepared)
+            t1 = self._clock()
+            outcome = None
+            if res.ok and self.judge is not None:
+                outcome = self.judge(res.t, res.q)
+            with self._lock:
+                stale = gen != self._gen
+                fields = dict(movement=m, replay=replay, t_start=t0, t_end=t1, speed=speed, ok=res.ok)
+                if not res.ok:
+                    fields["error"] = res.error
+                if outcome is not None:
+                    fields["outcome"] = {"hit": outcome.hit, "distance": outcome.distance,
+                                         "rest": list(outcome.rest) if outcome.rest is not None else None,
+                                         "contact": outcome.contact}
+                self._event("execution", **fields)
+                if outcome is not None and not stale:
+                    self._outcomes[m - 1] = outcome
+                    if not replay:
+                        self._event("hit_mark", movement=m, hit=outcome.hit, source="sim",
+                                    distance=outcome.distance)
+                        self._hits[(self._trial, m)] = outcome.hit
+                if stale:
+                    return                 # paused or stopped meanwhile; that command set the phase
+                self._playing = 0
+                if not res.ok:
+                    self._last_error = f"movement {m} not completed: {res.error}"
+                    self._resume_phase = Phase.EXECUTING_1
+                    self._gen += 1
+                    self._event("session_paused", reason=self._last_error, phase=self._phase.value)
+                    self._set_phase(Phase.PAUSED)
+                trial = self._trial
+            if outcome is not None:
+                self._outcome_subs.emit((trial, m, replay, outcome))
+            self._publish()
+            if not res.ok:
+                return
+        with self._lock:
+            if gen == self._gen:
+                self._set_phase(Phase.AWAITING_FEEDBACK)
+        self._publish()
+
+    # ------------------------------------------------------------------ lifecycle
+    def wait_for(self, predicate: Callable[[SessionState], bool], timeout: float) -> SessionState:
+        """Block until ``predicate(state)`` holds (tests, the demo); raise TimeoutError otherwise."""
+        cond = threading.Condition()
+        unsub = self._subs.add(lambda st: _notify(cond))
+        try:
+            deadline = time.monotonic() + timeout
+            with cond:
+                while True:
+                    st = self.state()
+                    if predicate(st):
+                        return st
+                    left = deadline - time.monotonic()
+                    if left <= 0:
+                        raise TimeoutError(f"session did not reach the expected state; now {st.phase.value} "
+                                           f"trial {st.trial}: {st.last_error or st.last_message}")
+                    cond.wait(min(left, 0.5))
+        finally:
+            unsub()
+
+    def close(self) -> None:
+        """Stop the worker (cancelling a running movement) and close the journal."""
+        with self._lock:
+            self._gen += 1
+            if self._phase in (Phase.EXECUTING_1, Phase.EXECUTING_2):
+                self.arm.cancel()
+        self._jobs.put(None)
+        self._worker.join(timeout=10.0)
+        self.journal.close()
+
+
+def _notify(cond: threading.Condition) -> None:
+    with cond:
+        cond.notify_all()
