@@ -13,6 +13,11 @@ SYSPY      := /usr/bin/python3
 export PATH := /usr/bin:/bin:$(PATH)
 PYTEST_ARGS ?=
 
+DEMO_ARGS ?=
+# With a display, `make demo` opens the participant window and the experimenter panel on the sim stack
+# (a person takes part); without one (or with GUI=0) a simulated participant plays headless.
+GUI ?= $(if $(DISPLAY)$(WAYLAND_DISPLAY),1,0)
+
 .PHONY: setup apt venv build test bench demo clean help
 
 help:
@@ -55,6 +60,13 @@ $(VENV)/.bench-stamp: requirements-bench.txt $(VENV)/.stamp
 
 bench: setup $(VENV)/.bench-stamp
 	@./run.sh python bench/run_all.py --json .build/bench.json
+
+demo: setup
+ifeq ($(GUI),1)
+	@./run.sh scripts/demo --gui $(DEMO_ARGS)
+else
+	@./run.sh scripts/demo $(DEMO_ARGS)
+endif
 
 clean:
 	rm -rf $(ROOT)/.build

@@ -8,7 +8,8 @@ correction, fallback save and load, exploration and speed by the participant's d
 line per trial, a summary, and the paths of the journal, the bag and the CSV.
 
 Run: ``./run.sh scripts/demo`` (``--fast``: the kinematic arm instead of the fake arm, seconds
-instead of minutes; ``--help`` for the rest).
+instead of minutes; ``--gui``: open the participant window and the experimenter panel on the same
+stack and let a person take part instead of the simulated participant; ``--help`` for the rest).
 """
 from __future__ import annotations
 
@@ -200,6 +201,27 @@ def run_participant(client, n_trials: int, seed: int, trial_timeout: float, out=
             "best_distance": min((d for r in rows for d in r["distance"] if d is not None), default=math.nan)}
 
 
+def wait_for_person(client, stack: "Stack", journal: Path) -> int:
+    """GUI mode: a person runs the session from the windows; return when it is finished or the stack ends."""
+    from jaco_teach.study.interface import Phase
+    print("demo: the participant window and the experimenter panel are open; press Start in the panel. "
+          "Ctrl+C here ends the demo (the journal is kept and resumed next time).")
+    try:
+        while stack.proc.poll() is None:
+            try:
+                client.wait_for(lambda st: st.phase == Phase.FINISHED, 1.0)
+                break
+            except TimeoutError:
+                continue
+    finally:
+        stack.stop()
+    print(f"journal: {journal}")
+    for suffix in (".bag", ".csv"):
+        if journal.with_suffix(suffix).exists():
+            print(f"{suffix[1:]}:{' ' * (8 - len(suffix))}{journal.with_suffix(suffix)}")
+    return 0
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     from jaco_teach.study.settings import load_study_settings
     cfg = load_study_settings()
@@ -211,7 +233,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--fast", action="store_true", help="kinematic arm (no fake arm, no driver): seconds, not minutes")
     ap.add_argument("--arm", choices=sorted(ARMS), default="sim",
                     help="sim (default): fake arm + driver inside the teach node; driver: the driver node")
+    ap.add_argument("--gui", action="store_true",
+                    help="open the GUI (needs a display) and wait for a person to finish the session")
     a = ap.parse_args(argv)
+    if a.gui and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        ap.error("--gui needs a display (DISPLAY or WAYLAND_DISPLAY); without one the simulated participant plays")
     if a.trials < 1:
         ap.error("--trials must be at least 1")
     out = (a.out or _default_out()).resolve()
@@ -228,7 +254,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
           f"{'kinematic (--fast)' if a.fast else ARMS[a.arm]}; output in {out}")
     stack = Stack(port, [f"participant:={a.participant}", "group:=2", f"n_trials:={a.trials}",
                          f"journal_dir:={out}", f"arm:={arm}", "kinematic_time_scale:=0.0",
-                         "export_on_finish:=true"], out / "roslaunch.log")
+                         "export_on_finish:=true", f"gui:={'true' if a.gui else 'false'}"],
+                  out / "roslaunch.log")
     t0 = time.monotonic()
     try:
         stack.wait_master(30.0)
@@ -240,6 +267,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             client.wait_for(lambda st: True, 60.0)
         except TimeoutError:
             raise RuntimeError(f"the teach node did not come up:\n{stack.tail()}") from None
+        if a.gui:
+            return wait_for_person(client, stack, journal)
         res = run_participant(client, a.trials, a.seed, cfg.demo_trial_timeout)
         bag, csv_path = journal.with_suffix(".bag"), journal.with_suffix(".csv")
         deadline = time.monotonic() + 60

@@ -220,19 +220,19 @@ class RealLearnerFactory(LearnerFactory):
 
     def __init__(self, learner_config: Any = None, task: Any = None, arm_model: Any = None) -> None:
         from jaco_teach.kinova.model import ArmModel
-        from jaco_teach.learning.checker import TrajectoryChecker
-        from jaco_teach.learning.promp import MovementModel
+        from jaco_teach.learning.factory import make_parts
         from jaco_teach.learning.settings import load_learner_config
         from jaco_teach.task.settings import load_task_config
-        self.cfg = learner_config or load_learner_config()
-        self.task = task or load_task_config()
-        self.arm_model = arm_model or ArmModel.default()
-        self.model = MovementModel(self.cfg.promp)
-        self.checker = TrajectoryChecker.from_config(self.arm_model, self.cfg.checker, self.task)
+        # make_parts fits the initial mean from *this* task's swing, not the shipped one.
+        self.parts = make_parts(learner_config or load_learner_config(), task or load_task_config(),
+                                arm_model or ArmModel.default())
+        self.cfg, self.task, self.arm_model = self.parts.config, self.parts.task, self.parts.arm
+        self.model, self.checker = self.parts.model, self.parts.checker
 
     def new(self, seed: int) -> RealLearner:
         from jaco_teach.learning.learner import Learner
-        return RealLearner(Learner(self.cfg, self.model, self.checker, seed))
+        return RealLearner(Learner(self.cfg, self.model, self.checker, seed,
+                                   initial_mean=self.parts.initial_mean.copy()))
 
     def from_json(self, state: str) -> RealLearner:
         from jaco_teach.learning.learner import Learner
