@@ -266,6 +266,9 @@ def test_resume_refuses_other_group(tmp_path):
 def test_rapid_feedback_keeps_journal_consistent(tmp_path):
     s = make(tmp_path, n_trials=200, judge=None)
     s.start_session()
+    # Start hammering once a pair awaits feedback, so that at least one call can be accepted however
+    # slow the machine is; the calls then race the session's own proposing and executing.
+    s.wait_for(AWAIT, 30)
     replies = []
     lock = threading.Lock()
 
