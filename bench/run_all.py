@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import json
+import os
 import platform
 import sys
 import time
@@ -16,6 +17,10 @@ def main() -> int:
     ap.add_argument("--json", default=".build/bench.json", help="where to write the figures")
     ap.add_argument("only", nargs="*", help="run only these benchmark modules (e.g. bench_ext)")
     args = ap.parse_args()
+    # One core per measurement, as the published figures are: an idle multi-threaded BLAS keeps its
+    # worker threads spinning after each call and takes the other (possibly sibling) core.
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
     here = Path(__file__).resolve().parent
     sys.path.insert(0, str(here))
     results: dict = {"machine": {"python": platform.python_version(), "machine": platform.machine(),
