@@ -8,6 +8,8 @@ import threading
 import time
 
 import numpy as np
+
+import waiting
 import pytest
 
 from jaco_teach.kinova import protocol as p
@@ -39,12 +41,7 @@ def rig():
 
 
 def wait_for(pred, timeout=3.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if pred():
-            return True
-        time.sleep(0.01)
-    return pred()
+    return waiting.wait_for(pred, timeout)
 
 
 def small_move(drv, delta_deg, duration=None):

@@ -18,6 +18,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+import waiting
 import pytest
 
 from jaco_teach.config import ConfigError
@@ -40,12 +42,7 @@ D = np.deg2rad
 
 
 def wait_for(pred, timeout=5.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if pred():
-            return True
-        time.sleep(0.01)
-    return pred()
+    return waiting.wait_for(pred, timeout)
 
 
 # -- fixtures: the compiled stand-in library and the fake arm in another process ---------------------------

@@ -14,6 +14,19 @@ JOINTS = [f"j2n6s300_joint_{i}" for i in range(1, 7)]
 D = np.deg2rad
 
 
+
+def wait(pred, timeout=10.0):
+    """Poll ``pred`` until true or ``timeout`` s; a message not yet received (None) counts as false."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end and not rospy.is_shutdown():
+        try:
+            if pred():
+                return True
+        except (AttributeError, TypeError):
+            pass
+        time.sleep(0.02)
+    return pred()
+
 class Probe:
     """Latest status, fake-arm truth and result; service proxies."""
 
@@ -42,15 +55,7 @@ class Probe:
         self.fake = m
 
     def wait(self, pred, timeout=10.0):
-        end = time.monotonic() + timeout
-        while time.monotonic() < end and not rospy.is_shutdown():
-            try:
-                if pred():
-                    return True
-            except (AttributeError, TypeError):
-                pass
-            time.sleep(0.02)
-        return pred()
+        return wait(pred, timeout)
 
     def wait_ready(self):
         assert self.wait(lambda: self.status.mode == "hold" and self.fake is not None, 60), self.status

@@ -3,7 +3,6 @@
 
 Truth and faults come from the fake arm server's control socket, not from the node.
 """
-import time
 import unittest
 
 import numpy as np
@@ -12,24 +11,12 @@ import rostest
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from driver_common import JOINTS, D, move_msg
+from driver_common import JOINTS, D, move_msg, wait
 from jaco_teach.kinova.fake_arm_server import FakeArmControl
 from jaco_teach.msg import DriverStatus
 from jaco_teach.srv import DemoStop, DriverExecute
 
 NS = "/driver"
-
-
-def wait(pred, timeout=10.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end and not rospy.is_shutdown():
-        try:
-            if pred():
-                return True
-        except (AttributeError, TypeError):
-            pass
-        time.sleep(0.02)
-    return pred()
 
 
 class SdkDriver(unittest.TestCase):

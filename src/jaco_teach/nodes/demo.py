@@ -201,20 +201,27 @@ def run_participant(client, n_trials: int, seed: int, trial_timeout: float, out=
             "best_distance": min((d for r in rows for d in r["distance"] if d is not None), default=math.nan)}
 
 
+def _exit_on_signal() -> None:
+    """Turn SIGTERM and SIGHUP (a closed terminal, a killed make) into SystemExit, so that the
+    ``finally`` that stops the ROS stack runs instead of leaving it orphaned."""
+    def handler(signum, _frame):
+        raise SystemExit(128 + signum)
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, handler)
+
+
 def wait_for_person(client, stack: "Stack", journal: Path) -> int:
     """GUI mode: a person runs the session from the windows; return when it is finished or the stack ends."""
     from jaco_teach.study.interface import Phase
     print("demo: the participant window and the experimenter panel are open; press Start in the panel. "
           "Ctrl+C here ends the demo (the journal is kept and resumed next time).")
-    try:
-        while stack.proc.poll() is None:
-            try:
-                client.wait_for(lambda st: st.phase == Phase.FINISHED, 1.0)
-                break
-            except TimeoutError:
-                continue
-    finally:
-        stack.stop()
+    while stack.proc.poll() is None:
+        try:
+            client.wait_for(lambda st: st.phase == Phase.FINISHED, 1.0)
+            break
+        except TimeoutError:
+            continue
+    stack.stop()
     print(f"journal: {journal}")
     for suffix in (".bag", ".csv"):
         if journal.with_suffix(suffix).exists():
@@ -257,6 +264,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                          "export_on_finish:=true", f"gui:={'true' if a.gui else 'false'}"],
                   out / "roslaunch.log")
     t0 = time.monotonic()
+    _exit_on_signal()
     try:
         stack.wait_master(30.0)
         import rospy
@@ -281,13 +289,14 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except (RuntimeError, TimeoutError) as exc:
         print(f"demo: failed: {exc}", file=sys.stderr)
         print(f"demo: launch log: {stack.log_path}", file=sys.stderr)
-        stack.stop()
         return 1
     except KeyboardInterrupt:
         print("demo: interrupted; the journal so far is kept", file=sys.stderr)
-        stack.stop()
         return 130
-    stack.stop()
+    finally:
+        # The stack runs in its own session (so that stopping it touches nothing else): it must be
+        # stopped on every way out, a SIGTERM or SIGHUP included (see _exit_on_signal).
+        stack.stop()
     u = res["usage"]
     mins = (time.monotonic() - t0) / 60
     n_mov = 2 * a.trials
