@@ -10,6 +10,9 @@
   <arg name="seed" default="-1" doc="learner seed; -1 = derived from the participant id"/>
   <arg name="journal_dir" default="" doc="folder of the journals; empty = config/study.yaml (under ROS_HOME)"/>
   <arg name="link" default="can" doc="driver link to the arm: can (python-can bus) or sdk (Kinova SDK pass-through)"/>
+  <arg name="sdk_config" default="" doc="link:=sdk only: YAML of the link through Kinova's library; empty = config/sdk_link.yaml"/>
+  <arg name="transport" default="" doc="link:=sdk only: usb | ethernet; empty = the YAML's"/>
+  <arg name="library" default="" doc="link:=sdk only: path of Kinova's communication-layer .so; empty = the YAML's"/>
   <arg name="interface" default="socketcan" doc="python-can interface (socketcan, pcan, ...)"/>
   <arg name="channel" default="can0" doc="bus channel of the arm"/>
   <arg name="rate" default="0" doc="control rate in Hz, 1..333; 0 = config/driver.yaml (100)"/>
@@ -19,6 +22,9 @@
 
   <include file="$(find jaco_teach)/launch/driver.launch">
     <arg name="link" value="$(arg link)"/>
+    <arg name="sdk_config" value="$(arg sdk_config)"/>
+    <arg name="transport" value="$(arg transport)"/>
+    <arg name="library" value="$(arg library)"/>
     <arg name="interface" value="$(arg interface)"/>
     <arg name="channel" value="$(arg channel)"/>
     <arg name="rate" value="$(arg rate)"/>

@@ -9,6 +9,10 @@
   <arg name="sim" default="false" doc="true = fake arm with the minigolf judge (launch/sim.launch); false = the real arm (launch/lab.launch)"/>
   <arg name="n_trials" default="40" doc="evaluated pairs in the session (the paper: 40)"/>
   <arg name="journal_dir" default="" doc="folder of the journals; empty = config/study.yaml (jaco_teach/journals under ROS_HOME)"/>
+  <arg name="link" default="can" doc="lab only: can (python-can bus to the arm) | sdk (USB or Ethernet through Kinova's library, see docs/real_arm.md)"/>
+  <arg name="sdk_config" default="" doc="lab, link:=sdk only: YAML of the library link; empty = config/sdk_link.yaml"/>
+  <arg name="transport" default="" doc="lab, link:=sdk only: usb | ethernet; empty = the YAML's"/>
+  <arg name="library" default="" doc="lab, link:=sdk only: path of Kinova's communication-layer .so; empty = the YAML's"/>
   <arg name="channel" default="can0" doc="lab only: CAN channel of the arm"/>
   <arg name="interface" default="socketcan" doc="lab only: python-can interface"/>
   <arg name="payload" default="0.0" doc="lab only: kg of the putter at the end effector"/>
@@ -32,6 +36,10 @@
       <arg name="lang" value="$(arg lang)"/>
       <arg name="n_trials" value="$(arg n_trials)"/>
       <arg name="journal_dir" value="$(arg journal_dir)"/>
+      <arg name="link" value="$(arg link)"/>
+      <arg name="sdk_config" value="$(arg sdk_config)"/>
+      <arg name="transport" value="$(arg transport)"/>
+      <arg name="library" value="$(arg library)"/>
       <arg name="channel" value="$(arg channel)"/>
       <arg name="interface" value="$(arg interface)"/>
       <arg name="payload" value="$(arg payload)"/>
