@@ -30,6 +30,13 @@ def render(out_dir: Path) -> List[Path]:
     app = application()
     out_dir.mkdir(parents=True, exist_ok=True)
     written: List[Path] = []
+
+    def shoot(widget, name: str) -> None:
+        app.processEvents()
+        path = out_dir / name
+        widget.grab().save(str(path))
+        written.append(path)
+        widget.close()
     for lang in ("de", "en"):
         set_language(app, lang)
         for group in (1, 2):
@@ -44,11 +51,7 @@ def render(out_dir: Path) -> List[Path]:
                 w.panels[0].marks["guidance"].click()
                 w.panels[1].marks["correction"].click()
             w.runner.wait(3000)
-            app.processEvents()
-            path = out_dir / f"participant_g{group}_{lang}.png"
-            w.grab().save(str(path))
-            written.append(path)
-            w.close()
+            shoot(w, f"participant_g{group}_{lang}.png")
         # While the arm shows movement 1, with a clamped speed: everything disabled, the note shown.
         fake = FakeTeachClient(participant="P07", group=2, lang=lang)
         fake.start_session()
@@ -56,11 +59,7 @@ def render(out_dir: Path) -> List[Path]:
                        speed_note="speed 1.8 limited to 1.42: joint 2 velocity limit")
         w = ParticipantWindow(fake, 2)
         w.show()
-        app.processEvents()
-        path = out_dir / f"participant_g2_{lang}_playing.png"
-        w.grab().save(str(path))
-        written.append(path)
-        w.close()
+        shoot(w, f"participant_g2_{lang}_playing.png")
         fake = FakeTeachClient(participant="P07", group=2, lang=lang)
         fake.start_session()
         fake.set_state(trial=7, pair_id=6, hits=2, phase=Phase.EXECUTING_2, playing=2,
@@ -69,11 +68,7 @@ def render(out_dir: Path) -> List[Path]:
         p = ExperimenterPanel(fake, confirm=lambda q: False)
         p.resize(1100, p.sizeHint().height())
         p.show()
-        app.processEvents()
-        path = out_dir / f"experimenter_{lang}.png"
-        p.grab().save(str(path))
-        written.append(path)
-        p.close()
+        shoot(p, f"experimenter_{lang}.png")
     set_language(app, "de")
     QApplication.processEvents()
     return written

@@ -42,6 +42,16 @@ from .link import Link, LinkError
 MAX_DATAGRAM_MESSAGES = 3
 
 
+def _listen_unix(path: str, kind: int, backlog: int) -> socket.socket:
+    """A listening Unix socket at ``path``; a stale socket file from an earlier run is replaced."""
+    if os.path.exists(path):
+        os.unlink(path)
+    sock = socket.socket(socket.AF_UNIX, kind)
+    sock.bind(path)
+    sock.listen(backlog)
+    return sock
+
+
 @dataclass
 class ServerLinkStats:
     """What crossed the arm's socket: ``packets`` counts datagrams by message count (1..3)."""
@@ -64,11 +74,7 @@ class SocketServerLink(Link):
 
     def __init__(self, path: str, *, accept: Iterable[int] | None = p.JOINT_ADDRESSES) -> None:
         self.path = path
-        if os.path.exists(path):
-            os.unlink(path)
-        self._listener = socket.socket(socket.AF_UNIX, socket.SOCK_SEQPACKET)
-        self._listener.bind(path)
-        self._listener.listen(2)
+        self._listener = _listen_unix(path, socket.SOCK_SEQPACKET, backlog=2)
         self._listener.setblocking(False)
         self._accept = frozenset(accept) if accept is not None else None
         self._client: socket.socket | None = None
@@ -193,11 +199,7 @@ class FakeArmServer:
         self.link = SocketServerLink(socket_path)
         self.fake = make_fake_arm(self.link, self.config)
         self.control_path = control_path
-        if os.path.exists(control_path):
-            os.unlink(control_path)
-        self._control = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-        self._control.bind(control_path)
-        self._control.listen(4)
+        self._control = _listen_unix(control_path, socket.SOCK_STREAM, backlog=4)
         self._stop = threading.Event()
 
     def serve_forever(self) -> None:
