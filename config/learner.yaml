@@ -20,12 +20,24 @@ pibb:
 exploration:
   levels: [0.25, 0.5, 1.0, 2.0, 4.0]   # five multipliers of the base covariance (dimensionless)
   default_level: 2                     # index into levels; the middle level is 1.0
+  # Not in the paper (0 = its fixed shape): the shape of the draws' covariance follows the direction
+  # the mean has been moving (CMA-ES's rank-one update with an evolution path), rescaled to the
+  # initial covariance's trace, so the levels and the decay still set its size. Reset by a
+  # demonstration or a fallback load. docs/learner.md, "Better than the paper".
+  shape_rate: 0.2                      # [-] share of the path's direction in the shape per update (0..0.9)
+  path_rate: 0.1                       # [-] the path's memory: 1 - path_rate per update (0 excluded..1)
 
 speed:
   min: 0.5                      # slowest accepted execution speed factor (1.0 = as generated)
   max: 2.0                      # fastest accepted factor
   default: 1.0
-  limit_policy: clamp           # clamp: lower the factor of a movement to its joints' limits; refuse: redraw it
+  # What happens where a joint would pass its velocity limit at the asked factor:
+  #   local:  run at the asked factor and slow down only there (a local time warp, same path);
+  #   clamp:  lower the whole movement's factor to the fastest its joints allow (the first version);
+  #   refuse: keep the factor; the checker rejects the movement and it is redrawn.
+  # The paper only says movements were sped up after generation; local keeps a drawn swing's one sharp
+  # velocity peak from slowing all of it (docs/learner.md, "Better than the paper").
+  limit_policy: local
 
 promp:
   n_basis: 10                   # Gaussian basis functions per joint (K)
@@ -38,6 +50,10 @@ promp:
 
 proposal:
   max_redraws: 25               # candidates drawn per movement before giving up on a sample
+  # true: a pair is mean + e and mean - e for one draw e (antithetic), so the two movements differ
+  # along one direction and the preference says which way is better; false: two independent draws.
+  # The paper does not say how the two were drawn (docs/learner.md, "Better than the paper").
+  mirrored: true
 
 checker:
   velocity_margin: 0.98         # a joint may move at most this fraction of its velocity limit

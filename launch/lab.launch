@@ -8,6 +8,7 @@
   <arg name="lang" default="de" doc="GUI language: de | en"/>
   <arg name="n_trials" default="40" doc="evaluated pairs in the session (the paper: 40)"/>
   <arg name="seed" default="-1" doc="learner seed; -1 = derived from the participant id"/>
+  <arg name="learner_config" default="" doc="learner YAML (absolute path); empty = config/learner.yaml; this package's config/learner_paper.yaml = the paper's learner as literally described"/>
   <arg name="journal_dir" default="" doc="folder of the journals; empty = config/study.yaml (under ROS_HOME)"/>
   <arg name="link" default="can" doc="driver link to the arm: can (python-can bus) or sdk (Kinova SDK pass-through)"/>
   <arg name="sdk_config" default="" doc="link:=sdk only: YAML of the link through Kinova's library; empty = config/sdk_link.yaml"/>
@@ -38,6 +39,7 @@
     <param name="lang" value="$(arg lang)"/>
     <param name="n_trials" value="$(arg n_trials)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param name="learner_config" value="$(arg learner_config)"/>
     <param name="journal_dir" value="$(arg journal_dir)"/>
     <param name="arm" value="driver"/>
     <param name="driver_ns" value="/driver"/>

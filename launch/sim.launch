@@ -16,6 +16,7 @@
   <arg name="gui" default="false" doc="also open the participant window and experimenter panel (needs a display)"/>
   <arg name="kinematic_time_scale" default="1.0" doc="kinematic arm only: wall seconds per movement second (0 = instant)"/>
   <arg name="learner" default="real" doc="real = PIBB^2 learner; fake = toy learner (tests of the node only)"/>
+  <arg name="learner_config" default="" doc="learner YAML (absolute path); empty = config/learner.yaml; this package's config/learner_paper.yaml = the paper's learner as literally described"/>
   <arg name="respawn_teach" default="false" doc="restart the teach node when it dies (it resumes from its journal)"/>
   <arg name="export_on_finish" default="true" doc="write the bag and CSV beside the journal when the session ends"/>
 
@@ -36,6 +37,7 @@
     <param name="lang" value="$(arg lang)"/>
     <param name="n_trials" value="$(arg n_trials)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param name="learner_config" value="$(arg learner_config)"/>
     <param name="journal_dir" value="$(arg journal_dir)"/>
     <param name="arm" value="$(arg arm)"/>
     <param name="kinematic_time_scale" value="$(arg kinematic_time_scale)"/>

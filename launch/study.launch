@@ -8,6 +8,7 @@
   <arg name="lang" default="de" doc="GUI language: de (the paper's) | en"/>
   <arg name="sim" default="false" doc="true = fake arm with the minigolf judge (launch/sim.launch); false = the real arm (launch/lab.launch)"/>
   <arg name="n_trials" default="40" doc="evaluated pairs in the session (the paper: 40)"/>
+  <arg name="learner_config" default="" doc="learner YAML (absolute path); empty = config/learner.yaml; this package's config/learner_paper.yaml = the paper's learner as literally described"/>
   <arg name="journal_dir" default="" doc="folder of the journals; empty = config/study.yaml (jaco_teach/journals under ROS_HOME)"/>
   <arg name="link" default="can" doc="lab only: can (python-can bus to the arm) | sdk (USB or Ethernet through Kinova's library, see docs/real_arm.md)"/>
   <arg name="sdk_config" default="" doc="lab, link:=sdk only: YAML of the library link; empty = config/sdk_link.yaml"/>
@@ -24,6 +25,7 @@
       <arg name="group" value="$(arg group)"/>
       <arg name="lang" value="$(arg lang)"/>
       <arg name="n_trials" value="$(arg n_trials)"/>
+      <arg name="learner_config" value="$(arg learner_config)"/>
       <arg name="journal_dir" value="$(arg journal_dir)"/>
       <arg name="respawn_teach" value="true"/>
       <arg name="gui" value="$(arg gui)"/>
@@ -35,6 +37,7 @@
       <arg name="group" value="$(arg group)"/>
       <arg name="lang" value="$(arg lang)"/>
       <arg name="n_trials" value="$(arg n_trials)"/>
+      <arg name="learner_config" value="$(arg learner_config)"/>
       <arg name="journal_dir" value="$(arg journal_dir)"/>
       <arg name="link" value="$(arg link)"/>
       <arg name="sdk_config" value="$(arg sdk_config)"/>

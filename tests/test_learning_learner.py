@@ -161,13 +161,16 @@ def test_fallback_save_counts_as_guidance_and_load_acts_as_demonstration(learner
 
 @pytest.mark.parametrize("level", range(5))
 def test_exploration_decreases_over_time_at_every_level(parts, level):
-    lr = make_learner(3, parts)
+    # The paper's fixed shape Sigma0 (shape adaptation has its own tests in test_learning_shape.py).
+    cfg = replace(parts.config, exploration=replace(parts.config.exploration, shape_rate=0.0))
+    lr = Learner(cfg, parts.model, parts.checker, 3, initial_mean=parts.initial_mean.copy())
     lr.set_exploration(level)
     scales, checked = [], 0
     for _ in range(6):
         rng = np.random.Generator(np.random.PCG64())
         rng.bit_generator.state = lr.rng.bit_generator.state
-        eps = rng.standard_normal((2, parts.model.n_weights))
+        e = rng.standard_normal((1, parts.model.n_weights))
+        eps = np.vstack([e, -e])            # proposal.mirrored (the shipped default): mean +- one draw
         mean = lr.mean.copy()
         p = lr.propose_pair()
         scales.append(lr.exploration_scale())
@@ -198,7 +201,9 @@ def test_levels_order_the_spread(parts):
     assert all(b > a for a, b in zip(spread, spread[1:]))
 
 
-def test_speed_factor_retimes_after_generation_and_clamps(learner, parts):
+def test_speed_factor_retimes_after_generation_and_clamps(parts):
+    cfg = replace(parts.config, speed=replace(parts.config.speed, limit_policy="clamp"))
+    learner = Learner(cfg, parts.model, parts.checker, 5, initial_mean=parts.initial_mean.copy())
     p = learner.propose_pair()
     base = p.trajectories[0]
     r = learner.set_speed(1.2)
@@ -266,7 +271,7 @@ def test_json_round_trip_is_lossless(parts):
 def test_bad_states_are_refused(parts):
     lr = make_learner(2, parts)
     s = json.loads(lr.to_json())
-    cases = [("not json", "valid JSON"), (json.dumps(dict(s, version=2)), "version"),
+    cases = [("not json", "valid JSON"), (json.dumps(dict(s, version=99)), "version"),
              (json.dumps({k: v for k, v in s.items() if k != "mean"}), "missing"),
              (json.dumps(dict(s, mean=s["mean"][:-1])), "shape"),
              (json.dumps(dict(s, exploration=9)), "exploration"),

@@ -44,3 +44,25 @@ def test_round_trip_through_dict():
 def test_bad_values_are_refused(d, match):
     with pytest.raises(ConfigError, match=match):
         LearnerConfig.from_dict(d)
+
+
+def test_shipped_learner_yaml_is_the_built_in_defaults():
+    # config/learner_paper.yaml sets only what differs and inherits the rest from the defaults.
+    assert load_learner_config() == LearnerConfig()
+
+
+def test_the_papers_learner_config_differs_only_in_the_documented_switches():
+    from jaco_teach.config import package_path
+    paper = load_learner_config(str(package_path("config", "learner_paper.yaml")))
+    shipped = load_learner_config()
+    assert paper.pibb.keep_demonstration_sample is False
+    assert paper.exploration.shape_rate == 0.0
+    assert paper.proposal.mirrored is False
+    assert paper.speed.limit_policy == "clamp"
+    import dataclasses
+    back = dataclasses.replace(
+        paper, pibb=dataclasses.replace(paper.pibb, keep_demonstration_sample=True),
+        exploration=dataclasses.replace(paper.exploration, shape_rate=shipped.exploration.shape_rate),
+        proposal=dataclasses.replace(paper.proposal, mirrored=True),
+        speed=dataclasses.replace(paper.speed, limit_policy="local"))
+    assert back == shipped

@@ -62,3 +62,44 @@ def test_simulate_study_main_writes_csv_and_json(tmp_path, capsys):
 def test_bad_arguments_are_refused():
     with pytest.raises(SystemExit):
         simulate.main(["--trials", "0", "--no-progress"])
+
+
+def test_replications_are_independent_studies_summarised_over_seeds(tmp_path, capsys):
+    rc = simulate.main(["--n1", "2", "--n2", "3", "--trials", "3", "--jobs", "1", "--seed", "4",
+                        "--replications", "3", "--out", str(tmp_path), "--no-progress"])
+    assert rc == 0
+    out = capsys.readouterr().out
+    assert "3 studies of 2 + 3 participants x 3 trials (seeds 4..6)" in out
+    rep = json.load(open(tmp_path / "replications.json"))
+    assert [r["seed"] for r in rep["studies"]] == [4, 5, 6]
+    assert not (tmp_path / "journals").exists()
+    # Each study is the single study of that seed, and the over-studies figures are theirs.
+    one = simulate.summarise(simulate.run_study(2, 3, 3, 5, 1, progress=False), 3, 5)
+    assert rep["studies"][1]["g2_first_hit_trial"] == one["groups"]["2"]["first_hit_trial"]["mean"]
+    g2 = [r["g2_first_hit_trial"] for r in rep["studies"]]
+    assert rep["over_studies"]["g2_first_hit_trial"]["mean"] == pytest.approx(sum(g2) / 3)
+    assert rep["share_g2_first_hit_within_10_trials"] == pytest.approx(sum(v <= 10 for v in g2) / 3)
+    power = sum(r["g2_more_hits"] and r["hits_p"] < 0.05 for r in rep["studies"]) / 3
+    assert rep["share_g2_more_hits_p_below_0_05"] == pytest.approx(power)
+    with pytest.raises(SystemExit):
+        simulate.main(["--replications", "0"])
+
+
+def test_learner_config_runs_the_papers_learner_and_a_bad_file_is_refused(tmp_path, capsys):
+    from jaco_teach.config import package_path
+    paper = str(package_path("config", "learner_paper.yaml"))
+    rc = simulate.main(["--n1", "0", "--n2", "1", "--trials", "2", "--jobs", "1", "--out", str(tmp_path / "p"),
+                        "--no-progress", "--learner-config", paper])
+    assert rc == 0
+    summary = json.load(open(tmp_path / "p" / "summary.json"))["summary"]
+    assert summary["learner_config"] == paper
+    first = json.loads((tmp_path / "p" / "journals" / "g2_01.jsonl").read_text().splitlines()[1])
+    state = json.loads(first["state"])
+    assert first["type"] == "learner_state"
+    assert state["config"]["proposal"]["mirrored"] is False and state["config"]["speed"]["limit_policy"] == "clamp"
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("proposal:\n  mirrored: perhaps\n")
+    rc = simulate.main(["--n1", "0", "--n2", "1", "--trials", "1", "--jobs", "1", "--out", str(tmp_path / "b"),
+                        "--no-progress", "--learner-config", str(bad)])
+    assert rc == 2 and "mirrored" in capsys.readouterr().err
+    assert not (tmp_path / "b").exists()

@@ -52,11 +52,13 @@ def render(out_dir: Path) -> List[Path]:
                 w.panels[1].marks["correction"].click()
             w.runner.wait(3000)
             shoot(w, f"participant_g{group}_{lang}.png")
-        # While the arm shows movement 1, with a clamped speed: everything disabled, the note shown.
+        # While the arm shows movement 1, with a speed slowed at a joint limit: everything disabled, the
+        # note shown (the learner's wording).
         fake = FakeTeachClient(participant="P07", group=2, lang=lang)
         fake.start_session()
         fake.set_state(trial=7, pair_id=6, phase=Phase.EXECUTING_1, playing=1, speed=1.8,
-                       speed_note="speed 1.8 limited to 1.42: joint 2 velocity limit")
+                       speed_note="movement 1: speed 1.80 slowed at the velocity limits for 31 % of the "
+                                  "movement (mostly joint 2): 1.52 on average")
         w = ParticipantWindow(fake, 2)
         w.show()
         shoot(w, f"participant_g2_{lang}_playing.png")

@@ -1,7 +1,8 @@
 """The safety check every proposed trajectory passes before anyone may execute it.
 
 Checks, in this order: finite values; joint position limits (minus ``joint_margin``); joint velocity
-limits (times ``velocity_margin``) after the speed factor; the end-effector origin above the table by
+limits (times ``velocity_margin``) after the speed factor at every sample, and the arm's own velocity
+limits on the straight segments between samples (strictly increasing times); the end-effector origin above the table by
 ``flange_clearance``; and the club head above the table by ``head_clearance``, except within
 ``near_ball_radius`` (horizontal) of the ball, where it may go down to ``near_ball_clearance`` to
 strike. Positions come from the arm model's forward kinematics (the compiled extension).
@@ -41,6 +42,7 @@ class TrajectoryChecker:
         self.lower = np.asarray(arm.lower, dtype=float) + cfg.joint_margin
         self.upper = np.asarray(arm.upper, dtype=float) - cfg.joint_margin
         self.vmax = np.asarray(arm.max_velocity, dtype=float) * cfg.velocity_margin
+        self.vmax_segment = np.asarray(arm.max_velocity, dtype=float)
 
     @classmethod
     def from_config(cls, arm, cfg: CheckerConfig, task) -> "TrajectoryChecker":
@@ -83,6 +85,17 @@ class TrajectoryChecker:
             i, j = np.argwhere(over)[0]
             return CheckResult(False, f"joint {j + 1} velocity {abs(qd[i, j]):.3f} rad/s exceeds its limit "
                                       f"{self.vmax[j]:.3f} rad/s at t={t[i]:.2f} s")
+        # The driver streams straight lines between samples: their velocity must be within the arm's
+        # own limits too (the margin above is for the samples; a warped timing must not sneak past it).
+        dt = np.diff(t)
+        if np.any(dt <= 0):
+            return CheckResult(False, "trajectory times are not strictly increasing")
+        seg = np.abs(np.diff(q, axis=0)) / dt[:, None]
+        over = seg > self.vmax_segment
+        if over.any():
+            i, j = np.argwhere(over)[0]
+            return CheckResult(False, f"joint {j + 1} moves at {seg[i, j]:.3f} rad/s between t={t[i]:.2f} s "
+                                      f"and t={t[i + 1]:.2f} s, beyond its limit {self.vmax_segment[j]:.3f} rad/s")
         flange, _ = self.arm.fk_batch(np.ascontiguousarray(q, dtype=float))
         fz = np.asarray(flange)[:, 2] - self.table_z
         bad = fz < self.cfg.flange_clearance

@@ -6,9 +6,11 @@ demonstration, save and load fallbacks, set exploration and speed, serialise. Ev
 state only after all checks passed. The rules themselves are pure functions in :mod:`pibb` and
 :mod:`feedback`.
 
-Covariance: a base ``cov_scale * Sigma0`` (Sigma0 from ``MovementModel.base_chol``) whose ``cov_scale`` is multiplied by
-``covariance_decay`` at every update; draws use ``levels[exploration] * cov_scale``, so exploration
-decreases over time at every level.
+Covariance: draws use ``levels[exploration] * cov_scale * S``; ``cov_scale`` is multiplied by
+``covariance_decay`` at every update, so exploration decreases over time at every level. The shape S
+is Sigma0 (``MovementModel.base_chol``), as in the paper, unless ``exploration.shape_rate`` > 0: then
+it adapts to the mean's steps at Sigma0's trace (:mod:`shape`; reset by a demonstration or fallback
+load). Pairs are mirrored (mean +- one draw) unless ``proposal.mirrored`` is false.
 """
 from __future__ import annotations
 
@@ -20,15 +22,15 @@ from typing import Any, List, Optional, Tuple
 
 import numpy as np
 
-from . import pibb
+from . import pibb, shape
 from .checker import CheckResult, TrajectoryChecker
 from .errors import FeedbackError, ProposalError, StateError
 from .feedback import CheckedFeedback, Feedback, Kind, pair_rewards, validate_feedback
-from .promp import MovementModel, Trajectory, retime
+from .promp import MovementModel, Trajectory, retime, retime_within_limits
 from .settings import LearnerConfig
 
 STATE_FORMAT = "jaco_teach.learner"
-STATE_VERSION = 1
+STATE_VERSION = 2
 
 
 @dataclass(frozen=True)
@@ -61,8 +63,9 @@ class UpdateResult:
 
 @dataclass(frozen=True)
 class SpeedResult:
-    """``factor`` in effect for the pending pair (the lowest if a movement was clamped), ``requested``
-    the factor asked for, ``note`` why it was clamped ('' otherwise)."""
+    """``factor`` in effect for the pending pair (the lowest of its two movements: the effective factor
+    with the local policy, the clamped one with clamp), ``requested`` the factor asked for, ``note``
+    where and why a movement was slowed ('' otherwise)."""
 
     factor: float
     requested: float
@@ -108,6 +111,7 @@ class Learner:
         self.mean = mean.copy()
         self.chol0 = model.base_chol(config.promp.initial_std)
         self.cov_scale = 1.0
+        self._reset_shape()
         n = model.n_weights
         self.samples = np.zeros((0, n))
         self.rewards = np.zeros(0)
@@ -149,10 +153,37 @@ class Learner:
             out.append(self._timed(q, qd, self.speed))
         return out
 
+    # ----------------------------------------------------------------- exploration shape
+    def _reset_shape(self) -> None:
+        # None stands for Sigma0 itself (the paper's shape), so nothing is stored until it adapts.
+        self.shape: Optional[np.ndarray] = None
+        self.path = np.zeros(self.model.n_weights)
+        self._shape_chol: Optional[np.ndarray] = None
+
+    @property
+    def trace0(self) -> float:
+        """Trace of Sigma0 (rad^2), which an adapted shape keeps."""
+        return float(np.sum(self.chol0 * self.chol0))
+
+    def draw_chol(self) -> np.ndarray:
+        """Lower Cholesky factor (D*K, D*K) of the covariance the next draws use, rad:
+        sqrt(levels[level] * cov_scale) times that of the shape (Sigma0 unless it has adapted)."""
+        if self.shape is None:
+            base = self.chol0
+        else:
+            if self._shape_chol is None:
+                self._shape_chol = np.linalg.cholesky(self.shape)
+            base = self._shape_chol
+        return base * math.sqrt(self.exploration_scale())
+
     # ----------------------------------------------------------------- proposal
     def _timed(self, q: np.ndarray, qd: np.ndarray, speed: float) -> Trajectory:
-        # Clamp policy: lower this movement's factor to its joints' limits and say so. Refuse policy:
+        # Local policy: run at the asked factor and slow down only where a joint would pass its limit
+        # (one sharp velocity peak of a drawn swing then costs only its own stretch of time). Clamp
+        # policy: lower this movement's whole factor to its joints' limits and say so. Refuse policy:
         # keep the asked factor; the checker rejects it and the sample is redrawn.
+        if self.cfg.speed.limit_policy == "local":
+            return retime_within_limits(self.model.t, q, qd, speed, self.checker.vmax)
         smax, j = self.checker.max_speed(qd)
         if speed > smax and self.cfg.speed.limit_policy == "clamp":
             note = f"speed {speed:.2f} limited to {smax:.2f}: joint {j + 1} velocity limit"
@@ -161,8 +192,9 @@ class Learner:
 
     def _check(self, traj: Trajectory) -> CheckResult:
         res = self.checker.check(traj)
-        if res.ok and traj.speed < self.cfg.speed.min:
-            return CheckResult(False, f"would need a speed factor of {traj.speed:.2f}, below the minimum "
+        slowest = traj.speed if traj.slowest is None else traj.slowest
+        if res.ok and slowest < self.cfg.speed.min:
+            return CheckResult(False, f"would need a speed factor of {slowest:.2f}, below the minimum "
                                       f"{self.cfg.speed.min:.2f}, to stay within the velocity limits")
         return res
 
@@ -175,15 +207,21 @@ class Learner:
         """The next pair to show, each movement checked. While a pair awaits feedback, the same pair
         (same id and weights) is returned, so a resumed session shows what it showed before.
 
-        A rejected candidate is redrawn up to ``max_redraws`` times; after that the mean movement is used
+        With ``proposal.mirrored`` the pair is mean + e and mean - e for one draw e (antithetic). A
+        rejected candidate is redrawn independently up to ``max_redraws`` times (so a pair with a redraw is
+        no longer mirrored); after that the mean movement is used
         for that slot if it passes; otherwise :class:`ProposalError` (with the reasons) and no change.
         """
         if self._pending is not None:
             return self._pair_from_pending()
         rng_state = self.rng.bit_generator.state
-        chol = self.chol0 * math.sqrt(self.exploration_scale())
+        chol = self.draw_chol()
         n = self.model.n_weights
-        eps = self.rng.standard_normal((2, n))
+        if self.cfg.proposal.mirrored:
+            e = self.rng.standard_normal((1, n))
+            eps = np.vstack([e, -e])
+        else:
+            eps = self.rng.standard_normal((2, n))
         ws, qs, qds = self.model.sample(self.mean, chol, eps)
         weights = np.empty((2, n))
         redraws = [0, 0]
@@ -261,11 +299,27 @@ class Learner:
         weights, mean = pibb.update(W, R, K, self.cfg.pibb)
         if not (np.all(np.isfinite(mean)) and np.all(np.isfinite(weights))):
             raise FeedbackError("the update produced non-finite values; nothing was changed")
+        ex = self.cfg.exploration
+        if ex.shape_rate > 0:
+            if self.shape is None:
+                base = self.chol0 @ self.chol0.T
+                base = 0.5 * (base + base.T)      # exactly symmetric, whatever the BLAS summation order
+            else:
+                base = self.shape
+            new_shape, new_path = shape.shape_update(base, self.path, mean - self.mean, self.exploration_scale(),
+                                                     ex.shape_rate, ex.path_rate, self.trace0)
+            try:
+                new_chol = np.linalg.cholesky(new_shape)
+            except np.linalg.LinAlgError:
+                raise FeedbackError("the exploration shape lost positive definiteness; nothing was changed") \
+                    from None
         saved = []
         for k in range(2):
             if save[k]:
                 self._fallbacks.append(p.weights[k].copy())
                 saved.append(len(self._fallbacks) - 1)
+        if ex.shape_rate > 0:
+            self.shape, self.path, self._shape_chol = new_shape, new_path, new_chol
         self.samples, self.rewards, self.kinds = W, R, K
         self.mean = mean
         self.cov_scale *= self.cfg.pibb.covariance_decay
@@ -275,7 +329,9 @@ class Learner:
 
     # ----------------------------------------------------------------- demonstration and fallback
     def _restart_from(self, w: np.ndarray) -> None:
+        # A new start forgets the past, the steps that shaped the exploration included.
         self.mean = w.copy()
+        self._reset_shape()
         if self.cfg.pibb.keep_demonstration_sample:
             self.samples = w.reshape(1, -1).copy()
             self.rewards = np.array([self.cfg.pibb.demonstration_reward])
@@ -323,9 +379,9 @@ class Learner:
     def set_speed(self, factor: float) -> SpeedResult:
         """Execution speed factor in [speed.min, speed.max] for the pending and later movements.
 
-        A movement whose joints would pass their velocity limits is clamped to the fastest factor they
-        allow (policy clamp; the note says so) or, with policy refuse, the call is refused when the
-        pending pair would break a limit.
+        A movement whose joints would pass their velocity limits slows where they would (policy local),
+        is clamped as a whole to the fastest factor they allow (policy clamp; the note says either) or,
+        with policy refuse, the call is refused when the pending pair would break a limit.
         """
         lo, hi = self.cfg.speed.min, self.cfg.speed.max
         if isinstance(factor, (bool, np.bool_)) or not isinstance(factor, numbers.Real) \
@@ -356,6 +412,7 @@ class Learner:
             "config": self.cfg.to_dict(),
             "n_dof": self.model.n_dof, "n_basis": self.model.n_basis,
             "mean": self.mean.tolist(), "cov_scale": self.cov_scale,
+            "shape": None if self.shape is None else self.shape.tolist(), "path": self.path.tolist(),
             "samples": self.samples.tolist(), "rewards": self.rewards.tolist(),
             "kinds": [int(k) for k in self.kinds],
             "fallbacks": [w.tolist() for w in self._fallbacks],

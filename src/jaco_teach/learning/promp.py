@@ -7,7 +7,7 @@ afterwards (:func:`retime`), so it is not part of what is learned.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence, Tuple
+from typing import Optional, Sequence, Tuple
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -24,7 +24,9 @@ class Trajectory:
 
     ``t`` (N,) s from the movement's start, ``q`` (N, 6) rad, ``qd`` (N, 6) rad/s. ``speed`` is the
     factor applied, ``requested_speed`` the factor asked for (they differ when it was clamped at a
-    joint's velocity limit; ``note`` then says so).
+    joint's velocity limit; ``note`` then says so). After a local time warp
+    (:func:`retime_within_limits`) ``speed`` is the effective factor over the whole movement and
+    ``slowest`` the lowest local factor; for a uniform factor ``slowest`` is None.
     """
 
     t: np.ndarray
@@ -33,6 +35,7 @@ class Trajectory:
     speed: float = 1.0
     requested_speed: float = 1.0
     note: str = ""
+    slowest: Optional[float] = None
 
     @property
     def duration(self) -> float:
@@ -45,6 +48,45 @@ def retime(t: np.ndarray, q: np.ndarray, qd: np.ndarray, speed: float, requested
     """The same path ``q`` (N, 6) rad run ``speed`` times faster: t (N,) s / speed, qd (N, 6) * speed."""
     return Trajectory(t=t / speed, q=q, qd=qd * speed, speed=float(speed),
                       requested_speed=float(speed if requested is None else requested), note=note)
+
+
+def retime_within_limits(t: np.ndarray, q: np.ndarray, qd: np.ndarray, speed: float,
+                         vmax: np.ndarray) -> Trajectory:
+    """The path ``q`` (N, 6) rad run ``speed`` times faster except where a joint would pass its velocity
+    limit ``vmax`` (6,) rad/s: there the movement slows just enough (a local time warp of the phase).
+
+    ``t`` (N,) s and ``qd`` (N, 6) rad/s describe the movement at speed 1.0. The phase advances at the
+    rate r_i = min(speed, min_j vmax_j / |qd_ij|) at sample i, so every sample's velocity qd_i * r_i is
+    within the limits; each segment takes (t_{i+1} - t_i) / min(r_i, r_{i+1}), so the straight-line
+    velocity between samples (what the driver streams) stays within them as well. The path and the order
+    of the samples are unchanged; only the timing is. The result's ``speed`` is the effective factor
+    (duration at 1.0 / duration now), ``requested_speed`` the asked one, and ``note`` says how much of
+    the movement was slowed and by which joint ('' when nothing was).
+    """
+    t = np.asarray(t, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    vmax = np.asarray(vmax, dtype=float)
+    speed = float(speed)
+    mag = np.abs(qd)
+    with np.errstate(divide="ignore"):
+        # Shaded by 1e-9 like TrajectoryChecker.max_speed, so a slowed sample never fails on rounding.
+        ratio = np.where(mag > 0, vmax * (1.0 - 1e-9) / np.where(mag > 0, mag, 1.0), np.inf)
+    lim = ratio.min(axis=1)
+    rate = np.minimum(speed, lim)
+    seg = np.diff(t) / np.minimum(rate[:-1], rate[1:])
+    tt = np.concatenate([[t[0]], t[0] + np.cumsum(seg)])
+    duration0 = float(t[-1] - t[0])
+    effective = min(duration0 / float(tt[-1] - tt[0]), speed) if tt[-1] > tt[0] else speed
+    slowed = lim < speed
+    note = ""
+    if slowed.any():
+        # Share of the executed time spent slowed, and the joint that set the limit most often.
+        share = float(seg[slowed[:-1] | slowed[1:]].sum() / seg.sum())
+        j = int(np.bincount(np.argmin(ratio[slowed], axis=1), minlength=qd.shape[1]).argmax())
+        note = (f"speed {speed:.2f} slowed at the velocity limits for {100.0 * share:.0f} % of the movement "
+                f"(mostly joint {j + 1}): {effective:.2f} on average")
+    return Trajectory(t=tt, q=np.asarray(q), qd=qd * rate[:, None], speed=effective, requested_speed=speed,
+                      note=note, slowest=float(rate.min()))
 
 
 class MovementModel:

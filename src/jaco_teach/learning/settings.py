@@ -38,6 +38,12 @@ class ExplorationConfig:
 
     levels: tuple = (0.25, 0.5, 1.0, 2.0, 4.0)
     default_level: int = 2
+    # Shape adaptation (not in the paper; 0 = the paper's fixed shape): the draws' covariance is
+    # levels[level] * cov_scale * S, with S = Sigma0 at the start and after a demonstration or fallback
+    # load, and after each update S <- (1 - shape_rate) S + shape_rate p p^T rescaled to Sigma0's trace,
+    # where the path p <- (1 - path_rate) p + sqrt(path_rate (2 - path_rate)) (mean step) / sqrt(scale).
+    shape_rate: float = 0.2
+    path_rate: float = 0.1
 
 
 @dataclass(frozen=True)
@@ -47,7 +53,7 @@ class SpeedConfig:
     min: float = 0.5
     max: float = 2.0
     default: float = 1.0
-    limit_policy: str = "clamp"
+    limit_policy: str = "local"
 
 
 @dataclass(frozen=True)
@@ -68,7 +74,12 @@ class PrompConfig:
 
 @dataclass(frozen=True)
 class ProposalConfig:
+    """How a pair is drawn: ``mirrored`` pairs are mean + e and mean - e (one draw e, antithetic), so the
+    two movements differ along one direction and a preference says which way along it is better;
+    otherwise two independent draws. ``max_redraws`` candidates per movement before giving up."""
+
     max_redraws: int = 25
+    mirrored: bool = True
 
 
 @dataclass(frozen=True)
@@ -162,13 +173,16 @@ def _pibb(s: Mapping[str, Any], where: str) -> PibbConfig:
 
 def _exploration(s: Mapping[str, Any], where: str) -> ExplorationConfig:
     dflt = ExplorationConfig()
-    reject_unknown(s, ["levels", "default_level"], where=where)
+    reject_unknown(s, ["levels", "default_level", "shape_rate", "path_rate"], where=where)
     levels = require_vector(s, "levels", where=where, length=5, default=dflt.levels)
     if any(v <= 0 for v in levels) or any(b <= a for a, b in zip(levels, levels[1:])):
         raise ConfigError(f"{where}: 'levels' must be five positive, increasing multipliers, got {levels}")
     lvl = int(require_number(s, "default_level", where=where, lo=0, hi=4, integer=True,
                              default=dflt.default_level))
-    return ExplorationConfig(levels=tuple(levels), default_level=lvl)
+    # Below 1, so the shape keeps a share of every earlier one and stays positive definite.
+    shape = require_number(s, "shape_rate", where=where, lo=0.0, hi=0.9, default=dflt.shape_rate)
+    path = require_number(s, "path_rate", where=where, lo=0.0, hi=1.0, lo_open=True, default=dflt.path_rate)
+    return ExplorationConfig(levels=tuple(levels), default_level=lvl, shape_rate=shape, path_rate=path)
 
 
 def _speed(s: Mapping[str, Any], where: str) -> SpeedConfig:
@@ -177,7 +191,7 @@ def _speed(s: Mapping[str, Any], where: str) -> SpeedConfig:
     lo = require_number(s, "min", where=where, lo=0.0, lo_open=True, default=dflt.min)
     hi = require_number(s, "max", where=where, lo=lo, default=dflt.max)
     d = require_number(s, "default", where=where, lo=lo, hi=hi, default=dflt.default)
-    pol = require_choice(s, "limit_policy", ["clamp", "refuse"], where=where, default=dflt.limit_policy)
+    pol = require_choice(s, "limit_policy", ["local", "clamp", "refuse"], where=where, default=dflt.limit_policy)
     return SpeedConfig(min=lo, max=hi, default=d, limit_policy=pol)
 
 
@@ -206,9 +220,10 @@ def _positive_vector(s, key, default, where):
 
 
 def _proposal(s: Mapping[str, Any], where: str) -> ProposalConfig:
-    reject_unknown(s, ["max_redraws"], where=where)
+    reject_unknown(s, ["max_redraws", "mirrored"], where=where)
     return ProposalConfig(max_redraws=int(require_number(s, "max_redraws", where=where, lo=0, hi=10000,
-                                                         integer=True, default=ProposalConfig.max_redraws)))
+                                                         integer=True, default=ProposalConfig.max_redraws)),
+                          mirrored=_bool(s, "mirrored", ProposalConfig.mirrored, where))
 
 
 def _checker(s: Mapping[str, Any], where: str) -> CheckerConfig:

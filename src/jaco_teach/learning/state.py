@@ -1,6 +1,8 @@
 """Reading a serialised learner state back (the writer is ``Learner.to_json``), with checks.
 
-Format ``jaco_teach.learner`` version 1: a JSON object with the config, the mean, the base spread, the
+Format ``jaco_teach.learner`` version 2 (version 1 is read too: it predates ``proposal.mirrored``,
+the ``local`` speed policy and the adapted shape, and reads back without them): a JSON object with
+the config, the mean, the base spread, the exploration shape (null = Sigma0) and path, the
 kept samples with rewards and kinds, the fallbacks, the controls, the pending pair, and numpy's PCG64
 state. Anything missing, mis-shaped or non-finite raises :class:`errors.StateError`.
 """
@@ -18,7 +20,7 @@ from .errors import StateError
 from .feedback import Kind
 from .settings import LearnerConfig
 
-_KEYS = {"format", "version", "config", "n_dof", "n_basis", "mean", "cov_scale", "samples",
+_KEYS = {"format", "version", "config", "n_dof", "n_basis", "mean", "cov_scale", "shape", "path", "samples",
          "rewards", "kinds", "fallbacks", "exploration", "speed", "n_updates", "next_pair_id", "pending", "rng"}
 
 
@@ -44,8 +46,19 @@ def decode_state(cls, s: str, model, checker):
         raise StateError(f"learner state is not valid JSON: {exc}") from None
     if not isinstance(d, dict) or d.get("format") != "jaco_teach.learner":
         raise StateError("learner state: not a jaco_teach.learner state")
-    if d.get("version") != 1:
-        raise StateError(f"learner state: version {d.get('version')!r} is not supported (this reader knows 1)")
+    if d.get("version") not in (1, 2):
+        raise StateError(f"learner state: version {d.get('version')!r} is not supported (this reader knows "
+                         f"1 and 2)")
+    if d["version"] == 1 and isinstance(d.get("config"), dict):
+        # Version 1 came before mirrored pairs, the local speed limit and the adapted exploration
+        # shape; what it did not say it did not do, so a resumed version-1 session draws as it drew.
+        conf = dict(d["config"])
+        conf["proposal"] = {"mirrored": False, **dict(conf.get("proposal") or {})}
+        conf["speed"] = {"limit_policy": "clamp", **dict(conf.get("speed") or {})}
+        conf["exploration"] = {"shape_rate": 0.0, **dict(conf.get("exploration") or {})}
+        d["config"] = conf
+        d.setdefault("shape", None)
+        d.setdefault("path", None)
     missing = _KEYS - set(d)
     if missing:
         raise StateError(f"learner state: missing keys {sorted(missing)}")
@@ -65,6 +78,16 @@ def decode_state(cls, s: str, model, checker):
     if not isinstance(cov, float) or not (math.isfinite(cov) and cov > 0):
         raise StateError("learner state: 'cov_scale' must be a positive float")
     obj.cov_scale = cov
+    obj.shape, obj._shape_chol = None, None
+    obj.path = np.zeros(n) if d["path"] is None else _array(d["path"], (n,), "path")
+    if d["shape"] is not None:
+        obj.shape = _array(d["shape"], (n, n), "shape")
+        if not np.array_equal(obj.shape, obj.shape.T):
+            raise StateError("learner state: 'shape' is not symmetric")
+        try:
+            obj._shape_chol = np.linalg.cholesky(obj.shape)
+        except np.linalg.LinAlgError:
+            raise StateError("learner state: 'shape' is not positive definite") from None
     rewards = d["rewards"]
     m = len(rewards) if isinstance(rewards, list) else -1
     if m < 0:

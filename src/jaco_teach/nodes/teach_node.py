@@ -103,8 +103,10 @@ def build_session(settings: Any) -> Session:
         learners = FakeLearnerFactory()
         speed_lo, speed_hi = 0.5, 2.0
     else:
+        from jaco_teach.learning.settings import load_learner_config
         from jaco_teach.study.ports import RealLearnerFactory
-        learners = RealLearnerFactory()
+        path = str(_param("learner_config", "") or "")
+        learners = RealLearnerFactory(load_learner_config(path) if path else None)
         speed_lo, speed_hi = learners.cfg.speed.min, learners.cfg.speed.max
     judge = None
     if _param("judge", settings.judge) == "sim":

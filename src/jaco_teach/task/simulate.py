@@ -3,7 +3,8 @@ model with kinematic execution (no ROS), in parallel over the cores; statistics;
 one session journal per participant (docs/contracts.md format) for ``analyze_study``.
 
 Run: ``scripts/simulate_study --n1 15 --n2 18`` (writes results/sim_study/, journals in
-results/sim_study/journals/). See docs/learner.md.
+results/sim_study/journals/); ``--replications 40`` runs 40 such studies and reports how their figures
+scatter. See docs/learner.md.
 """
 from __future__ import annotations
 
@@ -14,13 +15,15 @@ import multiprocessing as mp
 import os
 import sys
 import time
+from functools import lru_cache
 from pathlib import Path
 from typing import List, Optional, Sequence
 
 import numpy as np
 
+from jaco_teach.config import ConfigError
 from jaco_teach.learning.errors import LearnerError, ProposalError
-from jaco_teach.learning.factory import default_parts, make_learner
+from jaco_teach.learning.factory import default_parts, make_learner, make_parts
 from jaco_teach.learning.feedback import Feedback
 
 from jaco_teach.study.journal import Journal, JournalError, journal_path
@@ -61,9 +64,21 @@ class _SimJournal:
             self.j.close()
 
 
+@lru_cache(maxsize=None)
+def parts_for(learner_config: Optional[str] = None):
+    """The learner's parts from ``learner_config`` (a learner YAML path; None = config/learner.yaml),
+    built once per process."""
+    if learner_config is None:
+        return default_parts()
+    from jaco_teach.kinova.model import ArmModel
+    from jaco_teach.learning.settings import load_learner_config
+    from jaco_teach.task.settings import load_task_config
+    return make_parts(load_learner_config(learner_config), load_task_config(), ArmModel.default())
+
+
 def run_participant(group: int, index: int, seed: int, n_trials: int = 40,
                     journal_dir: Optional[os.PathLike] = None, t0: Optional[float] = None,
-                    all_states: bool = False) -> dict:
+                    all_states: bool = False, learner_config: Optional[str] = None) -> dict:
     """One simulated participant's whole session; returns a JSON-able record.
 
     Per movement (2 per trial): hit, closest distance (m), rest (x, y) m, contact; per trial: the
@@ -78,7 +93,7 @@ def run_participant(group: int, index: int, seed: int, n_trials: int = 40,
     ``learner_state`` is written at the start and the end (``all_states``: after every change, as the
     session does). ``t0``: the simulated session's start, unix s (default now).
     """
-    parts = default_parts()
+    parts = parts_for(learner_config)
     learner = make_learner(seed, parts)
     person = SimulatedParticipant(group, seed + 1, parts.task, participant_params(parts.task.participants),
                                   (parts.config.speed.min, parts.config.speed.max))
@@ -222,15 +237,21 @@ def clear_journal_dir(journal_dir: os.PathLike) -> Path:
 
 def run_study(n1: int, n2: int, n_trials: int = 40, seed: int = 0, jobs: Optional[int] = None,
               progress: bool = True, journal_dir: Optional[os.PathLike] = None,
-              all_states: bool = False) -> List[dict]:
+              all_states: bool = False, learner_config: Optional[str] = None) -> List[dict]:
     """All participants (Group 1 first), in parallel over ``jobs`` processes (default: all cores).
 
     ``journal_dir``: also write one journal per participant there (earlier simulated journals in it are
     replaced, see :func:`clear_journal_dir`); every session starts at the run's start time.
+    ``learner_config``: a learner YAML instead of config/learner.yaml (for instance
+    config/learner_paper.yaml); it is read here first, so a bad file fails before any work starts.
     """
     kw = {}
+    if learner_config is not None:
+        learner_config = str(Path(learner_config).resolve())
+        parts_for(learner_config)
+        kw["learner_config"] = learner_config
     if journal_dir is not None:
-        kw = {"journal_dir": str(clear_journal_dir(journal_dir)), "t0": time.time(), "all_states": all_states}
+        kw.update({"journal_dir": str(clear_journal_dir(journal_dir)), "t0": time.time(), "all_states": all_states})
     tasks = [(1, i + 1, seed * 100003 + 1000 + 2 * i, n_trials, kw) for i in range(n1)]
     tasks += [(2, i + 1, seed * 100003 + 5000 + 2 * i, n_trials, kw) for i in range(n2)]
     jobs = max(1, jobs or os.cpu_count() or 1)
@@ -327,6 +348,70 @@ def _report(summary: dict) -> str:
     return "\n".join(lines)
 
 
+def replicate(n1: int, n2: int, n_trials: int, seeds: Sequence[int], jobs: Optional[int] = None,
+              progress: bool = True, learner_config: Optional[str] = None) -> dict:
+    """Independent simulated studies of the same size, one per seed (no journals): per study the
+    groups' mean first-hit trial and movement, mean hits and the hits test; over the studies the mean,
+    SD and range of each, the share of studies whose Group-2 mean first hit is within 10 trials, and
+    the share with more hits in Group 2 at p < 0.05 (permutation test): the power of a study this size.
+    """
+    rows = []
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(seeds), desc="studies", unit="study", file=sys.stderr)
+    for sd in seeds:
+        recs = run_study(n1, n2, n_trials, int(sd), jobs, progress=False, learner_config=learner_config)
+        summ = summarise(recs, n_trials, int(sd))
+        row = {"seed": int(sd)}
+        for g in ("1", "2"):
+            if g in summ["groups"]:
+                gs = summ["groups"][g]
+                row[f"g{g}_first_hit_trial"] = gs["first_hit_trial"]["mean"]
+                row[f"g{g}_first_hit_movement"] = gs["first_hit_movement"]["mean"]
+                row[f"g{g}_never_hit"] = gs["never_hit"]
+                row[f"g{g}_hits"] = gs["hits"]["mean"]
+        if "hits" in summ["tests"]:
+            t = summ["tests"]["hits"]
+            row["hits_p"] = t["p_permutation"]
+            row["g2_more_hits"] = bool(row["g2_hits"] > row["g1_hits"])
+        rows.append(row)
+        bar and bar.update(1)
+    bar and bar.close()
+    out = {"n1": n1, "n2": n2, "n_trials": n_trials, "seeds": [int(x) for x in seeds], "studies": rows,
+           "over_studies": {}}
+    for key in [k for k in (rows[0] if rows else {}) if k not in ("seed", "g2_more_hits")]:
+        v = np.array([r[key] for r in rows], dtype=float)
+        out["over_studies"][key] = {"mean": float(v.mean()), "sd": float(v.std(ddof=1)) if v.size > 1 else 0.0,
+                                    "min": float(v.min()), "max": float(v.max())}
+    if rows and "g2_first_hit_trial" in rows[0]:
+        out["share_g2_first_hit_within_10_trials"] = float(np.mean([r["g2_first_hit_trial"] <= 10 for r in rows]))
+    if rows and "hits_p" in rows[0]:
+        out["share_g2_more_hits_p_below_0_05"] = float(np.mean([r["g2_more_hits"] and r["hits_p"] < 0.05
+                                                               for r in rows]))
+    return out
+
+
+def _report_replications(rep: dict) -> str:
+    lines = [f"{len(rep['studies'])} studies of {rep['n1']} + {rep['n2']} participants x {rep['n_trials']} trials "
+             f"(seeds {rep['seeds'][0]}..{rep['seeds'][-1]})"]
+    names = {"g2_first_hit_trial": "Group 2 mean first-hit trial", "g1_first_hit_trial": "Group 1 mean first-hit trial",
+             "g2_first_hit_movement": "Group 2 mean first-hit movement",
+             "g1_first_hit_movement": "Group 1 mean first-hit movement",
+             "g2_hits": "Group 2 mean hits", "g1_hits": "Group 1 mean hits"}
+    for key, label in names.items():
+        o = rep["over_studies"].get(key)
+        if o:
+            lines.append(f"{label}: {o['mean']:.2f} over studies (SD {o['sd']:.2f}, {o['min']:.2f}..{o['max']:.2f})")
+    if "share_g2_first_hit_within_10_trials" in rep:
+        lines.append(f"studies whose Group 2 mean first hit is within 10 trials: "
+                     f"{100 * rep['share_g2_first_hit_within_10_trials']:.0f} %")
+    if "share_g2_more_hits_p_below_0_05" in rep:
+        lines.append(f"studies with more hits in Group 2 at p < 0.05 (power): "
+                     f"{100 * rep['share_g2_more_hits_p_below_0_05']:.0f} %")
+    return "\n".join(lines)
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """Command line of scripts/simulate_study."""
     ap = argparse.ArgumentParser(prog="simulate_study", description=__doc__.splitlines()[0])
@@ -342,18 +427,45 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--all-states", action="store_true",
                     help="journal the learner state after every change, as the session does (large files)")
     ap.add_argument("--no-progress", action="store_true")
+    ap.add_argument("--learner-config", type=Path, default=None,
+                    help="learner YAML instead of config/learner.yaml (config/learner_paper.yaml: the paper's "
+                         "learner as literally as it is described)")
+    ap.add_argument("--replications", type=int, default=1,
+                    help="R > 1: run R independent studies (seeds SEED..SEED+R-1, no journals) and report how "
+                         "their group figures scatter; writes OUT/replications.json")
     a = ap.parse_args(argv)
     if a.n1 < 0 or a.n2 < 0 or a.trials < 1:
         ap.error("--n1/--n2 must be >= 0 and --trials >= 1")
+    if a.replications < 1:
+        ap.error("--replications must be >= 1")
     t0 = time.monotonic()
+    lcfg = None if a.learner_config is None else str(a.learner_config)
+    if lcfg is not None:
+        try:
+            parts_for(str(Path(lcfg).resolve()))
+        except (ConfigError, OSError) as exc:
+            print(f"simulate_study: --learner-config {lcfg}: {exc}", file=sys.stderr)
+            return 2
+    if a.replications > 1:
+        rep = replicate(a.n1, a.n2, a.trials, range(a.seed, a.seed + a.replications), a.jobs or None,
+                        progress=not a.no_progress, learner_config=lcfg)
+        rep["learner_config"] = lcfg or "config/learner.yaml"
+        rep["wall_time_s"] = round(time.monotonic() - t0, 2)
+        a.out.mkdir(parents=True, exist_ok=True)
+        with open(a.out / "replications.json", "w") as f:
+            json.dump(rep, f, indent=1)
+        print(_report_replications(rep))
+        print(f"wrote {a.out}/replications.json ({rep['wall_time_s']} s)")
+        return 0
     jdir = None if a.no_journals else (a.journal_dir or a.out / "journals")
     try:
         recs = run_study(a.n1, a.n2, a.trials, a.seed, a.jobs or None, progress=not a.no_progress,
-                         journal_dir=jdir, all_states=a.all_states)
+                         journal_dir=jdir, all_states=a.all_states, learner_config=lcfg)
     except JournalError as exc:
         print(f"simulate_study: {exc}", file=sys.stderr)
         return 2
     summary = summarise(recs, a.trials, a.seed)
+    summary["learner_config"] = lcfg or "config/learner.yaml"
     summary["wall_time_s"] = round(time.monotonic() - t0, 2)
     write_outputs(recs, summary, a.out)
     print(_report(summary))

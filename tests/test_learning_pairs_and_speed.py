@@ -1,0 +1,195 @@
+"""Mirrored pairs and the local speed limit (docs/learner.md, "Better than the paper"), each against
+the first version's behaviour, which stays one setting away."""
+import json
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from jaco_teach.config import ConfigError
+from jaco_teach.learning.factory import default_parts
+from jaco_teach.learning.feedback import Feedback, Preference
+from jaco_teach.learning.learner import Learner
+from jaco_teach.learning.promp import retime, retime_within_limits
+from jaco_teach.learning.settings import LearnerConfig
+
+
+@pytest.fixture(scope="module")
+def parts():
+    return default_parts()
+
+
+def _learner(parts, seed, **changes):
+    cfg = parts.config
+    if "mirrored" in changes:
+        cfg = replace(cfg, proposal=replace(cfg.proposal, mirrored=changes["mirrored"]))
+    if "policy" in changes:
+        cfg = replace(cfg, speed=replace(cfg.speed, limit_policy=changes["policy"]))
+    return Learner(cfg, parts.model, parts.checker, seed, initial_mean=parts.initial_mean.copy())
+
+
+def _clone_rng(lr):
+    rng = np.random.Generator(np.random.PCG64())
+    rng.bit_generator.state = lr.rng.bit_generator.state
+    return rng
+
+
+# ----------------------------------------------------------------------------- mirrored pairs
+def test_shipped_config_draws_mirrored_pairs_and_keeps_the_local_policy(parts):
+    assert parts.config.proposal.mirrored is True
+    assert parts.config.speed.limit_policy == "local"
+
+
+@pytest.mark.parametrize("mirrored", [True, False])
+def test_pairs_are_mirrored_about_the_mean_or_two_independent_draws(parts, mirrored):
+    lr = _learner(parts, 21, mirrored=mirrored)
+    checked = 0
+    for _ in range(8):
+        rng = _clone_rng(lr)
+        if mirrored:                       # one draw e: mean + e and mean - e
+            e = rng.standard_normal((1, parts.model.n_weights))
+            eps = np.vstack([e, -e])
+        else:                              # two draws
+            eps = rng.standard_normal((2, parts.model.n_weights))
+        mean, chol = lr.mean.copy(), lr.draw_chol()
+        p = lr.propose_pair()
+        if p.redraws == (0, 0):
+            np.testing.assert_allclose(p.weights, mean + eps @ chol.T, rtol=0, atol=1e-12)
+            centred = np.allclose(p.weights.mean(axis=0), mean, rtol=0, atol=1e-12)
+            assert centred == mirrored
+            checked += 1
+        lr.give_feedback(p.pair_id, Feedback(Preference.FIRST))
+    assert checked >= 3
+
+
+def test_a_redrawn_slot_of_a_mirrored_pair_still_passes_the_check(parts):
+    # A high exploration level makes rejections common; every shown movement must still be safe.
+    lr = _learner(parts, 4, mirrored=True)
+    lr.set_exploration(4)
+    redrawn = 0
+    for _ in range(10):
+        p = lr.propose_pair()
+        redrawn += sum(p.redraws)
+        for tr in p.trajectories:
+            assert parts.checker.check(tr).ok
+        lr.give_feedback(p.pair_id, Feedback(Preference.NONE))
+    assert redrawn > 0
+
+
+# ----------------------------------------------------------------------------- local speed limit
+def _one_peak(n=201, duration=2.0):
+    # Joint 1 has one sharp velocity peak; the other joints move slowly all the time.
+    t = np.linspace(0.0, duration, n)
+    s = t / duration
+    q = np.zeros((n, 6))
+    q[:, 0] = 0.2 * (s + 0.05 * np.sin(2 * np.pi * s) / (2 * np.pi)) + 0.3 * (np.tanh((s - 0.5) / 0.03) + 1)
+    q[:, 1] = 0.1 * s
+    qd = np.gradient(q, t, axis=0)
+    return t, q, qd
+
+
+def test_local_retiming_below_every_limit_is_the_uniform_retiming():
+    t, q, qd = _one_peak()
+    vmax = np.full(6, 100.0)
+    a, b = retime_within_limits(t, q, qd, 1.7, vmax), retime(t, q, qd, 1.7)
+    np.testing.assert_allclose(a.t, b.t, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(a.qd, b.qd, rtol=1e-12)
+    assert a.speed == pytest.approx(1.7, rel=1e-12) and a.requested_speed == 1.7
+    assert a.note == "" and a.slowest == pytest.approx(1.7)
+
+
+def test_local_retiming_slows_only_at_the_peak_and_keeps_every_limit():
+    t, q, qd = _one_peak()
+    vmax = np.full(6, 2.0)
+    peak = np.abs(qd[:, 0]).max()
+    uniform_max = 2.0 / peak                     # what the clamp policy would run the whole movement at
+    assert uniform_max < 0.5
+    tr = retime_within_limits(t, q, qd, 2.0, vmax)
+    assert np.array_equal(tr.q, q)                                  # same path
+    assert np.all(np.diff(tr.t) > 0)
+    assert np.all(np.abs(tr.qd) <= vmax)                            # samples
+    seg = np.abs(np.diff(tr.q, axis=0)) / np.diff(tr.t)[:, None]
+    assert np.all(seg <= vmax * (1 + 1e-9))                         # straight lines between samples
+    # Away from the peak the asked factor holds exactly; at the peak the limiting joint runs at its limit.
+    free = np.abs(qd[:, 0]) * 2.0 < 2.0
+    assert free.mean() > 0.5
+    np.testing.assert_allclose(tr.qd[free], qd[free] * 2.0, rtol=1e-12)
+    assert np.abs(tr.qd[:, 0]).max() == pytest.approx(2.0, rel=1e-6)
+    # Effective factor: between the slowest local factor and the asked one, far above the uniform clamp.
+    assert tr.slowest == pytest.approx(uniform_max, rel=1e-6)
+    assert tr.slowest < tr.speed < 2.0 and tr.speed > 3 * uniform_max
+    assert tr.speed == pytest.approx((t[-1] - t[0]) / (tr.t[-1] - tr.t[0]))
+    assert "joint 1" in tr.note and "slowed" in tr.note
+
+
+def test_learner_local_policy_runs_the_asked_factor_where_it_can(parts):
+    lr = _learner(parts, 8, policy="local")
+    p = lr.propose_pair()
+    r = lr.set_speed(2.0)
+    assert r.requested == 2.0
+    trajs = lr.trajectories_for(p.weights)
+    assert r.factor == pytest.approx(min(tr.speed for tr in trajs))
+    clamp = _learner(parts, 8, policy="clamp")
+    clamp.set_speed(2.0)
+    for tr, tc in zip(trajs, clamp.trajectories_for(p.weights)):
+        assert parts.checker.check(tr).ok
+        assert tr.requested_speed == 2.0 and tr.speed <= 2.0
+        assert np.array_equal(tr.q, tc.q)
+        # Slowing only where needed is never slower than slowing everything.
+        assert tr.duration <= tc.duration + 1e-12
+        assert tc.speed == pytest.approx(tr.slowest, rel=1e-6)
+    assert "slowed at the velocity limits" in r.note
+
+
+def test_local_policy_refuses_a_movement_that_would_crawl_below_the_minimum(parts):
+    lr = _learner(parts, 8, policy="local")
+    _, q, qd = parts.model.trajectory(parts.initial_mean)
+    crawl = lr._check(retime_within_limits(parts.model.t, q, qd * 40.0, 1.0, parts.checker.vmax))
+    assert not crawl.ok and "below the minimum" in crawl.reason
+
+
+def test_checker_refuses_segments_faster_than_the_arm_and_times_that_do_not_increase(parts):
+    t, q, qd = parts.model.trajectory(parts.initial_mean)
+    ok = retime(t, q, qd, 1.0)
+    assert parts.checker.check(ok).ok
+    # Same samples and sample velocities, but the middle squeezed into a tenth of the time.
+    tt = t.copy()
+    mid = slice(60, 91)
+    tt[mid] = tt[60] + (tt[mid] - tt[60]) * 0.1
+    tt[91:] -= tt[91] - tt[90] - (t[91] - t[90])
+    bad = replace(ok, t=tt)
+    res = parts.checker.check(bad)
+    assert not res.ok and "between t=" in res.reason
+    tt2 = t.copy()
+    tt2[10] = tt2[9]
+    res = parts.checker.check(replace(ok, t=tt2))
+    assert not res.ok and "strictly increasing" in res.reason
+
+
+# ----------------------------------------------------------------------------- configuration and state
+def test_config_rejects_an_unknown_policy_and_a_non_boolean_mirror():
+    d = LearnerConfig().to_dict()
+    d["speed"]["limit_policy"] = "fast"
+    with pytest.raises(ConfigError, match="limit_policy"):
+        LearnerConfig.from_dict(d)
+    d = LearnerConfig().to_dict()
+    d["proposal"]["mirrored"] = "yes"
+    with pytest.raises(ConfigError, match="mirrored"):
+        LearnerConfig.from_dict(d)
+
+
+def test_a_version_1_state_resumes_as_it_drew(parts):
+    lr = _learner(parts, 3)
+    p = lr.propose_pair()
+    lr.give_feedback(p.pair_id, Feedback(Preference.SECOND))
+    d = json.loads(lr.to_json())
+    assert d["version"] == 2
+    d["version"] = 1
+    del d["config"]["proposal"]["mirrored"]
+    d["config"]["speed"]["limit_policy"] = "clamp"       # version 1 always wrote its policy
+    old = Learner.from_json(json.dumps(d), parts.model, parts.checker)
+    assert old.cfg.proposal.mirrored is False and old.cfg.speed.limit_policy == "clamp"
+    np.testing.assert_array_equal(old.mean, lr.mean)
+    # A version-2 state reads back exactly, the new settings included.
+    again = Learner.from_json(lr.to_json(), parts.model, parts.checker)
+    assert again.to_json() == lr.to_json() and again.cfg.proposal.mirrored is True

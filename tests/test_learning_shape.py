@@ -1,0 +1,138 @@
+"""The adapted exploration shape (learning/shape.py), re-derived by hand and inside the learner."""
+import json
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from jaco_teach.learning import shape
+from jaco_teach.learning.errors import StateError
+from jaco_teach.learning.factory import default_parts
+from jaco_teach.learning.feedback import Feedback, Preference
+from jaco_teach.learning.learner import Learner
+
+
+@pytest.fixture(scope="module")
+def parts():
+    return default_parts()
+
+
+def _learner(parts, seed, shape_rate=None):
+    cfg = parts.config
+    if shape_rate is not None:
+        cfg = replace(cfg, exploration=replace(cfg.exploration, shape_rate=shape_rate))
+    return Learner(cfg, parts.model, parts.checker, seed, initial_mean=parts.initial_mean.copy())
+
+
+def test_path_and_shape_worked_by_hand():
+    # c_path = 0.1: sqrt(0.1 * 1.9) = sqrt(0.19); scale 0.25 -> step / 0.5.
+    p = shape.advance_path(np.array([1.0, 0.0]), np.array([0.0, 0.5]), 0.25, 0.1)
+    np.testing.assert_allclose(p, [0.9, math.sqrt(0.19)], rtol=0, atol=1e-15)
+    # (1 - 0.2) diag(1, 3) + 0.2 p p^T, then rescaled to trace 4.
+    s = shape.adapt_shape(np.diag([1.0, 3.0]), np.array([1.0, 2.0]), 0.2, 4.0)
+    raw = np.array([[0.8 + 0.2, 0.4], [0.4, 2.4 + 0.8]])
+    np.testing.assert_allclose(s, raw * (4.0 / 4.2), rtol=0, atol=1e-15)
+    assert np.trace(s) == pytest.approx(4.0, rel=1e-15)
+    # No step and no memory: the shape only shrinks towards its old self, at the same trace.
+    s2, p2 = shape.shape_update(np.diag([1.0, 3.0]), np.zeros(2), np.zeros(2), 1.0, 0.2, 0.1, 4.0)
+    np.testing.assert_allclose(s2, np.diag([1.0, 3.0]), rtol=0, atol=1e-15)
+    assert not p2.any()
+
+
+def test_one_update_adapts_the_shape_to_the_mean_step(parts):
+    lr = _learner(parts, 12)
+    ex = parts.config.exploration
+    assert lr.shape is None and ex.shape_rate > 0            # shipped: adapts, starting from Sigma0
+    sigma0 = lr.chol0 @ lr.chol0.T
+    before, scale = lr.mean.copy(), lr.exploration_scale()
+    p = lr.propose_pair()
+    lr.give_feedback(p.pair_id, Feedback(Preference.FIRST))
+    step = lr.mean - before
+    path = math.sqrt(ex.path_rate * (2 - ex.path_rate)) * step / math.sqrt(scale)
+    want = (1 - ex.shape_rate) * 0.5 * (sigma0 + sigma0.T) + ex.shape_rate * np.outer(path, path)
+    want *= np.trace(sigma0) / np.trace(want)
+    np.testing.assert_allclose(lr.path, path, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(lr.shape, want, rtol=1e-10, atol=1e-15)
+    assert np.array_equal(lr.shape, lr.shape.T)
+    # The size is still the paper's: the draws' total variance is levels * 0.973^n * trace(Sigma0).
+    c = lr.draw_chol()
+    assert np.sum(c * c) == pytest.approx(lr.exploration_scale() * np.trace(sigma0), rel=1e-10)
+    # Along the step the draws now spread more than Sigma0 would, at the same total.
+    u = step / np.linalg.norm(step)
+    assert u @ lr.shape @ u > u @ sigma0 @ u
+    # And the next draws come from it.
+    rng = np.random.Generator(np.random.PCG64())
+    rng.bit_generator.state = lr.rng.bit_generator.state
+    e = rng.standard_normal(parts.model.n_weights)
+    mean = lr.mean.copy()
+    nxt = lr.propose_pair()
+    if nxt.redraws == (0, 0):
+        np.testing.assert_allclose(nxt.weights[0], mean + c @ e, rtol=0, atol=1e-12)
+
+
+def test_the_total_spread_still_decreases_at_every_update(parts):
+    lr = _learner(parts, 5)
+    totals = []
+    for pref in (Preference.FIRST, Preference.SECOND, Preference.FIRST, Preference.BOTH, Preference.NONE):
+        c = lr.draw_chol()
+        totals.append(float(np.sum(c * c)))
+        p = lr.propose_pair()
+        lr.give_feedback(p.pair_id, Feedback(pref))
+    assert all(b < a for a, b in zip(totals, totals[1:]))
+
+
+def test_shape_rate_zero_is_the_papers_fixed_shape(parts):
+    lr = _learner(parts, 5, shape_rate=0.0)
+    for pref in (Preference.FIRST, Preference.SECOND, Preference.FIRST):
+        p = lr.propose_pair()
+        lr.give_feedback(p.pair_id, Feedback(pref))
+        assert lr.shape is None
+        np.testing.assert_array_equal(lr.draw_chol(), lr.chol0 * math.sqrt(lr.exploration_scale()))
+
+
+def test_a_demonstration_and_a_fallback_load_forget_the_shape(parts):
+    lr = _learner(parts, 6)
+    p = lr.propose_pair()
+    lr.give_feedback(p.pair_id, Feedback(Preference.FIRST, save_fallback=(True, False)))
+    p = lr.propose_pair()
+    lr.give_feedback(p.pair_id, Feedback(Preference.SECOND))
+    assert lr.shape is not None and lr.path.any()
+    lr.load_fallback()
+    assert lr.shape is None and not lr.path.any()
+    p = lr.propose_pair()
+    lr.give_feedback(p.pair_id, Feedback(Preference.FIRST))
+    assert lr.shape is not None
+    t, q, _ = parts.model.trajectory(parts.initial_mean)
+    lr.demonstrate(t, q)
+    assert lr.shape is None and not lr.path.any()
+
+
+def test_an_adapted_state_round_trips_and_resumes_bit_for_bit(parts):
+    lr = _learner(parts, 9)
+    for pref in (Preference.FIRST, Preference.SECOND, Preference.FIRST):
+        p = lr.propose_pair()
+        lr.give_feedback(p.pair_id, Feedback(pref))
+    back = Learner.from_json(lr.to_json(), parts.model, parts.checker)
+    assert back.to_json() == lr.to_json()
+    np.testing.assert_array_equal(back.draw_chol(), lr.draw_chol())
+    a, b = lr.propose_pair(), back.propose_pair()
+    np.testing.assert_array_equal(a.weights, b.weights)
+
+
+@pytest.mark.parametrize("damage, words", [
+    (lambda d: d.__setitem__("shape", [[1.0]]), "shape"),
+    (lambda d: d["shape"][0].__setitem__(1, d["shape"][0][1] + 1e-3), "symmetric"),
+    (lambda d: d.__setitem__("shape", (-np.eye(60)).tolist()), "positive definite"),
+    (lambda d: d.__setitem__("path", [0.0] * 3), "path"),
+    (lambda d: d.__setitem__("path", [float("nan")] * 60), "path"),
+])
+def test_a_damaged_shape_is_refused_by_name(parts, damage, words):
+    lr = _learner(parts, 9)
+    p = lr.propose_pair()
+    lr.give_feedback(p.pair_id, Feedback(Preference.FIRST))
+    d = json.loads(lr.to_json())
+    damage(d)
+    s = json.dumps(d)
+    with pytest.raises(StateError, match=words):
+        Learner.from_json(s, parts.model, parts.checker)
