@@ -214,8 +214,8 @@ def test_clamped_speed_shows_a_note_and_the_speed_in_force(qtbot, fake_factory, 
     qtbot.waitUntil(lambda: w.notice_label.isVisible())
     # Six quick presses are one request, sent when the keys rest (not six journaled ones).
     assert calls_named(fake, "set_speed") == [(pytest.approx(1.6),)]
-    assert "joint 2 velocity limit" in w.notice_label.text()
-    assert w.notice_label.text().startswith("Geschwindigkeit angepasst:")
+    # The learner's English note, said in German with German numbers.
+    assert w.notice_label.text() == "Geschwindigkeit angepasst: 1,60 × gewünscht, wegen Gelenk 2 auf 1,42 × begrenzt"
     assert w.central.speed_value.text() == "1,42 × Normaltempo"     # German number format
     # Back below the limit: the note goes away.
     for _ in range(6):

@@ -63,7 +63,7 @@ def test_group2_trial_lands_in_the_journal(qtbot, session_client, participant):
         qtbot.keyClick(w.central.speed, Qt.Key_Right)
     qtbot.waitUntil(lambda: w.runner.pending == 0, timeout=10000)
     qtbot.waitUntil(lambda: w.notice_label.isVisible(), timeout=10000)
-    assert "limited to 1.5" in w.notice_label.text()
+    assert "auf 1,50 × begrenzt" in w.notice_label.text()
     # The slider shows the speed the session reports (here the participant's request; the note
     # says what is in force).
     shown = f"{session.state().speed:.2f}".replace(".", ",") + " × Normaltempo"

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from typing import Any, Optional
 
-from PyQt5.QtCore import QEvent, Qt, pyqtSignal
+from PyQt5.QtCore import QEvent, QLocale, Qt, pyqtSignal
 from PyQt5.QtWidgets import (QGridLayout, QHBoxLayout, QLabel, QPushButton, QSizePolicy,
                              QVBoxLayout, QWidget)
 
@@ -23,6 +23,7 @@ from .calls import CallRunner
 from .central_panel import CentralPanel
 from .movement_panel import MARKS, MovementPanel
 from .settings import GuiSettings, load_settings
+from .speed_note import parse_speed_note
 from .state_bridge import StateBridge
 from . import keys
 from .style import stylesheet
@@ -190,6 +191,28 @@ class ParticipantWindow(QWidget):
             return self.tr("Pause. Bitte warten.")
         return self.tr("Geschafft! Vielen Dank für Ihre Teilnahme.")
 
+    def _speed_note(self, note: str) -> str:
+        """The learner's speed note in the window's language (a note it does not know: as it is)."""
+        parts = parse_speed_note(note)
+        if parts is None:
+            return note
+        num = lambda v: QLocale().toString(float(v), "f", 2)  # noqa: E731
+        out = []
+        for p in parts:
+            if p.kind == "slowed":
+                text = self.tr("{a} × gewünscht, für {p} % der Bewegung an den Gelenkgrenzen langsamer "
+                               "(vor allem Gelenk {j}), im Mittel {e} ×").format(
+                    a=num(p.requested), p=QLocale().toString(float(p.share), "f", 0), j=p.joint, e=num(p.factor))
+            elif p.joint is not None:
+                text = self.tr("{a} × gewünscht, wegen Gelenk {j} auf {b} × begrenzt").format(
+                    a=num(p.requested), j=p.joint, b=num(p.factor))
+            else:
+                text = self.tr("{a} × gewünscht, wegen der Gelenkgrenzen auf {b} × begrenzt").format(
+                    a=num(p.requested), b=num(p.factor))
+            out.append(self.tr("Bewegung {k}: {text}").format(k=p.movement, text=text)
+                       if p.movement is not None else text)
+        return "; ".join(out)
+
     def changeEvent(self, event: QEvent) -> None:  # noqa: N802
         if event.type() == QEvent.LanguageChange:
             self.retranslate()
@@ -256,7 +279,8 @@ class ParticipantWindow(QWidget):
             self.load_fallback.setEnabled(allowed("load_fallback") and free)
 
         note = st.speed_note if st is not None else ""
-        self.notice_label.setText(self.tr("Geschwindigkeit angepasst: {note}").format(note=note) if note else "")
+        self.notice_label.setText(self.tr("Geschwindigkeit angepasst: {note}").format(note=self._speed_note(note))
+                                  if note else "")
         self.notice_label.setVisible(bool(note))
         mismatch = ""
         if st is not None and st.group != self.group:

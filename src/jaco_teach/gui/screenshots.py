@@ -53,7 +53,7 @@ def render(out_dir: Path) -> List[Path]:
             w.runner.wait(3000)
             shoot(w, f"participant_g{group}_{lang}.png")
         # While the arm shows movement 1, with a speed slowed at a joint limit: everything disabled, the
-        # note shown (the learner's wording).
+        # note shown (the learner's wording, which the window translates).
         fake = FakeTeachClient(participant="P07", group=2, lang=lang)
         fake.start_session()
         fake.set_state(trial=7, pair_id=6, phase=Phase.EXECUTING_1, playing=1, speed=1.8,

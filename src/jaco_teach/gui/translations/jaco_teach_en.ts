@@ -503,6 +503,26 @@
         <translation>Speed adjusted: {note}</translation>
     </message>
     <message>
+        <location filename="../participant.py" line="201" />
+        <source>{a} × gewünscht, für {p} % der Bewegung an den Gelenkgrenzen langsamer (vor allem Gelenk {j}), im Mittel {e} ×</source>
+        <translation>{a} × asked, slower at the joint limits for {p} % of the movement (mostly joint {j}), {e} × on average</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="205" />
+        <source>{a} × gewünscht, wegen Gelenk {j} auf {b} × begrenzt</source>
+        <translation>{a} × asked, limited to {b} × by joint {j}</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="208" />
+        <source>{a} × gewünscht, wegen der Gelenkgrenzen auf {b} × begrenzt</source>
+        <translation>{a} × asked, limited to {b} × by the joint limits</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="210" />
+        <source>Bewegung {k}: {text}</source>
+        <translation>Movement {k}: {text}</translation>
+    </message>
+    <message>
         <location filename="../participant.py" line="259" />
         <source>Diese Oberfläche ist für Gruppe {a}, die Sitzung läuft aber mit Gruppe {b}. Bitte die Versuchsleitung rufen.</source>
         <translation>This screen is for group {a}, but the session runs with group {b}. Please call the experimenter.</translation>
