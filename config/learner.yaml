@@ -62,3 +62,6 @@ checker:
   near_ball_radius: 0.15        # m, horizontal radius around the ball where the head may go lower
   near_ball_clearance: 0.005    # m, the head's lowest height above the table near the ball
   flange_clearance: 0.10        # m, end-effector origin above the table everywhere
+  # rad/s^2, every joint's acceleration along the streamed path (200 deg/s^2: Kinova's base figure, and
+  # the fake arm's position-loop bound in config/fake_arm.yaml). The speed factor respects it too.
+  acceleration_limit: 3.4906585

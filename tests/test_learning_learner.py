@@ -166,7 +166,7 @@ def test_exploration_decreases_over_time_at_every_level(parts, level):
     lr = Learner(cfg, parts.model, parts.checker, 3, initial_mean=parts.initial_mean.copy())
     lr.set_exploration(level)
     scales, checked = [], 0
-    for _ in range(6):
+    for _ in range(10):
         rng = np.random.Generator(np.random.PCG64())
         rng.bit_generator.state = lr.rng.bit_generator.state
         e = rng.standard_normal((1, parts.model.n_weights))
@@ -182,7 +182,7 @@ def test_exploration_decreases_over_time_at_every_level(parts, level):
         lr.give_feedback(p.pair_id, fb(Preference.NONE))
     assert checked >= 2
     assert all(b < a for a, b in zip(scales, scales[1:]))
-    assert scales[-1] == pytest.approx(parts.config.exploration.levels[level] * 0.973 ** 5)
+    assert scales[-1] == pytest.approx(parts.config.exploration.levels[level] * 0.973 ** 9)
     # Draws themselves: the covariance that makes them shrinks at every step (checked on the factor).
     c0 = lr.chol0 * math.sqrt(scales[0])
     c5 = lr.chol0 * math.sqrt(scales[-1])

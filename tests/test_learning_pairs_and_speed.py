@@ -10,7 +10,7 @@ from jaco_teach.config import ConfigError
 from jaco_teach.learning.factory import default_parts
 from jaco_teach.learning.feedback import Feedback, Preference
 from jaco_teach.learning.learner import Learner
-from jaco_teach.learning.promp import retime, retime_within_limits
+from jaco_teach.learning.promp import retime, retime_within_limits, streamed_accelerations
 from jaco_teach.learning.settings import LearnerConfig
 
 
@@ -136,9 +136,9 @@ def test_learner_local_policy_runs_the_asked_factor_where_it_can(parts):
         assert tr.requested_speed == 2.0 and tr.speed <= 2.0
         assert np.array_equal(tr.q, tc.q)
         # Slowing only where needed is never slower than slowing everything.
-        assert tr.duration <= tc.duration + 1e-12
-        assert tc.speed == pytest.approx(tr.slowest, rel=1e-6)
-    assert "slowed at the velocity limits" in r.note
+        assert tr.duration <= tc.duration * (1 + 1e-9)
+        assert tr.slowest >= tc.speed * (1 - 1e-9)
+    assert "slowed at the" in r.note and "limits" in r.note
 
 
 def test_local_policy_refuses_a_movement_that_would_crawl_below_the_minimum(parts):
@@ -193,3 +193,57 @@ def test_a_version_1_state_resumes_as_it_drew(parts):
     # A version-2 state reads back exactly, the new settings included.
     again = Learner.from_json(lr.to_json(), parts.model, parts.checker)
     assert again.to_json() == lr.to_json() and again.cfg.proposal.mirrored is True
+
+
+# ----------------------------------------------------------------------------- acceleration limit
+def _wiggle(n=301, duration=3.0):
+    # Slow on average but with a quick small wiggle of joint 4: fine for the velocity limit at 2x, too
+    # hard for the acceleration limit there.
+    t = np.linspace(0.0, duration, n)
+    q = np.zeros((n, 6))
+    q[:, 3] = 0.3 * t / duration + 0.004 * np.sin(2 * np.pi * 4.0 * t)
+    return t, q, np.gradient(q, t, axis=0)
+
+
+def test_streamed_accelerations_of_a_parabola_are_its_second_derivative():
+    t = np.sort(np.random.default_rng(3).uniform(0.0, 2.0, 50))
+    q = np.zeros((50, 6))
+    q[:, 2] = 0.7 * t ** 2
+    a = streamed_accelerations(t, q)
+    assert a.shape == (48, 6)
+    np.testing.assert_allclose(a[:, 2], 1.4, rtol=1e-9)
+    assert not a[:, [0, 1, 3, 4, 5]].any()
+
+
+def test_local_retiming_keeps_the_acceleration_limit_by_lowering_its_cap():
+    t, q, qd = _wiggle()
+    vmax, amax = np.full(6, 10.0), np.full(6, 3.0)
+    free = retime_within_limits(t, q, qd, 2.0, vmax)
+    assert np.abs(streamed_accelerations(free.t, free.q)).max() > 3.0     # what it would ask without
+    tr = retime_within_limits(t, q, qd, 2.0, vmax, amax)
+    peak = np.abs(streamed_accelerations(tr.t, tr.q)).max()
+    assert peak <= 3.0 and peak > 3.0 * (1 - 1e-2)                        # the largest cap that fits
+    assert tr.speed < 2.0 and "acceleration limits" in tr.note and "joint 4" in tr.note
+    # A generous limit changes nothing.
+    same = retime_within_limits(t, q, qd, 2.0, vmax, np.full(6, 1e6))
+    np.testing.assert_array_equal(same.t, free.t)
+
+
+def test_checker_refuses_an_acceleration_beyond_the_limit_and_the_clamp_says_which_limit(parts):
+    t, q, qd = parts.model.trajectory(parts.initial_mean)
+    ok = retime(t, q, qd, 1.0)
+    assert parts.checker.check(ok).ok
+    sa, j = parts.checker.max_speed_for_acceleration(t, q)
+    assert 1.0 < sa < 10.0
+    acc = np.abs(streamed_accelerations(t / sa, q))
+    assert acc.max() <= parts.checker.amax.max() and acc.max() > parts.checker.amax.max() * (1 - 1e-6)
+    wig_t, wig_q, wig_qd = _wiggle()
+    wig_q = wig_q + q[0]                                  # a pose the arm can hold, far from the table
+    res = parts.checker.check(retime(wig_t, wig_q, wig_qd, 3.0))
+    assert not res.ok and "accelerates at" in res.reason and "joint 4" in res.reason
+    # The clamp policy on the learner's own timing grid (151 samples over 3 s, as the wiggle's even rows).
+    lr = _learner(parts, 8, policy="clamp")
+    qq = wig_q[::2]
+    assert qq.shape[0] == parts.model.t.size
+    slow = lr._timed(qq, np.gradient(qq, parts.model.t, axis=0), 2.0)
+    assert slow.speed < 2.0 and "acceleration limit" in slow.note and "joint 4" in slow.note

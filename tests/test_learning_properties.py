@@ -34,8 +34,11 @@ action = st.one_of(
 def in_hull(x, pts):
     """True when x (d,) is a convex combination of the rows of pts (n, d)."""
     n = pts.shape[0]
-    a_eq = np.vstack([pts.T, np.ones((1, n))])
-    b_eq = np.concatenate([x, [1.0]])
+    # Centred on the points: ProMP weights sit near 5 rad while they differ by hundredths, and HiGHS
+    # calls the uncentred equalities infeasible within its tolerances.
+    c = pts.mean(axis=0)
+    a_eq = np.vstack([(pts - c).T, np.ones((1, n))])
+    b_eq = np.concatenate([x - c, [1.0]])
     res = linprog(np.zeros(n), A_eq=a_eq, b_eq=b_eq, bounds=[(0, None)] * n, method="highs")
     return res.status == 0
 

@@ -38,6 +38,14 @@ def test_the_clamp_policys_note_and_the_fake_learners_parse():
     assert parse_speed_note(note) == [SpeedNotePart("limited", round(lr.speed_cap + 0.4, 6), factor, None, None, None)]
 
 
+def test_the_acceleration_wordings_parse_too():
+    assert parse_speed_note("speed 2.00 slowed at the velocity and acceleration limits for 100 % of the "
+                            "movement (mostly joint 5): 1.41 on average") == [
+        SpeedNotePart("slowed", 2.0, 1.41, 5, 100.0, None)]
+    assert parse_speed_note("movement 2: speed 2.00 limited to 1.04: joint 6 acceleration limit") == [
+        SpeedNotePart("limited", 2.0, 1.04, 6, None, 2)]
+
+
 @pytest.mark.parametrize("note", ["", "   ", "speed 2.00 is too fast", "movement 1: speed 1.80 limited to 1.42: "
                                   "joint 2 velocity limit; movement 2: something else"])
 def test_a_note_it_does_not_know_is_none(note):

@@ -13,9 +13,9 @@ from dataclasses import dataclass
 from typing import List, Optional
 
 _NUM = r"([0-9]+(?:\.[0-9]+)?)"
-_SLOWED = re.compile(rf"speed {_NUM} slowed at the velocity limits for {_NUM} % of the movement "
-                     rf"\(mostly joint ([0-9]+)\): {_NUM} on average")
-_LIMITED = re.compile(rf"speed {_NUM} limited to {_NUM}: joint (?:([0-9]+) )?velocity limit")
+_SLOWED = re.compile(rf"speed {_NUM} slowed at the (?:velocity|acceleration|velocity and acceleration) limits "
+                     rf"for {_NUM} % of the movement \(mostly joint ([0-9]+)\): {_NUM} on average")
+_LIMITED = re.compile(rf"speed {_NUM} limited to {_NUM}: joint (?:([0-9]+) )?(?:velocity|acceleration) limit")
 _MOVEMENT = re.compile(r"movement ([0-9]+): (.*)")
 
 

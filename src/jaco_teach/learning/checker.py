@@ -2,7 +2,8 @@
 
 Checks, in this order: finite values; joint position limits (minus ``joint_margin``); joint velocity
 limits (times ``velocity_margin``) after the speed factor at every sample, and the arm's own velocity
-limits on the straight segments between samples (strictly increasing times); the end-effector origin above the table by
+limits on the straight segments between samples (strictly increasing times) and their accelerations
+within ``acceleration_limit``; the end-effector origin above the table by
 ``flange_clearance``; and the club head above the table by ``head_clearance``, except within
 ``near_ball_radius`` (horizontal) of the ball, where it may go down to ``near_ball_clearance`` to
 strike. Positions come from the arm model's forward kinematics (the compiled extension).
@@ -14,7 +15,7 @@ from typing import Tuple
 
 import numpy as np
 
-from .promp import Trajectory
+from .promp import Trajectory, streamed_accelerations
 from .settings import CheckerConfig
 
 
@@ -43,6 +44,7 @@ class TrajectoryChecker:
         self.upper = np.asarray(arm.upper, dtype=float) - cfg.joint_margin
         self.vmax = np.asarray(arm.max_velocity, dtype=float) * cfg.velocity_margin
         self.vmax_segment = np.asarray(arm.max_velocity, dtype=float)
+        self.amax = np.full(len(self.vmax), float(cfg.acceleration_limit))
 
     @classmethod
     def from_config(cls, arm, cfg: CheckerConfig, task) -> "TrajectoryChecker":
@@ -63,6 +65,18 @@ class TrajectoryChecker:
         if not np.isfinite(ratio[j]):
             return float("inf"), -1
         return float(ratio[j]) * (1.0 - 1e-9), j
+
+    def max_speed_for_acceleration(self, t: np.ndarray, q: np.ndarray) -> Tuple[float, int]:
+        """Largest uniform speed factor keeping the streamed accelerations of ``q`` (N, 6) rad at times
+        ``t`` (N,) s (speed 1.0) within ``acceleration_limit`` (they scale with the factor squared), and
+        the 0-based joint that sets it (inf, -1 for a movement that never accelerates). Shaded by 1e-9."""
+        peak = np.max(np.abs(streamed_accelerations(t, q)), axis=0)
+        with np.errstate(divide="ignore"):
+            ratio = np.where(peak > 0, self.amax / np.where(peak > 0, peak, 1.0), np.inf)
+        j = int(np.argmin(ratio))
+        if not np.isfinite(ratio[j]):
+            return float("inf"), -1
+        return float(np.sqrt(ratio[j])) * (1.0 - 1e-9), j
 
     def head_positions(self, q: np.ndarray) -> np.ndarray:
         """Club head positions (N, 3) m in the base frame for joint angles q (N, 6) rad."""
@@ -96,6 +110,12 @@ class TrajectoryChecker:
             i, j = np.argwhere(over)[0]
             return CheckResult(False, f"joint {j + 1} moves at {seg[i, j]:.3f} rad/s between t={t[i]:.2f} s "
                                       f"and t={t[i + 1]:.2f} s, beyond its limit {self.vmax_segment[j]:.3f} rad/s")
+        acc = np.abs(streamed_accelerations(t, q))
+        over = acc > self.amax
+        if over.any():
+            i, j = np.argwhere(over)[0]
+            return CheckResult(False, f"joint {j + 1} accelerates at {acc[i, j]:.2f} rad/s^2 at t={t[i + 1]:.2f} s, "
+                                      f"beyond its limit {self.amax[j]:.2f} rad/s^2")
         flange, _ = self.arm.fk_batch(np.ascontiguousarray(q, dtype=float))
         fz = np.asarray(flange)[:, 2] - self.table_z
         bad = fz < self.cfg.flange_clearance

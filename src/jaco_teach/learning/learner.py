@@ -182,11 +182,14 @@ class Learner:
         # (one sharp velocity peak of a drawn swing then costs only its own stretch of time). Clamp
         # policy: lower this movement's whole factor to its joints' limits and say so. Refuse policy:
         # keep the asked factor; the checker rejects it and the sample is redrawn.
+        # Both respect the joints' acceleration limit as well (a faster swing accelerates harder).
         if self.cfg.speed.limit_policy == "local":
-            return retime_within_limits(self.model.t, q, qd, speed, self.checker.vmax)
-        smax, j = self.checker.max_speed(qd)
+            return retime_within_limits(self.model.t, q, qd, speed, self.checker.vmax, self.checker.amax)
+        sv, jv = self.checker.max_speed(qd)
+        sa, ja = self.checker.max_speed_for_acceleration(self.model.t, q)
+        smax, j, what = (sv, jv, "velocity") if sv <= sa else (sa, ja, "acceleration")
         if speed > smax and self.cfg.speed.limit_policy == "clamp":
-            note = f"speed {speed:.2f} limited to {smax:.2f}: joint {j + 1} velocity limit"
+            note = f"speed {speed:.2f} limited to {smax:.2f}: joint {j + 1} {what} limit"
             return retime(self.model.t, q, qd, smax, requested=speed, note=note)
         return retime(self.model.t, q, qd, speed)
 

@@ -50,20 +50,46 @@ def retime(t: np.ndarray, q: np.ndarray, qd: np.ndarray, speed: float, requested
                       requested_speed=float(speed if requested is None else requested), note=note)
 
 
-def retime_within_limits(t: np.ndarray, q: np.ndarray, qd: np.ndarray, speed: float,
-                         vmax: np.ndarray) -> Trajectory:
+def streamed_accelerations(t: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Joint accelerations (N-2, 6) rad/s^2 at the inner samples 1..N-2 of the straight segments the
+    driver streams through ``q`` (N, 6) rad at times ``t`` (N,) s: the change of segment velocity at a
+    sample over half the two segments' time.
+
+    The ends are left out on purpose: a ProMP movement starts and ends with a small velocity (a few
+    deg/s, the Gaussian basis does not vanish there), and counted over one 20 ms sample that step would
+    read as an acceleration the arm's own position loop in fact spreads out."""
+    t = np.asarray(t, dtype=float)
+    q = np.asarray(q, dtype=float)
+    dt = np.diff(t)
+    v = np.diff(q, axis=0) / dt[:, None]
+    return (v[1:] - v[:-1]) / (0.5 * (dt[1:] + dt[:-1]))[:, None]
+
+
+def _warp(t: np.ndarray, lim: np.ndarray, cap: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # Phase rate per sample, segment durations and the warped times for a cap on the rate.
+    rate = np.minimum(cap, lim)
+    seg = np.diff(t) / np.minimum(rate[:-1], rate[1:])
+    return rate, seg, np.concatenate([[t[0]], t[0] + np.cumsum(seg)])
+
+
+def retime_within_limits(t: np.ndarray, q: np.ndarray, qd: np.ndarray, speed: float, vmax: np.ndarray,
+                         amax: Optional[np.ndarray] = None) -> Trajectory:
     """The path ``q`` (N, 6) rad run ``speed`` times faster except where a joint would pass its velocity
     limit ``vmax`` (6,) rad/s: there the movement slows just enough (a local time warp of the phase).
 
     ``t`` (N,) s and ``qd`` (N, 6) rad/s describe the movement at speed 1.0. The phase advances at the
-    rate r_i = min(speed, min_j vmax_j / |qd_ij|) at sample i, so every sample's velocity qd_i * r_i is
+    rate r_i = min(c, min_j vmax_j / |qd_ij|) at sample i, so every sample's velocity qd_i * r_i is
     within the limits; each segment takes (t_{i+1} - t_i) / min(r_i, r_{i+1}), so the straight-line
-    velocity between samples (what the driver streams) stays within them as well. The path and the order
-    of the samples are unchanged; only the timing is. The result's ``speed`` is the effective factor
-    (duration at 1.0 / duration now), ``requested_speed`` the asked one, and ``note`` says how much of
-    the movement was slowed and by which joint ('' when nothing was).
+    velocity between samples (what the driver streams) stays within them as well. The cap c is
+    ``speed``, unless the streamed accelerations (:func:`streamed_accelerations`) would then pass
+    ``amax`` (6,) rad/s^2: then c is the largest cap (bisection, to 0.1 % of ``speed``) that keeps them
+    within it. The path and the order of the samples are unchanged; only the timing is. The result's
+    ``speed`` is the effective factor (duration at 1.0 / duration now), ``requested_speed`` the asked
+    one, ``slowest`` the lowest local factor, and ``note`` says how much of the movement was slowed, at
+    which limits and mostly by which joint ('' when nothing was).
     """
     t = np.asarray(t, dtype=float)
+    q = np.asarray(q, dtype=float)
     qd = np.asarray(qd, dtype=float)
     vmax = np.asarray(vmax, dtype=float)
     speed = float(speed)
@@ -72,20 +98,44 @@ def retime_within_limits(t: np.ndarray, q: np.ndarray, qd: np.ndarray, speed: fl
         # Shaded by 1e-9 like TrajectoryChecker.max_speed, so a slowed sample never fails on rounding.
         ratio = np.where(mag > 0, vmax * (1.0 - 1e-9) / np.where(mag > 0, mag, 1.0), np.inf)
     lim = ratio.min(axis=1)
-    rate = np.minimum(speed, lim)
-    seg = np.diff(t) / np.minimum(rate[:-1], rate[1:])
-    tt = np.concatenate([[t[0]], t[0] + np.cumsum(seg)])
+    rate, seg, tt = _warp(t, lim, speed)
+    cap, acc_joint = speed, None
+    if amax is not None:
+        amax = np.asarray(amax, dtype=float)
+        over = lambda times: np.abs(streamed_accelerations(times, q)) / amax  # noqa: E731
+        peak = over(tt)
+        if peak.max() > 1.0:
+            acc_joint = int(np.unravel_index(np.argmax(peak), peak.shape)[1])
+            # A uniform factor within both limits is always feasible (accelerations scale with its
+            # square), so the search never ends below what slowing the whole movement would give.
+            a1 = np.abs(streamed_accelerations(t, q)).max(axis=0)
+            with np.errstate(divide="ignore"):
+                uniform = float(np.sqrt(np.min(np.where(a1 > 0, amax / np.where(a1 > 0, a1, 1.0), np.inf))))
+            lo, hi = min(speed, float(lim.min()), uniform * (1.0 - 1e-9)), speed
+            while hi - lo > 1e-3 * speed:      # 0.1 %: finer costs time and changes nothing one sees
+                mid = 0.5 * (lo + hi)
+                if over(_warp(t, lim, mid)[2]).max() <= 1.0:
+                    lo = mid
+                else:
+                    hi = mid
+            cap = lo
+            rate, seg, tt = _warp(t, lim, cap)
     duration0 = float(t[-1] - t[0])
     effective = min(duration0 / float(tt[-1] - tt[0]), speed) if tt[-1] > tt[0] else speed
-    slowed = lim < speed
+    slowed = rate < speed
     note = ""
     if slowed.any():
         # Share of the executed time spent slowed, and the joint that set the limit most often.
         share = float(seg[slowed[:-1] | slowed[1:]].sum() / seg.sum())
-        j = int(np.bincount(np.argmin(ratio[slowed], axis=1), minlength=qd.shape[1]).argmax())
-        note = (f"speed {speed:.2f} slowed at the velocity limits for {100.0 * share:.0f} % of the movement "
+        at_v = lim < speed
+        if acc_joint is not None:
+            what, j = ("velocity and acceleration" if (lim < cap).any() else "acceleration"), acc_joint
+        else:
+            what = "velocity"
+            j = int(np.bincount(np.argmin(ratio[at_v], axis=1), minlength=qd.shape[1]).argmax())
+        note = (f"speed {speed:.2f} slowed at the {what} limits for {100.0 * share:.0f} % of the movement "
                 f"(mostly joint {j + 1}): {effective:.2f} on average")
-    return Trajectory(t=tt, q=np.asarray(q), qd=qd * rate[:, None], speed=effective, requested_speed=speed,
+    return Trajectory(t=tt, q=q, qd=qd * rate[:, None], speed=effective, requested_speed=speed,
                       note=note, slowest=float(rate.min()))
 
 

@@ -84,7 +84,8 @@ class ProposalConfig:
 
 @dataclass(frozen=True)
 class CheckerConfig:
-    """Margins of the trajectory check (fractions of limits, radians, metres above the table)."""
+    """Margins of the trajectory check (fractions of limits, radians, metres above the table) and the
+    joints' acceleration limit (rad/s^2)."""
 
     velocity_margin: float = 0.98
     joint_margin: float = 0.0
@@ -92,6 +93,7 @@ class CheckerConfig:
     near_ball_radius: float = 0.15
     near_ball_clearance: float = 0.005
     flange_clearance: float = 0.10
+    acceleration_limit: float = 3.4906585   # rad/s^2 per joint: Kinova's base figure, 200 deg/s^2
 
 
 @dataclass(frozen=True)
@@ -235,4 +237,5 @@ def _checker(s: Mapping[str, Any], where: str) -> CheckerConfig:
                          head_clearance=num("head_clearance", lo=0.0),
                          near_ball_radius=num("near_ball_radius", lo=0.0),
                          near_ball_clearance=num("near_ball_clearance", lo=0.0),
-                         flange_clearance=num("flange_clearance", lo=0.0))
+                         flange_clearance=num("flange_clearance", lo=0.0),
+                         acceleration_limit=num("acceleration_limit", lo=0.0, lo_open=True, hi=100.0))
