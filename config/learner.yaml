@@ -62,6 +62,7 @@ checker:
   near_ball_radius: 0.15        # m, horizontal radius around the ball where the head may go lower
   near_ball_clearance: 0.005    # m, the head's lowest height above the table near the ball
   flange_clearance: 0.10        # m, end-effector origin above the table everywhere
-  # rad/s^2, every joint's acceleration along the streamed path (200 deg/s^2: Kinova's base figure, and
-  # the fake arm's position-loop bound in config/fake_arm.yaml). The speed factor respects it too.
-  acceleration_limit: 3.4906585
+  # rad/s^2, every joint's acceleration along the streamed path: 180 deg/s^2, 10 % under Kinova's base
+  # figure of 200 deg/s^2 (also the fake arm's position-loop bound, config/fake_arm.yaml), so the arm's
+  # own loop has room to follow, as velocity_margin leaves for speed. The speed factor respects it too.
+  acceleration_limit: 3.14159265

@@ -137,7 +137,6 @@ def test_learner_local_policy_runs_the_asked_factor_where_it_can(parts):
         assert np.array_equal(tr.q, tc.q)
         # Slowing only where needed is never slower than slowing everything.
         assert tr.duration <= tc.duration * (1 + 1e-9)
-        assert tr.slowest >= tc.speed * (1 - 1e-9)
     assert "slowed at the" in r.note and "limits" in r.note
 
 
@@ -247,3 +246,21 @@ def test_checker_refuses_an_acceleration_beyond_the_limit_and_the_clamp_says_whi
     assert qq.shape[0] == parts.model.t.size
     slow = lr._timed(qq, np.gradient(qq, parts.model.t, axis=0), 2.0)
     assert slow.speed < 2.0 and "acceleration limit" in slow.note and "joint 4" in slow.note
+
+
+def test_the_time_optimal_rate_runs_flat_out_on_a_straight_path_and_brakes_before_a_slow_stretch():
+    from jaco_teach.learning.promp import _time_optimal_rate
+    t = np.linspace(0.0, 3.0, 151)
+    qd = np.zeros((151, 6))
+    qd[:, 0] = 0.2                                            # constant speed: nothing accelerates
+    amax = np.full(6, 1.0)
+    np.testing.assert_allclose(_time_optimal_rate(t, qd, np.full(151, 4.0), amax), 2.0)
+    ceiling = np.full(151, 4.0)
+    ceiling[70:80] = 1.0                                      # the rate must come down to 1 there
+    r = _time_optimal_rate(t, qd, ceiling, amax)
+    assert np.all(r <= np.sqrt(ceiling) + 1e-12) and r[75] == pytest.approx(1.0)
+    # Braking into the slow stretch keeps the joint's acceleration q' d(r^2)/ds / 2 within the limit.
+    acc = 0.2 * np.diff(r ** 2) / (2 * np.diff(t))
+    assert np.abs(acc).max() <= 1.0 + 1e-9
+    assert r[0] == pytest.approx(2.0) and r[-1] == pytest.approx(2.0)
+    assert r[60] < 2.0                                        # it starts braking before the stretch

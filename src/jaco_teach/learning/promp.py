@@ -72,6 +72,52 @@ def _warp(t: np.ndarray, lim: np.ndarray, cap: float) -> Tuple[np.ndarray, np.nd
     return rate, seg, np.concatenate([[t[0]], t[0] + np.cumsum(seg)])
 
 
+def _time_optimal_rate(t: np.ndarray, qd: np.ndarray, xmax: np.ndarray, amax: np.ndarray) -> np.ndarray:
+    """Phase rate (N,) that is fastest under a rate ceiling sqrt(``xmax``) (N,) and joint accelerations
+    within ``amax`` (6,) rad/s^2, by reachability over x = rate^2 (TOPP-RA's backward and forward pass,
+    each stage's constraints linear in (d rate^2 / d phase, x)). ``t`` (N,) s the nominal phase,
+    ``qd`` (N, 6) rad/s the path's velocity at rate 1. Continuous-time model: the caller checks the
+    streamed accelerations of the result and scales it (they scale with the rate squared)."""
+    n = t.size
+    h = 2.0 * np.diff(t)
+    qdd = np.gradient(qd, t, axis=0)
+    moving = np.abs(qd) > 1e-12
+    qp = np.where(moving, qd, 1.0)
+    # Joint j at stage i: lo_j + sl_j x <= u <= hi_j + sl_j x (u = d x / d phase / 2), for moving joints.
+    lo = np.where(moving, np.where(qp > 0, -amax / qp, amax / qp), -np.inf)
+    hi = np.where(moving, np.where(qp > 0, amax / qp, -amax / qp), np.inf)
+    sl = np.where(moving, -qdd / qp, 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # A joint standing still at the stage still accelerates by qdd x.
+        still = np.where(~moving & (np.abs(qdd) > 0), amax / np.where(np.abs(qdd) > 0, np.abs(qdd), 1.0), np.inf)
+        # Some u must exist: lo_a + sl_a x <= hi_b + sl_b x for every pair of moving joints.
+        coef = sl[:, :, None] - sl[:, None, :]
+        gap = hi[:, None, :] - lo[:, :, None]
+        pair = np.where((coef > 0) & np.isfinite(gap), gap / np.where(coef > 0, coef, 1.0), np.inf)
+    x_top = np.maximum(np.minimum(np.minimum(xmax, still.min(axis=1)), pair.reshape(n, -1).min(axis=1)), 0.0)
+    lo_l, sl_l, hi_l, h_l, top = lo.tolist(), sl.tolist(), hi.tolist(), h.tolist(), x_top.tolist()
+    # Backward: the largest x at each stage from which the rest can still be followed.
+    k = [0.0] * n
+    k[-1] = top[-1]
+    for i in range(n - 2, -1, -1):
+        bound = top[i]
+        for a in range(len(lo_l[i])):
+            c = 1.0 + h_l[i] * sl_l[i][a]
+            if lo_l[i][a] != -np.inf and c > 0:
+                bound = min(bound, (k[i + 1] - h_l[i] * lo_l[i][a]) / c)
+        k[i] = max(bound, 0.0)
+    # Forward: accelerate as hard as allowed without leaving what the backward pass found reachable.
+    x = [0.0] * n
+    x[0] = k[0]
+    for i in range(n - 1):
+        u = (k[i + 1] - x[i]) / h_l[i]
+        for b in range(len(hi_l[i])):
+            if hi_l[i][b] != np.inf:
+                u = min(u, hi_l[i][b] + sl_l[i][b] * x[i])
+        x[i + 1] = min(max(x[i] + h_l[i] * u, 0.0), k[i + 1])
+    return np.sqrt(np.asarray(x))
+
+
 def retime_within_limits(t: np.ndarray, q: np.ndarray, qd: np.ndarray, speed: float, vmax: np.ndarray,
                          amax: Optional[np.ndarray] = None) -> Trajectory:
     """The path ``q`` (N, 6) rad run ``speed`` times faster except where a joint would pass its velocity
@@ -83,7 +129,8 @@ def retime_within_limits(t: np.ndarray, q: np.ndarray, qd: np.ndarray, speed: fl
     velocity between samples (what the driver streams) stays within them as well. The cap c is
     ``speed``, unless the streamed accelerations (:func:`streamed_accelerations`) would then pass
     ``amax`` (6,) rad/s^2: then c is the largest cap (bisection, to 0.1 % of ``speed``) that keeps them
-    within it. The path and the order of the samples are unchanged; only the timing is. The result's
+    within it, or, when faster, the rate follows the time-optimal profile under both limits
+    (:func:`_time_optimal_rate`) scaled so the streamed accelerations keep ``amax`` exactly. The path and the order of the samples are unchanged; only the timing is. The result's
     ``speed`` is the effective factor (duration at 1.0 / duration now), ``requested_speed`` the asked
     one, ``slowest`` the lowest local factor, and ``note`` says how much of the movement was slowed, at
     which limits and mostly by which joint ('' when nothing was).
@@ -120,6 +167,20 @@ def retime_within_limits(t: np.ndarray, q: np.ndarray, qd: np.ndarray, speed: fl
                     hi = mid
             cap = lo
             rate, seg, tt = _warp(t, lim, cap)
+            # The time-optimal profile slows only around the acceleration peaks; its continuous model
+            # differs from the streamed samples by a few %, which one exact scaling removes. Whichever
+            # of the two is faster is used (both keep every limit).
+            topp = np.minimum(_time_optimal_rate(t, qd, np.minimum(lim, speed) ** 2, amax), np.minimum(lim, speed))
+            if topp.min() > 0:
+                seg2 = np.diff(t) / np.minimum(topp[:-1], topp[1:])
+                worst = over(np.concatenate([[t[0]], t[0] + np.cumsum(seg2)])).max()
+                if worst > 1.0:
+                    topp = topp * ((1.0 - 1e-9) / np.sqrt(worst))
+                    seg2 = np.diff(t) / np.minimum(topp[:-1], topp[1:])
+                if seg2.sum() < seg.sum() and over(np.concatenate([[t[0]], t[0] + np.cumsum(seg2)])).max() <= 1.0:
+                    rate, seg = topp, seg2
+                    tt = np.concatenate([[t[0]], t[0] + np.cumsum(seg)])
+                    cap = float(rate.max())
     duration0 = float(t[-1] - t[0])
     effective = min(duration0 / float(tt[-1] - tt[0]), speed) if tt[-1] > tt[0] else speed
     slowed = rate < speed

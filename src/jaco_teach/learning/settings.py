@@ -93,7 +93,7 @@ class CheckerConfig:
     near_ball_radius: float = 0.15
     near_ball_clearance: float = 0.005
     flange_clearance: float = 0.10
-    acceleration_limit: float = 3.4906585   # rad/s^2 per joint: Kinova's base figure, 200 deg/s^2
+    acceleration_limit: float = 3.14159265  # rad/s^2 per joint: 180 deg/s^2, 10 % under Kinova's 200
 
 
 @dataclass(frozen=True)
