@@ -25,7 +25,7 @@ from typing import Any, Callable, Optional, Sequence, Tuple
 __all__ = [
     "Phase", "Group", "Controls", "Outcome", "SessionState", "Reply", "TeachClient", "FakeTeachClient",
     "PREFERENCES", "CONTROL_NAMES", "RECORDABLE_CONTROLS", "EXPLORATION_LEVELS",
-    "allowed_controls", "check_preference", "check_pair_flags", "check_movement", "check_exploration",
+    "allowed_controls", "check_feedback", "check_preference", "check_pair_flags", "check_movement", "check_exploration",
     "check_speed", "ArgumentError",
 ]
 
@@ -230,6 +230,14 @@ def check_pair_flags(name: str, value: Any) -> Tuple[bool, bool]:
     if len(items) != 2 or not all(isinstance(b, bool) or type(b).__name__ == "bool_" for b in items):
         raise ArgumentError(f"{name} must be two booleans (movement 1, movement 2), got {value!r}")
     return (bool(items[0]), bool(items[1]))
+
+
+def check_feedback(preference: Any, guidance: Any, correction: Any,
+                   save_fallback: Any) -> Tuple[str, Tuple[bool, bool], Tuple[bool, bool], Tuple[bool, bool]]:
+    """The arguments of ``submit_feedback`` normalised (preference, guidance, correction, save_fallback),
+    else ArgumentError naming the bad one. Whether the marks fit the preference is the session's rule."""
+    return (check_preference(preference), check_pair_flags("guidance", guidance),
+            check_pair_flags("correction", correction), check_pair_flags("save_fallback", save_fallback))
 
 
 def check_movement(value: Any) -> int:
@@ -462,10 +470,7 @@ class FakeTeachClient(TeachClient):
         with self._lock:
             self._call("submit_feedback", preference, guidance, correction, save_fallback)
             try:
-                pref = check_preference(preference)
-                g = check_pair_flags("guidance", guidance)
-                c = check_pair_flags("correction", correction)
-                s = check_pair_flags("save_fallback", save_fallback)
+                pref, g, c, s = check_feedback(preference, guidance, correction, save_fallback)
             except ArgumentError as exc:
                 return self._refused(Reply.refuse(str(exc)))
             r = self._guard("feedback")

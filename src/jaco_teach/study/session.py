@@ -29,7 +29,7 @@ import numpy as np
 
 from .interface import (ArgumentError, Controls, Group, Outcome, Phase, RECORDABLE_CONTROLS, Reply,
                         SessionState, _Subscribers, allowed_controls, check_exploration,
-                        check_movement, check_pair_flags, check_preference, check_speed)
+                        check_feedback, check_movement, check_speed)
 from .journal import Journal, JournalError
 from .ports import Arm, ArmError, Followed, Judge, LearnerFactory, LearnerPort, Pair
 from .resume import ResumeError, find_resume_point
@@ -337,10 +337,7 @@ class Session:
                         save_fallback: Any = (False, False)) -> Reply:
         """Feedback on the current pair; starts the next trial (or finishes the session)."""
         try:
-            pref = check_preference(preference)
-            g = check_pair_flags("guidance", guidance)
-            c = check_pair_flags("correction", correction)
-            s = check_pair_flags("save_fallback", save_fallback)
+            pref, g, c, s = check_feedback(preference, guidance, correction, save_fallback)
         except ArgumentError as exc:
             return self._refuse(str(exc))
         with self._lock:
