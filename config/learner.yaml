@@ -16,6 +16,12 @@ pibb:
   # from it instead of averaging two random draws. false = the paper's literal rule.
   keep_demonstration_sample: true
   demonstration_reward: 100.0
+  # The paper spares the most recent guidance sample from the reward decay, so one guidance mark
+  # outweighs every later preference for as long as no new mark comes (it kept over half the weight
+  # for 30 trials in simulated sessions). We let it decay like the rest: its +150 and 1.3 x eliteness
+  # still lead the next few updates, then later preferences take over. Correction samples stay spared.
+  # true = the paper's rule (config/learner_paper.yaml). docs/learner.md, "Better than the paper".
+  spare_latest_guidance: false
 
 exploration:
   levels: [0.25, 0.5, 1.0, 2.0, 4.0]   # five multipliers of the base covariance (dimensionless)
@@ -26,6 +32,9 @@ exploration:
   # demonstration or a fallback load. docs/learner.md, "Better than the paper".
   shape_rate: 0.2                      # [-] share of the path's direction in the shape per update (0..0.9)
   path_rate: 0.1                       # [-] the path's memory: 1 - path_rate per update (0 excluded..1)
+  # [-] share of Sigma0 put back into the shape after each update (0..0.9), so no direction's spread
+  # falls below this fraction of Sigma0's and the shape cannot turn singular in a long session.
+  shape_floor: 0.01
 
 speed:
   min: 0.5                      # slowest accepted execution speed factor (1.0 = as generated)
@@ -54,6 +63,10 @@ proposal:
   # along one direction and the preference says which way is better; false: two independent draws.
   # The paper does not say how the two were drawn (docs/learner.md, "Better than the paper").
   mirrored: true
+  # Mirrored pairs only. pair: when either movement is rejected, draw a new pair (it stays mirrored),
+  # up to max_redraws pairs, then movement by movement; movement: redraw only the rejected movement
+  # (the pair is then two unrelated movements).
+  redraw: pair
 
 checker:
   velocity_margin: 0.98         # a joint may move at most this fraction of its velocity limit

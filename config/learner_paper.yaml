@@ -7,6 +7,7 @@
 
 pibb:
   keep_demonstration_sample: false   # a demonstration or fallback load forgets every past sample
+  spare_latest_guidance: true        # the most recent guidance sample is spared from the reward decay
 
 exploration:
   shape_rate: 0.0                    # the fixed shape Sigma0; only its size changes (levels, decay)

@@ -66,17 +66,28 @@ def test_nan_is_rejected(parts, mean_traj):
 
 
 class RejectFirst(TrajectoryChecker):
-    """The real checker, but rejecting the first ``n`` candidates it is shown."""
+    """The real checker, but rejecting the first ``n`` candidates it is shown (and with ``then_accept``
+    accepting every later one, so that counts are exact). The learner checks every candidate's path
+    once (``check_path`` first, or within ``check``), so that is where a candidate is counted."""
 
-    def __init__(self, base, n):
+    def __init__(self, base, n, then_accept=False):
         super().__init__(base.arm, base.cfg, base.table_z, tuple(base.ball), tuple(base.club_head))
-        self.left = n
+        self.left, self.then_accept = n, then_accept
+        self.paths = 0
 
-    def check(self, traj):
+    def check_path(self, t, q):
+        self.paths += 1
         if self.left > 0:
             self.left -= 1
             return CheckResult(False, "rejected for the test")
-        return super().check(traj)
+        return CheckResult(True, "") if self.then_accept else super().check_path(t, q)
+
+    def check_timing(self, traj):
+        return CheckResult(True, "") if self.then_accept else super().check_timing(traj)
+
+    def check(self, traj):
+        res = self.check_path(traj.t, traj.q)
+        return self.check_timing(traj) if res.ok else res
 
 
 def test_rejected_candidates_are_redrawn_and_reported(parts):
@@ -87,18 +98,81 @@ def test_rejected_candidates_are_redrawn_and_reported(parts):
     assert not any(p.from_mean)
 
 
+def _by_movement(parts):
+    return replace(parts.config, proposal=replace(parts.config.proposal, redraw="movement"))
+
+
 def test_budget_exhausted_falls_back_to_the_mean_then_refuses(parts):
-    n = parts.config.proposal.max_redraws + 1
-    lr = Learner(parts.config, parts.model, RejectFirst(parts.checker, n), 4, initial_mean=parts.initial_mean.copy())
+    # Movement by movement (redraw: movement, or after the pair budget): max_redraws redraws, then the mean.
+    cfg = _by_movement(parts)
+    n = cfg.proposal.max_redraws + 1
+    lr = Learner(cfg, parts.model, RejectFirst(parts.checker, n), 4, initial_mean=parts.initial_mean.copy())
     p = lr.propose_pair()
     assert p.from_mean[0] and np.array_equal(p.weights[0], lr.mean)
+    assert p.redraws[0] == cfg.proposal.max_redraws
+    never = Learner(cfg, parts.model, RejectFirst(parts.checker, 10 ** 9), 4, initial_mean=parts.initial_mean.copy())
+    before = never.to_json()
+    with pytest.raises(ProposalError) as e:
+        never.propose_pair()
+    assert len(e.value.reasons) == cfg.proposal.max_redraws + 2
+    assert never.to_json() == before          # random generator rewound, no pair pending
+
+
+def test_pair_redraw_keeps_the_pair_mirrored(parts):
+    # The shipped redraw: a rejected candidate redraws the pair, so what is shown is still mean +- e.
+    assert parts.config.proposal.redraw == "pair" and parts.config.proposal.mirrored
+    for rejected in (1, 2, 5):
+        lr = Learner(parts.config, parts.model, RejectFirst(parts.checker, rejected, True), 4,
+                     initial_mean=parts.initial_mean.copy())
+        p = lr.propose_pair()
+        assert p.redraws == (rejected, 0) and not any(p.from_mean)
+        np.testing.assert_allclose(p.weights[0] + p.weights[1], 2 * lr.mean, atol=1e-12)
+        assert not np.allclose(p.weights[0], p.weights[1])
+    # Redrawn movement by movement, the same rejection leaves two unrelated movements.
+    lr = Learner(_by_movement(parts), parts.model, RejectFirst(parts.checker, 1, True), 4,
+                 initial_mean=parts.initial_mean.copy())
+    p = lr.propose_pair()
+    assert p.redraws == (1, 0)
+    assert not np.allclose(p.weights[0] + p.weights[1], 2 * lr.mean, atol=1e-6)
+
+
+class RejectSecondSlot(RejectFirst):
+    """Accepting everything but every second candidate it is shown (movement 2 of each pair), ``n`` times."""
+
+    def __init__(self, base, n):
+        super().__init__(base, 0, then_accept=True)
+        self.seen, self.left_second = 0, n
+
+    def check_path(self, t, q):
+        self.seen += 1
+        if self.seen % 2 == 0 and self.left_second > 0:
+            self.left_second -= 1
+            return CheckResult(False, "second rejected for the test")
+        return CheckResult(True, "")
+
+
+def test_pair_redraw_when_only_the_mirror_image_is_rejected(parts):
+    lr = Learner(parts.config, parts.model, RejectSecondSlot(parts.checker, 3), 4, initial_mean=parts.initial_mean.copy())
+    p = lr.propose_pair()
+    assert p.redraws == (0, 3)
+    assert sum("second rejected" in r for r in p.rejections) == 3
+    np.testing.assert_allclose(p.weights[0] + p.weights[1], 2 * lr.mean, atol=1e-12)
+
+
+def test_pair_budget_exhausted_goes_on_movement_by_movement(parts):
+    m = parts.config.proposal.max_redraws
+    lr = Learner(parts.config, parts.model, RejectFirst(parts.checker, m + 1, True), 4,
+                 initial_mean=parts.initial_mean.copy())
+    p = lr.propose_pair()             # every pair's first movement was rejected; the next draw passes
+    assert p.redraws == (m + 1, 0) and not any(p.from_mean)
     never = Learner(parts.config, parts.model, RejectFirst(parts.checker, 10 ** 9), 4,
                     initial_mean=parts.initial_mean.copy())
     before = never.to_json()
     with pytest.raises(ProposalError) as e:
         never.propose_pair()
-    assert len(e.value.reasons) == parts.config.proposal.max_redraws + 2
-    assert never.to_json() == before          # random generator rewound, no pair pending
+    # m + 1 pairs, then m + 1 candidates of movement 1 and the mean.
+    assert len(e.value.reasons) == (m + 1) + (m + 2)
+    assert never.to_json() == before
 
 
 def test_clamped_factor_always_passes(parts):
@@ -111,3 +185,23 @@ def test_clamped_factor_always_passes(parts):
         tr = retime(parts.model.t, q[k], qd[k], s)
         assert np.all(np.abs(tr.qd) <= parts.checker.vmax)
         assert np.max(np.abs(tr.qd[:, j])) > parts.checker.vmax[j] * (1 - 1e-8)
+
+
+def test_path_and_timing_checks_together_are_the_whole_check(parts):
+    # The learner rejects on the path before timing a candidate; that may only make rejections
+    # cheaper, never change which movements pass.
+    lr = Learner(parts.config, parts.model, parts.checker, 11, initial_mean=parts.initial_mean.copy())
+    rng = np.random.default_rng(5)
+    chk = parts.checker
+    verdicts = set()
+    for speed in (0.8, 1.4, 2.0):
+        lr.speed = speed
+        w, q, qd = parts.model.sample(lr.mean, 2.0 * lr.draw_chol(), rng.standard_normal((40, parts.model.n_weights)))
+        for k in range(40):
+            traj = lr.trajectories_for(w[k])[0]
+            assert np.array_equal(traj.q, q[k])                 # a speed factor only retimes the samples
+            whole = chk.check(traj)
+            split = chk.check_path(parts.model.t, q[k]).ok and chk.check_timing(traj).ok
+            assert whole.ok == split
+            verdicts.add(whole.ok)
+    assert verdicts == {True, False}                           # both outcomes were exercised

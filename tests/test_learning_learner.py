@@ -39,7 +39,11 @@ def test_proposed_pair_is_checked_and_stable_while_pending(learner, parts):
         assert np.array_equal(a.q, b.q) and np.array_equal(a.t, b.t)
 
 
-def test_worked_updates_through_the_learner(learner):
+@pytest.mark.parametrize("spare", [True, False])
+def test_worked_updates_through_the_learner(parts, spare):
+    # spare = the paper's rule (the latest guidance sample is spared from the decay); False is shipped.
+    cfg = replace(parts.config, pibb=replace(parts.config.pibb, spare_latest_guidance=spare))
+    learner = Learner(cfg, parts.model, parts.checker, seed=7, initial_mean=parts.initial_mean.copy())
     # Update 1: first preferred with guidance: rewards [150, -100], eliteness [13, 10] ->
     # r_n = [0, -10]; mean = (w1 + e^-10 w2) / (1 + e^-10).
     p1 = learner.propose_pair()
@@ -47,14 +51,17 @@ def test_worked_updates_through_the_learner(learner):
     a = 1.0 / (1.0 + math.exp(-10.0))
     np.testing.assert_allclose(res.weights, [a, 1 - a], rtol=0, atol=1e-12)
     np.testing.assert_allclose(learner.mean, a * p1.weights[0] + (1 - a) * p1.weights[1], rtol=0, atol=1e-12)
-    # Update 2: second preferred, first corrected: [-150, 100]. No new guidance, so the guidance sample
-    # is exempt and the other past sample decays: -100 * 0.9 = -90. Kept [150, -90, -150, 100],
-    # range 300, eliteness [13, 10, 13, 10]: r_n = [0, -8, -13, -10/6].
+    # Update 2: second preferred, first corrected: [-150, 100]. No new guidance. The other past sample
+    # decays: -100 * 0.9 = -90. Spared, the guidance sample keeps 150: kept [150, -90, -150, 100], range
+    # 300, eliteness [13, 10, 13, 10]: r_n = [0, -8, -13, -10/6]. Not spared it decays too, 135: range
+    # 285, r_n = [0, -10 * 225/285, -13, -10 * 35/285].
     p2 = learner.propose_pair()
     res = learner.give_feedback(p2.pair_id, fb(Preference.SECOND, correction=(True, False)))
-    np.testing.assert_allclose(learner.rewards, [150, -90, -150, 100], rtol=0, atol=1e-12)
+    g = 150 if spare else 135
+    np.testing.assert_allclose(learner.rewards, [g, -90, -150, 100], rtol=0, atol=1e-12)
     assert learner.kinds.tolist() == [Kind.GUIDANCE, Kind.PREFERENCE, Kind.CORRECTION, Kind.PREFERENCE]
-    e = np.exp([0.0, -8.0, -13.0, -10.0 / 6.0])
+    rn = [0.0, -8.0, -13.0, -10.0 / 6.0] if spare else [0.0, -10.0 * 225 / 285, -13.0, -10.0 * 35 / 285]
+    e = np.exp(rn)
     w = e / e.sum()
     np.testing.assert_allclose(res.weights, w, rtol=0, atol=1e-12)
     W = np.vstack([p1.weights, p2.weights])
@@ -169,18 +176,20 @@ def test_exploration_decreases_over_time_at_every_level(parts, level):
     for _ in range(10):
         rng = np.random.Generator(np.random.PCG64())
         rng.bit_generator.state = lr.rng.bit_generator.state
-        e = rng.standard_normal((1, parts.model.n_weights))
-        eps = np.vstack([e, -e])            # proposal.mirrored (the shipped default): mean +- one draw
         mean = lr.mean.copy()
         p = lr.propose_pair()
         scales.append(lr.exploration_scale())
-        if p.redraws == (0, 0):
-            # the draws really come from levels[level] * 0.973^n * Sigma0
-            expected = mean + eps @ (lr.chol0 * math.sqrt(scales[-1])).T
+        if sum(p.redraws) <= parts.config.proposal.max_redraws:
+            # proposal.mirrored with redraw: pair (the shipped defaults): every rejected candidate cost one
+            # draw of a whole pair, so the pair shown is mean +- the (redraws + 1)-th draw, and the draws
+            # really come from levels[level] * 0.973^n * Sigma0.
+            for _ in range(sum(p.redraws) + 1):
+                e = rng.standard_normal((1, parts.model.n_weights))
+            expected = mean + np.vstack([e, -e]) @ (lr.chol0 * math.sqrt(scales[-1])).T
             np.testing.assert_allclose(p.weights, expected, rtol=0, atol=1e-12)
             checked += 1
         lr.give_feedback(p.pair_id, fb(Preference.NONE))
-    assert checked >= 2
+    assert checked >= 8
     assert all(b < a for a, b in zip(scales, scales[1:]))
     assert scales[-1] == pytest.approx(parts.config.exploration.levels[level] * 0.973 ** 9)
     # Draws themselves: the covariance that makes them shrinks at every step (checked on the factor).

@@ -182,16 +182,41 @@ def test_a_version_1_state_resumes_as_it_drew(parts):
     p = lr.propose_pair()
     lr.give_feedback(p.pair_id, Feedback(Preference.SECOND))
     d = json.loads(lr.to_json())
-    assert d["version"] == 2
+    assert d["version"] == 3
     d["version"] = 1
     del d["config"]["proposal"]["mirrored"]
+    for sec, key in (("pibb", "spare_latest_guidance"), ("proposal", "redraw"), ("exploration", "shape_floor"),
+                     ("exploration", "shape_rate"), ("exploration", "path_rate")):
+        del d["config"][sec][key]
+    del d["shape"], d["path"]
     d["config"]["speed"]["limit_policy"] = "clamp"       # version 1 always wrote its policy
     old = Learner.from_json(json.dumps(d), parts.model, parts.checker)
     assert old.cfg.proposal.mirrored is False and old.cfg.speed.limit_policy == "clamp"
+    assert old.cfg.exploration.shape_rate == 0.0 and old.cfg.pibb.spare_latest_guidance is True
     np.testing.assert_array_equal(old.mean, lr.mean)
-    # A version-2 state reads back exactly, the new settings included.
+    # A version-3 state reads back exactly, the new settings included.
     again = Learner.from_json(lr.to_json(), parts.model, parts.checker)
     assert again.to_json() == lr.to_json() and again.cfg.proposal.mirrored is True
+
+
+def test_a_version_2_state_resumes_as_it_drew(parts):
+    # Version 2 (before the pair redraw, the shape's floor and the decaying guidance sample) wrote its
+    # config without those keys; it reads back with the rules it ran under.
+    lr = _learner(parts, 5)
+    p = lr.propose_pair()
+    lr.give_feedback(p.pair_id, Feedback(Preference.FIRST, guidance=(True, False)))
+    d = json.loads(lr.to_json())
+    d["version"] = 2
+    del d["config"]["pibb"]["spare_latest_guidance"], d["config"]["proposal"]["redraw"]
+    del d["config"]["exploration"]["shape_floor"]
+    old = Learner.from_json(json.dumps(d), parts.model, parts.checker)
+    assert old.cfg.pibb.spare_latest_guidance is True
+    assert old.cfg.proposal.redraw == "movement" and old.cfg.exploration.shape_floor == 0.0
+    assert old.cfg.proposal.mirrored is True and old.cfg.exploration.shape_rate == lr.cfg.exploration.shape_rate
+    np.testing.assert_array_equal(old.mean, lr.mean)
+    np.testing.assert_array_equal(old.shape, lr.shape)
+    # Written again, it is a version-3 state that says what it does.
+    assert json.loads(old.to_json())["config"]["pibb"]["spare_latest_guidance"] is True
 
 
 # ----------------------------------------------------------------------------- acceleration limit

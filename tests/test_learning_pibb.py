@@ -11,6 +11,7 @@ from jaco_teach.learning.feedback import Feedback, Kind, Preference, pair_reward
 from jaco_teach.learning.settings import PibbConfig
 
 CFG = PibbConfig()
+PAPER = PibbConfig(spare_latest_guidance=True)
 P, G, C, D = int(Kind.PREFERENCE), int(Kind.GUIDANCE), int(Kind.CORRECTION), int(Kind.DEMONSTRATION)
 
 
@@ -71,19 +72,30 @@ def test_worked_guidance_update_to_1e12():
 
 
 def test_correction_and_latest_guidance_are_exempt_from_decay():
+    # The paper's rule (spare_latest_guidance, config/learner_paper.yaml).
     # Kinds: old guidance, correction, preference, latest guidance. New pair without guidance.
     r = np.array([150.0, -150.0, 100.0, 150.0])
     k = np.array([G, C, P, G])
-    out = pibb.decay_past_rewards(r, k, np.array([P, P]), CFG)
+    out = pibb.decay_past_rewards(r, k, np.array([P, P]), PAPER)
     assert out.tolist() == pytest.approx([135.0, -150.0, 90.0, 150.0], abs=1e-12)
+
+
+def test_shipped_rule_spares_only_corrections():
+    # Shipped (spare_latest_guidance: false): the latest guidance sample decays like the rest.
+    assert CFG.spare_latest_guidance is False
+    r = np.array([150.0, -150.0, 100.0, 150.0])
+    k = np.array([G, C, P, G])
+    out = pibb.decay_past_rewards(r, k, np.array([P, P]), CFG)
+    assert out.tolist() == pytest.approx([135.0, -150.0, 90.0, 135.0], abs=1e-12)
 
 
 def test_new_guidance_ends_the_previous_exemption_and_halves_the_past():
     r = np.array([150.0, -150.0, 100.0, -100.0])
     k = np.array([G, C, P, P])
-    out = pibb.decay_past_rewards(r, k, np.array([P, G]), CFG)
-    # guidance and preference samples: * 0.9 * 0.5; correction untouched
-    assert out.tolist() == pytest.approx([67.5, -150.0, 45.0, -45.0], abs=1e-12)
+    # guidance and preference samples: * 0.9 * 0.5; correction untouched (under either rule)
+    for cfg in (PAPER, CFG):
+        out = pibb.decay_past_rewards(r, k, np.array([P, G]), cfg)
+        assert out.tolist() == pytest.approx([67.5, -150.0, 45.0, -45.0], abs=1e-12)
 
 
 def test_demonstration_sample_decays_like_a_preference():
@@ -125,6 +137,7 @@ def test_weights_sum_to_one_and_mean_stays_in_the_hull(rows, dim, rnd):
 def test_decay_never_grows_a_reward(rows, new):
     R = np.array([r for r, _ in rows], dtype=float)
     K = np.array([k for _, k in rows], dtype=int)
-    out = pibb.decay_past_rewards(R, K, np.array(new), CFG)
-    assert np.all(np.abs(out) <= np.abs(R) + 1e-12)
-    assert np.all(out[K == C] == R[K == C])
+    for cfg in (CFG, PAPER):
+        out = pibb.decay_past_rewards(R, K, np.array(new), cfg)
+        assert np.all(np.abs(out) <= np.abs(R) + 1e-12)
+        assert np.all(out[K == C] == R[K == C])

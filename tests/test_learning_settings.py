@@ -39,6 +39,10 @@ def test_round_trip_through_dict():
     ({"promp": {"initial_std": [0.1] * 5}}, "6 entries"),
     ({"checker": {"velocity_margin": 1.2}}, "velocity_margin"),
     ({"pibb": {"keep_demonstration_sample": "yes"}}, "true or false"),
+    ({"pibb": {"spare_latest_guidance": 1}}, "spare_latest_guidance.*true or false"),
+    ({"exploration": {"shape_floor": 1.0}}, "shape_floor"),
+    ({"exploration": {"shape_floor": -0.1}}, "shape_floor"),
+    ({"proposal": {"redraw": "both"}}, "'pair' or 'movement'"),
     ({"pibb": 3}, "mapping"),
 ])
 def test_bad_values_are_refused(d, match):
@@ -56,12 +60,13 @@ def test_the_papers_learner_config_differs_only_in_the_documented_switches():
     paper = load_learner_config(str(package_path("config", "learner_paper.yaml")))
     shipped = load_learner_config()
     assert paper.pibb.keep_demonstration_sample is False
+    assert paper.pibb.spare_latest_guidance is True
     assert paper.exploration.shape_rate == 0.0
     assert paper.proposal.mirrored is False
     assert paper.speed.limit_policy == "clamp"
     import dataclasses
     back = dataclasses.replace(
-        paper, pibb=dataclasses.replace(paper.pibb, keep_demonstration_sample=True),
+        paper, pibb=dataclasses.replace(paper.pibb, keep_demonstration_sample=True, spare_latest_guidance=False),
         exploration=dataclasses.replace(paper.exploration, shape_rate=shipped.exploration.shape_rate),
         proposal=dataclasses.replace(paper.proposal, mirrored=True),
         speed=dataclasses.replace(paper.speed, limit_policy="local"))

@@ -29,15 +29,40 @@ def test_path_and_shape_worked_by_hand():
     # c_path = 0.1: sqrt(0.1 * 1.9) = sqrt(0.19); scale 0.25 -> step / 0.5.
     p = shape.advance_path(np.array([1.0, 0.0]), np.array([0.0, 0.5]), 0.25, 0.1)
     np.testing.assert_allclose(p, [0.9, math.sqrt(0.19)], rtol=0, atol=1e-15)
-    # (1 - 0.2) diag(1, 3) + 0.2 p p^T, then rescaled to trace 4.
-    s = shape.adapt_shape(np.diag([1.0, 3.0]), np.array([1.0, 2.0]), 0.2, 4.0)
+    # (1 - 0.2) diag(1, 3) + 0.2 p p^T, then rescaled to Sigma0's trace 4 (Sigma0 = diag(2, 2)).
+    sigma0 = np.diag([2.0, 2.0])
+    s = shape.adapt_shape(np.diag([1.0, 3.0]), np.array([1.0, 2.0]), 0.2, sigma0, 0.0)
     raw = np.array([[0.8 + 0.2, 0.4], [0.4, 2.4 + 0.8]])
     np.testing.assert_allclose(s, raw * (4.0 / 4.2), rtol=0, atol=1e-15)
     assert np.trace(s) == pytest.approx(4.0, rel=1e-15)
+    # With a floor of 0.1: 0.9 of that plus 0.1 Sigma0, still at trace 4.
+    s = shape.adapt_shape(np.diag([1.0, 3.0]), np.array([1.0, 2.0]), 0.2, sigma0, 0.1)
+    np.testing.assert_allclose(s, 0.9 * raw * (4.0 / 4.2) + 0.1 * sigma0, rtol=0, atol=1e-15)
+    assert np.trace(s) == pytest.approx(4.0, rel=1e-15)
     # No step and no memory: the shape only shrinks towards its old self, at the same trace.
-    s2, p2 = shape.shape_update(np.diag([1.0, 3.0]), np.zeros(2), np.zeros(2), 1.0, 0.2, 0.1, 4.0)
+    s2, p2 = shape.shape_update(np.diag([1.0, 3.0]), np.zeros(2), np.zeros(2), 1.0, 0.2, 0.1, sigma0, 0.0)
     np.testing.assert_allclose(s2, np.diag([1.0, 3.0]), rtol=0, atol=1e-15)
     assert not p2.any()
+
+
+def test_the_floor_keeps_a_long_session_positive_definite():
+    # A path far longer than the shape's spread, every update, squeezes every other direction by
+    # (1 - c) trace / (c |p|^2) per update: without the floor the shape turns singular within a few
+    # dozen updates (a session would then refuse every feedback); with it, no eigenvalue falls below
+    # floor * Sigma0's smallest, however long the session.
+    rng = np.random.default_rng(3)
+    a = rng.standard_normal((6, 6))
+    sigma0 = a @ a.T + 0.1 * np.eye(6)
+    lam0 = np.linalg.eigvalsh(sigma0)[0]
+    path = 1e3 * np.sqrt(np.trace(sigma0)) * np.eye(6)[0]
+    bare, floored = sigma0.copy(), sigma0.copy()
+    for _ in range(200):
+        bare = shape.adapt_shape(bare, path, 0.2, sigma0, 0.0)
+        floored = shape.adapt_shape(floored, path, 0.2, sigma0, 0.01)
+    assert np.linalg.eigvalsh(bare)[0] < 1e-12 * lam0              # the failure the floor is for
+    assert np.linalg.eigvalsh(floored)[0] >= 0.01 * lam0 * (1 - 1e-9)
+    np.linalg.cholesky(floored)
+    assert np.trace(floored) == pytest.approx(np.trace(sigma0), rel=1e-12)
 
 
 def test_one_update_adapts_the_shape_to_the_mean_step(parts):
@@ -50,8 +75,10 @@ def test_one_update_adapts_the_shape_to_the_mean_step(parts):
     lr.give_feedback(p.pair_id, Feedback(Preference.FIRST))
     step = lr.mean - before
     path = math.sqrt(ex.path_rate * (2 - ex.path_rate)) * step / math.sqrt(scale)
-    want = (1 - ex.shape_rate) * 0.5 * (sigma0 + sigma0.T) + ex.shape_rate * np.outer(path, path)
+    sym = 0.5 * (sigma0 + sigma0.T)
+    want = (1 - ex.shape_rate) * sym + ex.shape_rate * np.outer(path, path)
     want *= np.trace(sigma0) / np.trace(want)
+    want = (1 - ex.shape_floor) * want + ex.shape_floor * sym
     np.testing.assert_allclose(lr.path, path, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(lr.shape, want, rtol=1e-10, atol=1e-15)
     assert np.array_equal(lr.shape, lr.shape.T)

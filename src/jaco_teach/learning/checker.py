@@ -84,16 +84,17 @@ class TrajectoryChecker:
 
     def check(self, traj: Trajectory) -> CheckResult:
         """Check ``traj`` (after its speed factor); see the module docstring for the rules."""
+        for res in (self._joint_limits(traj.t, traj.q), self.check_timing(traj)):
+            if not res.ok:
+                return res
+        return self._clearance(traj.t, traj.q)
+
+    def check_timing(self, traj: Trajectory) -> CheckResult:
+        """The rules that depend on the timing of ``traj``: finite values, joint velocities at the samples
+        and on the streamed segments, strictly increasing times, streamed accelerations."""
         t, q, qd = traj.t, traj.q, traj.qd
         if not (np.all(np.isfinite(t)) and np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
             return CheckResult(False, "trajectory holds NaN or infinite values")
-        low = q < self.lower
-        high = q > self.upper
-        if low.any() or high.any():
-            i, j = np.argwhere(low | high)[0]
-            lim, side = (self.lower[j], "lower") if low[i, j] else (self.upper[j], "upper")
-            return CheckResult(False, f"joint {j + 1} at {q[i, j]:.3f} rad passes its {side} limit "
-                                      f"{lim:.3f} rad at t={t[i]:.2f} s")
         over = np.abs(qd) > self.vmax
         if over.any():
             i, j = np.argwhere(over)[0]
@@ -116,6 +117,30 @@ class TrajectoryChecker:
             i, j = np.argwhere(over)[0]
             return CheckResult(False, f"joint {j + 1} accelerates at {acc[i, j]:.2f} rad/s^2 at t={t[i + 1]:.2f} s, "
                                       f"beyond its limit {self.amax[j]:.2f} rad/s^2")
+        return CheckResult(True)
+
+    def check_path(self, t: np.ndarray, q: np.ndarray) -> CheckResult:
+        """The rules that depend on the path alone, joint samples ``q`` (N, 6) rad at times ``t`` (N,) s (only
+        for the messages): finite values, joint limits, end-effector and club-head clearance above the
+        table (FK). A speed factor retimes the same samples, so a movement can be checked here before
+        it is timed, which is the slow part."""
+        res = self._joint_limits(t, q)
+        return self._clearance(t, q) if res.ok else res
+
+    def _joint_limits(self, t: np.ndarray, q: np.ndarray) -> CheckResult:
+        q = np.asarray(q, dtype=float)
+        if not np.all(np.isfinite(q)):
+            return CheckResult(False, "trajectory holds NaN or infinite values")
+        low = q < self.lower
+        high = q > self.upper
+        if low.any() or high.any():
+            i, j = np.argwhere(low | high)[0]
+            lim, side = (self.lower[j], "lower") if low[i, j] else (self.upper[j], "upper")
+            return CheckResult(False, f"joint {j + 1} at {q[i, j]:.3f} rad passes its {side} limit "
+                                      f"{lim:.3f} rad at t={t[i]:.2f} s")
+        return CheckResult(True)
+
+    def _clearance(self, t: np.ndarray, q: np.ndarray) -> CheckResult:
         flange, _ = self.arm.fk_batch(np.ascontiguousarray(q, dtype=float))
         fz = np.asarray(flange)[:, 2] - self.table_z
         bad = fz < self.cfg.flange_clearance

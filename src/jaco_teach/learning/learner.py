@@ -30,7 +30,7 @@ from .promp import MovementModel, Trajectory, retime, retime_within_limits
 from .settings import LearnerConfig
 
 STATE_FORMAT = "jaco_teach.learner"
-STATE_VERSION = 2
+STATE_VERSION = 3
 
 
 @dataclass(frozen=True)
@@ -193,8 +193,19 @@ class Learner:
             return retime(self.model.t, q, qd, smax, requested=speed, note=note)
         return retime(self.model.t, q, qd, speed)
 
-    def _check(self, traj: Trajectory) -> CheckResult:
-        res = self.checker.check(traj)
+    def _candidate(self, q: np.ndarray, qd: np.ndarray) -> Tuple[Trajectory, CheckResult]:
+        # The path first: most rejected draws run the head into the table, and the path check costs
+        # two FK batches where timing a movement within the acceleration limit costs a time-optimal
+        # pass and a cap search. A speed factor retimes the same samples, so the outcome is the same
+        # as timing first and checking everything (``_check``); only a cheaper rejection.
+        res = self.checker.check_path(self.model.t, q)
+        if not res.ok:
+            return Trajectory(self.model.t, q, qd), res
+        traj = self._timed(q, qd, self.speed)
+        return traj, self._check(traj, path_checked=True)
+
+    def _check(self, traj: Trajectory, path_checked: bool = False) -> CheckResult:
+        res = self.checker.check_timing(traj) if path_checked else self.checker.check(traj)
         slowest = traj.speed if traj.slowest is None else traj.slowest
         if res.ok and slowest < self.cfg.speed.min:
             return CheckResult(False, f"would need a speed factor of {slowest:.2f}, below the minimum "
@@ -206,19 +217,33 @@ class Learner:
         return ProposedPair(p.pair_id, p.weights.copy(), self.trajectories_for(p.weights), p.redraws,
                             p.rejections, p.from_mean)
 
-    def propose_pair(self) -> ProposedPair:
-        """The next pair to show, each movement checked. While a pair awaits feedback, the same pair
-        (same id and weights) is returned, so a resumed session shows what it showed before.
+    def _mirrored_pair(self, chol: np.ndarray, redraws: List[int],
+                       reasons: List[str]) -> Optional[Tuple[np.ndarray, List[Trajectory]]]:
+        # Redraw the whole pair while either movement is rejected, so the pair stays mean +- e. (An
+        # independent redraw of one slot would show two unrelated movements, and the preference would no
+        # longer say which way along one direction is better. In 720 simulated Group-2 sessions of the
+        # previous learner, 74 % of first pairs and 18 % of all pairs needed a redraw.) Counts each
+        # rejected candidate in ``redraws`` and its reason in ``reasons``; None when max_redraws + 1
+        # pairs were all rejected.
+        n = self.model.n_weights
+        for _ in range(self.cfg.proposal.max_redraws + 1):
+            e = self.rng.standard_normal((1, n))
+            ws, qs, qds = self.model.sample(self.mean, chol, np.vstack([e, -e]))
+            trajs: List[Trajectory] = []
+            for k in range(2):
+                traj, res = self._candidate(qs[k], qds[k])
+                if not res.ok:
+                    redraws[k] += 1
+                    reasons.append(f"movement {k + 1}: {res.reason}")
+                    break
+                trajs.append(traj)
+            if len(trajs) == 2:
+                return ws, trajs
+        return None
 
-        With ``proposal.mirrored`` the pair is mean + e and mean - e for one draw e (antithetic). A
-        rejected candidate is redrawn independently up to ``max_redraws`` times (so a pair with a redraw is
-        no longer mirrored); after that the mean movement is used
-        for that slot if it passes; otherwise :class:`ProposalError` (with the reasons) and no change.
-        """
-        if self._pending is not None:
-            return self._pair_from_pending()
-        rng_state = self.rng.bit_generator.state
-        chol = self.draw_chol()
+    def _pair_by_movement(self, chol: np.ndarray, redraws: List[int], reasons: List[str],
+                          from_mean: List[bool], rng_state: dict) -> Tuple[np.ndarray, List[Trajectory]]:
+        # Each slot on its own: its candidate, redrawn independently while rejected, then the mean.
         n = self.model.n_weights
         if self.cfg.proposal.mirrored:
             e = self.rng.standard_normal((1, n))
@@ -227,19 +252,16 @@ class Learner:
             eps = self.rng.standard_normal((2, n))
         ws, qs, qds = self.model.sample(self.mean, chol, eps)
         weights = np.empty((2, n))
-        redraws = [0, 0]
-        reasons: List[str] = []
-        from_mean = [False, False]
-        trajs: List[Optional[Trajectory]] = [None, None]
+        trajs: List[Trajectory] = []
         for k in range(2):
             w, q, qd = ws[k], qs[k], qds[k]
+            tries = 0
             while True:
-                traj = self._timed(q, qd, self.speed)
-                res = self._check(traj)
+                traj, res = self._candidate(q, qd)
                 if res.ok:
                     break
                 reasons.append(f"movement {k + 1}: {res.reason}")
-                if redraws[k] >= self.cfg.proposal.max_redraws:
+                if tries >= self.cfg.proposal.max_redraws:
                     w = self.mean.copy()
                     _, q, qd = self.model.trajectory(w)
                     traj = self._timed(q, qd, self.speed)
@@ -251,11 +273,38 @@ class Learner:
                             f"mean movement fails too: {res.reason}", reasons + [f"mean: {res.reason}"])
                     from_mean[k] = True
                     break
+                tries += 1
                 redraws[k] += 1
                 w1, q1, qd1 = self.model.sample(self.mean, chol, self.rng.standard_normal((1, n)))
                 w, q, qd = w1[0], q1[0], qd1[0]
             weights[k] = w
-            trajs[k] = traj
+            trajs.append(traj)
+        return weights, trajs
+
+    def propose_pair(self) -> ProposedPair:
+        """The next pair to show, each movement checked. While a pair awaits feedback, the same pair
+        (same id and weights) is returned, so a resumed session shows what it showed before.
+
+        With ``proposal.mirrored`` the pair is mean + e and mean - e for one draw e (antithetic). A
+        rejected candidate redraws the whole pair (``proposal.redraw: pair``) up to ``max_redraws`` times,
+        so that the pair stays mirrored; after that, or with ``redraw: movement`` or unmirrored pairs, a
+        rejected movement is redrawn on its own (independently) up to ``max_redraws`` times, and then the
+        mean movement is used for that slot if it passes; otherwise :class:`ProposalError` (with the
+        reasons) and no change. ``ProposedPair.redraws`` counts every rejected candidate of each movement.
+        """
+        if self._pending is not None:
+            return self._pair_from_pending()
+        rng_state = self.rng.bit_generator.state
+        chol = self.draw_chol()
+        prop = self.cfg.proposal
+        redraws = [0, 0]
+        reasons: List[str] = []
+        from_mean = [False, False]
+        found = self._mirrored_pair(chol, redraws, reasons) if prop.mirrored and prop.redraw == "pair" else None
+        if found is not None:
+            weights, trajs = found[0].copy(), list(found[1])
+        else:
+            weights, trajs = self._pair_by_movement(chol, redraws, reasons, from_mean, rng_state)
         self._pending = _Pending(self.next_pair_id, weights, (redraws[0], redraws[1]), tuple(reasons),
                                  (from_mean[0], from_mean[1]))
         self.next_pair_id += 1
@@ -286,9 +335,10 @@ class Learner:
         """Apply the participant's feedback for the pending pair: one PIBB^2 update.
 
         Order (design.md): rewards of the pair from the preference and marks; past rewards decayed
-        (exemptions: correction samples and the latest guidance sample, counting the new pair); the pair
-        appended; normalisation with per-sample eliteness; exponentiated, normalised weights; the new mean
-        is their weighted average; the base covariance decays. Saved fallbacks are kept.
+        (exemptions: correction samples, and with ``spare_latest_guidance`` the latest guidance sample,
+        counting the new pair); the pair appended; normalisation with per-sample eliteness;
+        exponentiated, normalised weights; the new mean is their weighted average; the base covariance
+        decays. Saved fallbacks are kept.
         """
         p = self._require_pending(pair_id)
         fb = validate_feedback(feedback)
@@ -304,13 +354,11 @@ class Learner:
             raise FeedbackError("the update produced non-finite values; nothing was changed")
         ex = self.cfg.exploration
         if ex.shape_rate > 0:
-            if self.shape is None:
-                base = self.chol0 @ self.chol0.T
-                base = 0.5 * (base + base.T)      # exactly symmetric, whatever the BLAS summation order
-            else:
-                base = self.shape
+            sigma0 = self.chol0 @ self.chol0.T
+            sigma0 = 0.5 * (sigma0 + sigma0.T)    # exactly symmetric, whatever the BLAS summation order
+            base = sigma0 if self.shape is None else self.shape
             new_shape, new_path = shape.shape_update(base, self.path, mean - self.mean, self.exploration_scale(),
-                                                     ex.shape_rate, ex.path_rate, self.trace0)
+                                                     ex.shape_rate, ex.path_rate, sigma0, ex.shape_floor)
             try:
                 new_chol = np.linalg.cholesky(new_shape)
             except np.linalg.LinAlgError:

@@ -15,10 +15,11 @@ def decay_past_rewards(rewards: np.ndarray, kinds: np.ndarray, new_kinds: np.nda
                        cfg: PibbConfig) -> np.ndarray:
     """Past rewards (n,) after the decay that precedes appending a new pair with kinds ``new_kinds`` (2,).
 
-    Every past reward is multiplied by ``reward_decay`` (0.9) except correction samples and the most
-    recent guidance sample counting the new pair: if the new pair carries a guidance mark, no past
-    guidance sample is exempt any more. If the new pair carries a guidance mark, every past
-    non-correction reward is multiplied by ``guidance_decay`` (0.5) as well.
+    Every past reward is multiplied by ``reward_decay`` (0.9) except correction samples and, with
+    ``spare_latest_guidance`` (the paper's rule), the most recent guidance sample counting the new pair:
+    if the new pair carries a guidance mark, no past guidance sample is exempt any more. If the new pair
+    carries a guidance mark, every past non-correction reward is multiplied by ``guidance_decay`` (0.5)
+    as well.
     """
     rewards = np.asarray(rewards, dtype=float)
     kinds = np.asarray(kinds)
@@ -27,7 +28,7 @@ def decay_past_rewards(rewards: np.ndarray, kinds: np.ndarray, new_kinds: np.nda
         return out
     new_guidance = bool(np.any(np.asarray(new_kinds) == Kind.GUIDANCE))
     decayed = kinds != Kind.CORRECTION
-    if not new_guidance:
+    if cfg.spare_latest_guidance and not new_guidance:
         g = np.flatnonzero(kinds == Kind.GUIDANCE)
         if g.size:
             decayed[g[-1]] = False

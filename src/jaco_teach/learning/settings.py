@@ -30,6 +30,7 @@ class PibbConfig:
     mark_eliteness_gain: float = 1.3
     keep_demonstration_sample: bool = True
     demonstration_reward: float = 100.0
+    spare_latest_guidance: bool = False
 
 
 @dataclass(frozen=True)
@@ -41,9 +42,11 @@ class ExplorationConfig:
     # Shape adaptation (not in the paper; 0 = the paper's fixed shape): the draws' covariance is
     # levels[level] * cov_scale * S, with S = Sigma0 at the start and after a demonstration or fallback
     # load, and after each update S <- (1 - shape_rate) S + shape_rate p p^T rescaled to Sigma0's trace,
-    # where the path p <- (1 - path_rate) p + sqrt(path_rate (2 - path_rate)) (mean step) / sqrt(scale).
+    # where the path p <- (1 - path_rate) p + sqrt(path_rate (2 - path_rate)) (mean step) / sqrt(scale);
+    # then S <- (1 - shape_floor) S + shape_floor Sigma0, so every direction keeps that share of Sigma0.
     shape_rate: float = 0.2
     path_rate: float = 0.1
+    shape_floor: float = 0.01
 
 
 @dataclass(frozen=True)
@@ -76,10 +79,14 @@ class PrompConfig:
 class ProposalConfig:
     """How a pair is drawn: ``mirrored`` pairs are mean + e and mean - e (one draw e, antithetic), so the
     two movements differ along one direction and a preference says which way along it is better;
-    otherwise two independent draws. ``max_redraws`` candidates per movement before giving up."""
+    otherwise two independent draws. ``max_redraws`` candidates per movement before giving up.
+    ``redraw`` (mirrored pairs only): ``pair`` redraws both movements when either is rejected, so the
+    pair stays mirrored, for up to ``max_redraws`` pairs, then movement by movement; ``movement``
+    redraws only the rejected one (the pair is then no longer mirrored)."""
 
     max_redraws: int = 25
     mirrored: bool = True
+    redraw: str = "pair"
 
 
 @dataclass(frozen=True)
@@ -163,7 +170,8 @@ def _pibb(s: Mapping[str, Any], where: str) -> PibbConfig:
         eliteness=num("eliteness", lo=0.0, lo_open=True),
         mark_eliteness_gain=num("mark_eliteness_gain", lo=0.0, lo_open=True),
         keep_demonstration_sample=_bool(s, "keep_demonstration_sample", dflt.keep_demonstration_sample, where),
-        demonstration_reward=num("demonstration_reward"))
+        demonstration_reward=num("demonstration_reward"),
+        spare_latest_guidance=_bool(s, "spare_latest_guidance", dflt.spare_latest_guidance, where))
     if not c.reward_rejected < c.reward_preferred:
         raise ConfigError(f"{where}: reward_rejected must be below reward_preferred")
     if not c.reward_guidance >= c.reward_preferred:
@@ -175,7 +183,7 @@ def _pibb(s: Mapping[str, Any], where: str) -> PibbConfig:
 
 def _exploration(s: Mapping[str, Any], where: str) -> ExplorationConfig:
     dflt = ExplorationConfig()
-    reject_unknown(s, ["levels", "default_level", "shape_rate", "path_rate"], where=where)
+    reject_unknown(s, ["levels", "default_level", "shape_rate", "path_rate", "shape_floor"], where=where)
     levels = require_vector(s, "levels", where=where, length=5, default=dflt.levels)
     if any(v <= 0 for v in levels) or any(b <= a for a, b in zip(levels, levels[1:])):
         raise ConfigError(f"{where}: 'levels' must be five positive, increasing multipliers, got {levels}")
@@ -184,7 +192,10 @@ def _exploration(s: Mapping[str, Any], where: str) -> ExplorationConfig:
     # Below 1, so the shape keeps a share of every earlier one and stays positive definite.
     shape = require_number(s, "shape_rate", where=where, lo=0.0, hi=0.9, default=dflt.shape_rate)
     path = require_number(s, "path_rate", where=where, lo=0.0, hi=1.0, lo_open=True, default=dflt.path_rate)
-    return ExplorationConfig(levels=tuple(levels), default_level=lvl, shape_rate=shape, path_rate=path)
+    # Below 1: a floor of 1 would be the fixed shape (say shape_rate: 0 for that).
+    floor = require_number(s, "shape_floor", where=where, lo=0.0, hi=0.9, default=dflt.shape_floor)
+    return ExplorationConfig(levels=tuple(levels), default_level=lvl, shape_rate=shape, path_rate=path,
+                             shape_floor=floor)
 
 
 def _speed(s: Mapping[str, Any], where: str) -> SpeedConfig:
@@ -222,10 +233,13 @@ def _positive_vector(s, key, default, where):
 
 
 def _proposal(s: Mapping[str, Any], where: str) -> ProposalConfig:
-    reject_unknown(s, ["max_redraws", "mirrored"], where=where)
+    reject_unknown(s, ["max_redraws", "mirrored", "redraw"], where=where)
+    redraw = s.get("redraw", ProposalConfig.redraw)
+    if redraw not in ("pair", "movement"):
+        raise ConfigError(f"{where}: 'redraw' must be 'pair' or 'movement', got {redraw!r}")
     return ProposalConfig(max_redraws=int(require_number(s, "max_redraws", where=where, lo=0, hi=10000,
                                                          integer=True, default=ProposalConfig.max_redraws)),
-                          mirrored=_bool(s, "mirrored", ProposalConfig.mirrored, where))
+                          mirrored=_bool(s, "mirrored", ProposalConfig.mirrored, where), redraw=redraw)
 
 
 def _checker(s: Mapping[str, Any], where: str) -> CheckerConfig:

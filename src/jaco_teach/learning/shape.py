@@ -7,6 +7,12 @@ update of CMA-ES with its evolution path, with the size left to the paper's rule
 rescaled to Sigma0's trace after every update, so ``levels[level] * cov_scale`` still sets how much the
 draws spread in total, and exploration still decreases over time at every level.
 
+A floor keeps a share ``floor`` of Sigma0 in the shape: S <- (1 - floor) S + floor Sigma0 after each
+update. Without it, directions the mean never moved along shrink by (1 - shape_rate) per update, more
+when the path is long, until the shape is numerically singular (the Cholesky factor fails) in a long
+session; with it, the smallest eigenvalue of S stays at least ``floor`` times Sigma0's. (Both terms have
+Sigma0's trace, so the size is unchanged.)
+
 Arrays: ``shape`` (n, n) rad^2, symmetric positive definite; ``path`` (n,) rad; ``step`` (n,) rad, the
 change of the mean in one update; n = D*K ProMP weights. Pure functions; the learner owns the state.
 """
@@ -26,16 +32,20 @@ def advance_path(path: np.ndarray, step: np.ndarray, scale: float, path_rate: fl
         / math.sqrt(float(scale))
 
 
-def adapt_shape(shape: np.ndarray, path: np.ndarray, shape_rate: float, trace: float) -> np.ndarray:
-    """(1 - c) shape + c path path^T, rescaled to trace ``trace`` (rad^2); c = ``shape_rate``; (n, n)."""
-    c = float(shape_rate)
+def adapt_shape(shape: np.ndarray, path: np.ndarray, shape_rate: float, sigma0: np.ndarray,
+                floor: float) -> np.ndarray:
+    """(1 - f) N((1 - c) shape + c path path^T) + f sigma0, (n, n) rad^2: N rescales to the trace of
+    ``sigma0`` (n, n) rad^2, c = ``shape_rate``, f = ``floor``."""
+    c, f = float(shape_rate), float(floor)
     p = np.asarray(path, dtype=float)
+    s0 = np.asarray(sigma0, dtype=float)
     s = (1.0 - c) * np.asarray(shape, dtype=float) + c * np.outer(p, p)
-    return s * (float(trace) / float(np.trace(s)))
+    s *= float(np.trace(s0)) / float(np.trace(s))
+    return s if f == 0.0 else (1.0 - f) * s + f * s0
 
 
 def shape_update(shape: np.ndarray, path: np.ndarray, step: np.ndarray, scale: float, shape_rate: float,
-                 path_rate: float, trace: float) -> Tuple[np.ndarray, np.ndarray]:
-    """The new (shape (n, n), path (n,)) after one update whose mean moved by ``step``."""
+                 path_rate: float, sigma0: np.ndarray, floor: float) -> Tuple[np.ndarray, np.ndarray]:
+    """The new (shape (n, n), path (n,)) after one update whose mean moved by ``step`` (n,) rad."""
     p = advance_path(path, step, scale, path_rate)
-    return adapt_shape(shape, p, shape_rate, trace), p
+    return adapt_shape(shape, p, shape_rate, sigma0, floor), p

@@ -1,7 +1,9 @@
 """Reading a serialised learner state back (the writer is ``Learner.to_json``), with checks.
 
-Format ``jaco_teach.learner`` version 2 (version 1 is read too: it predates ``proposal.mirrored``,
-the ``local`` speed policy and the adapted shape, and reads back without them): a JSON object with
+Format ``jaco_teach.learner`` version 3 (versions 1 and 2 are read too, and resume as they drew:
+version 2 predates ``proposal.redraw``, ``exploration.shape_floor`` and
+``pibb.spare_latest_guidance``; version 1 also ``proposal.mirrored``, the ``local`` speed policy and
+the adapted shape): a JSON object with
 the config, the mean, the base spread, the exploration shape (null = Sigma0) and path, the
 kept samples with rewards and kinds, the fallbacks, the controls, the pending pair, and numpy's PCG64
 state. Anything missing, mis-shaped or non-finite raises :class:`errors.StateError`.
@@ -46,19 +48,24 @@ def decode_state(cls, s: str, model, checker):
         raise StateError(f"learner state is not valid JSON: {exc}") from None
     if not isinstance(d, dict) or d.get("format") != "jaco_teach.learner":
         raise StateError("learner state: not a jaco_teach.learner state")
-    if d.get("version") not in (1, 2):
+    if d.get("version") not in (1, 2, 3):
         raise StateError(f"learner state: version {d.get('version')!r} is not supported (this reader knows "
-                         f"1 and 2)")
-    if d["version"] == 1 and isinstance(d.get("config"), dict):
-        # Version 1 came before mirrored pairs, the local speed limit and the adapted exploration
-        # shape; what it did not say it did not do, so a resumed version-1 session draws as it drew.
+                         f"1, 2 and 3)")
+    if d["version"] < 3 and isinstance(d.get("config"), dict):
+        # What an older version did not say it did not do, so a resumed session draws as it drew.
+        # Version 2 came before the pair redraw, the shape's floor and the decaying guidance sample.
         conf = dict(d["config"])
-        conf["proposal"] = {"mirrored": False, **dict(conf.get("proposal") or {})}
-        conf["speed"] = {"limit_policy": "clamp", **dict(conf.get("speed") or {})}
-        conf["exploration"] = {"shape_rate": 0.0, **dict(conf.get("exploration") or {})}
+        conf["pibb"] = {"spare_latest_guidance": True, **dict(conf.get("pibb") or {})}
+        conf["proposal"] = {"redraw": "movement", **dict(conf.get("proposal") or {})}
+        conf["exploration"] = {"shape_floor": 0.0, **dict(conf.get("exploration") or {})}
+        if d["version"] == 1:
+            # Version 1 came before mirrored pairs, the local speed limit and the adapted shape.
+            conf["proposal"] = {"mirrored": False, **conf["proposal"]}
+            conf["speed"] = {"limit_policy": "clamp", **dict(conf.get("speed") or {})}
+            conf["exploration"] = {"shape_rate": 0.0, **conf["exploration"]}
+            d.setdefault("shape", None)
+            d.setdefault("path", None)
         d["config"] = conf
-        d.setdefault("shape", None)
-        d.setdefault("path", None)
     missing = _KEYS - set(d)
     if missing:
         raise StateError(f"learner state: missing keys {sorted(missing)}")
