@@ -17,8 +17,8 @@ pibb:
   keep_demonstration_sample: true
   demonstration_reward: 100.0
   # The paper spares the most recent guidance sample from the reward decay, so one guidance mark
-  # outweighs every later preference for as long as no new mark comes (it kept over half the weight
-  # for 30 trials in simulated sessions). We let it decay like the rest: its +150 and 1.3 x eliteness
+  # outweighs every later preference for as long as no new mark comes (in one simulated session it held
+  # 48-76 % of the weight for 30 trials). We let it decay like the rest: its +150 and 1.3 x eliteness
   # still lead the next few updates, then later preferences take over. Correction samples stay spared.
   # true = the paper's rule (config/learner_paper.yaml). docs/learner.md, "Better than the paper".
   spare_latest_guidance: false
