@@ -14,6 +14,7 @@ load). Pairs are mirrored (mean +- one draw) unless ``proposal.mirrored`` is fal
 """
 from __future__ import annotations
 
+import functools
 import json
 import math
 import numbers
@@ -160,10 +161,12 @@ class Learner:
         self.path = np.zeros(self.model.n_weights)
         self._shape_chol: Optional[np.ndarray] = None
 
-    @property
-    def trace0(self) -> float:
-        """Trace of Sigma0 (rad^2), which an adapted shape keeps."""
-        return float(np.sum(self.chol0 * self.chol0))
+    @functools.cached_property
+    def _sigma0(self) -> np.ndarray:
+        # Sigma0 (D*K, D*K) rad^2 from its fixed factor, once; exactly symmetric, whatever the BLAS
+        # summation order (the adapted shape starts from it and keeps a floor of it).
+        s = self.chol0 @ self.chol0.T
+        return 0.5 * (s + s.T)
 
     def draw_chol(self) -> np.ndarray:
         """Lower Cholesky factor (D*K, D*K) of the covariance the next draws use, rad:
@@ -354,11 +357,9 @@ class Learner:
             raise FeedbackError("the update produced non-finite values; nothing was changed")
         ex = self.cfg.exploration
         if ex.shape_rate > 0:
-            sigma0 = self.chol0 @ self.chol0.T
-            sigma0 = 0.5 * (sigma0 + sigma0.T)    # exactly symmetric, whatever the BLAS summation order
-            base = sigma0 if self.shape is None else self.shape
+            base = self._sigma0 if self.shape is None else self.shape
             new_shape, new_path = shape.shape_update(base, self.path, mean - self.mean, self.exploration_scale(),
-                                                     ex.shape_rate, ex.path_rate, sigma0, ex.shape_floor)
+                                                     ex.shape_rate, ex.path_rate, self._sigma0, ex.shape_floor)
             try:
                 new_chol = np.linalg.cholesky(new_shape)
             except np.linalg.LinAlgError:
