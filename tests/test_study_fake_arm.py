@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
 import pytest
 
 from jaco_teach.study.interface import Group, Phase
@@ -18,7 +19,13 @@ from jaco_teach.study.session import Session, SessionConfig  # noqa: E402
 
 
 def test_one_trial_with_demonstration_on_the_fake_arm(tmp_path):
-    rig = SimRig()
+    # This test is about the session's flow on the driver and the fake arm, not about tracking (the
+    # driver tests hold the 5 deg check). The fake arm is a Python plant in this test's own process:
+    # on an idle 2-core machine one run in five failed with 5.3 deg on an approach that otherwise tracks
+    # within 0.4 deg, which takes a stall of some hundred ms (the driver's own loop showed stalls of up
+    # to 56 ms a minute there). So the check is widened here, as SimRig's docstring allows for
+    # simulations; a real arm keeps 5 deg.
+    rig = SimRig(tracking_tolerance=np.radians(10.0))
     try:
         s = Session(SessionConfig("FA01", Group(2), n_trials=1), RealLearnerFactory(), rig.arm,
                     Journal(tmp_path / "FA01.jsonl"), judge=MinigolfJudge())
