@@ -196,14 +196,14 @@ class Learner:
             return retime(self.model.t, q, qd, smax, requested=speed, note=note)
         return retime(self.model.t, q, qd, speed)
 
-    def _candidate(self, q: np.ndarray, qd: np.ndarray) -> Tuple[Trajectory, CheckResult]:
+    def _candidate(self, q: np.ndarray, qd: np.ndarray) -> Tuple[Optional[Trajectory], CheckResult]:
         # The path first: most rejected draws run the head into the table, and the path check costs
         # two FK batches where timing a movement within the acceleration limit costs a time-optimal
         # pass and a cap search. A speed factor retimes the same samples, so the outcome is the same
         # as timing first and checking everything (``_check``); only a cheaper rejection.
         res = self.checker.check_path(self.model.t, q)
         if not res.ok:
-            return Trajectory(self.model.t, q, qd), res
+            return None, res
         traj = self._timed(q, qd, self.speed)
         return traj, self._check(traj, path_checked=True)
 

@@ -65,11 +65,16 @@ def streamed_accelerations(t: np.ndarray, q: np.ndarray) -> np.ndarray:
     return (v[1:] - v[:-1]) / (0.5 * (dt[1:] + dt[:-1]))[:, None]
 
 
+def _timed_by_rate(t: np.ndarray, rate: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    # Segment durations and times for a phase rate per sample; each segment at the slower of its ends.
+    seg = np.diff(t) / np.minimum(rate[:-1], rate[1:])
+    return seg, np.concatenate([[t[0]], t[0] + np.cumsum(seg)])
+
+
 def _warp(t: np.ndarray, lim: np.ndarray, cap: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
     # Phase rate per sample, segment durations and the warped times for a cap on the rate.
     rate = np.minimum(cap, lim)
-    seg = np.diff(t) / np.minimum(rate[:-1], rate[1:])
-    return rate, seg, np.concatenate([[t[0]], t[0] + np.cumsum(seg)])
+    return (rate,) + _timed_by_rate(t, rate)
 
 
 def _time_optimal_rate(t: np.ndarray, qd: np.ndarray, xmax: np.ndarray, amax: np.ndarray) -> np.ndarray:
@@ -172,14 +177,13 @@ def retime_within_limits(t: np.ndarray, q: np.ndarray, qd: np.ndarray, speed: fl
             # of the two is faster is used (both keep every limit).
             topp = np.minimum(_time_optimal_rate(t, qd, np.minimum(lim, speed) ** 2, amax), np.minimum(lim, speed))
             if topp.min() > 0:
-                seg2 = np.diff(t) / np.minimum(topp[:-1], topp[1:])
-                worst = over(np.concatenate([[t[0]], t[0] + np.cumsum(seg2)])).max()
+                seg2, tt2 = _timed_by_rate(t, topp)
+                worst = over(tt2).max()
                 if worst > 1.0:
                     topp = topp * ((1.0 - 1e-9) / np.sqrt(worst))
-                    seg2 = np.diff(t) / np.minimum(topp[:-1], topp[1:])
-                if seg2.sum() < seg.sum() and over(np.concatenate([[t[0]], t[0] + np.cumsum(seg2)])).max() <= 1.0:
-                    rate, seg = topp, seg2
-                    tt = np.concatenate([[t[0]], t[0] + np.cumsum(seg)])
+                    seg2, tt2 = _timed_by_rate(t, topp)
+                if seg2.sum() < seg.sum() and over(tt2).max() <= 1.0:
+                    rate, seg, tt = topp, seg2, tt2
                     cap = float(rate.max())
     duration0 = float(t[-1] - t[0])
     effective = min(duration0 / float(tt[-1] - tt[0]), speed) if tt[-1] > tt[0] else speed
