@@ -14,6 +14,8 @@ settle_timeout: 1.5           # [s] time allowed after a trajectory's end to rea
 start_tolerance_deg: 2.0      # [deg] a trajectory must start this close to the arm (or use approach)
 home_deg: [275, 175, 78, 243, 83, 75]   # [deg] Kinova's home pose of the j2n6s300
 home_speed_fraction: 0.5      # [-] of the speed limits, for home and point-to-point moves
+resume_acceleration_deg: 200  # [deg/s^2] a late control cycle (a busy host) slows a trajectory's clock;
+                              # it picks up again within this acceleration (Kinova's base figure)
 connect_timeout: 0.5          # [s] to wait for every actuator's first answer
 max_trajectory_duration: 120  # [s] longest trajectory accepted
 realtime_priority: 0          # SCHED_FIFO priority (1..99) of the control loop thread; 0 = normal.

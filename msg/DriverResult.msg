@@ -4,6 +4,7 @@ bool ok
 bool cancelled
 string message              # empty when ok; otherwise the reason (tracking error, silent arm, fault...)
 float64 max_tracking_error  # [rad] largest |measured - commanded| over the execution
+float64 held_back           # [s] by which late control cycles (a busy host) lengthened the execution
 float64[] time_from_start   # (M,) [s]
 float64[] positions         # (M*6,) measured joints [rad], row-major: sample i, joint j at [6*i + j]
 float64[] commanded         # (M*6,) commanded joints [rad], same layout

@@ -77,6 +77,31 @@ def test_trajectory_executed_within_tolerance(rig):
     assert drv.status().mode == Mode.HOLD
 
 
+def test_a_stalled_loop_slows_the_trajectory_instead_of_rushing_the_arm(rig):
+    # A progress callback that blocks the loop once for 0.25 s mid-move stands for a busy or paused
+    # host. On the wall clock the stream would then jump ahead and the limiter would run the arm at
+    # its speed limit to catch up (twice this move's speed, 6 deg and more of tracking error).
+    sim, drv = rig
+    q0 = drv.joint_state().q
+    jt = min_jerk_move(q0, q0 + D([0, 0, 0, 30, 0, 40]), MODEL.max_velocity * 0.5)
+    stalled = []
+
+    def stall(fraction, sample):
+        if fraction > 0.4 and not stalled:
+            stalled.append(fraction)
+            time.sleep(0.25)
+
+    res = drv.execute(jt, on_progress=stall)
+    assert res.ok, res.error
+    assert stalled and res.held_back >= 0.2
+    assert res.max_tracking_error < D(2.5)
+    # no command moves faster than the trajectory's own fastest stretch, stall or not
+    v_traj = np.max(np.abs(np.diff(jt.q, axis=0)) / np.diff(jt.t)[:, None], axis=0)
+    v_cmd = np.abs(np.diff(res.q_cmd, axis=0)) / np.diff(res.t)[:, None]
+    assert np.all(v_cmd <= v_traj * 1.01 + 1e-9)
+    assert np.max(np.abs(sim.fake.snapshot()["q"] - jt.q[-1])) < D(1.0)
+
+
 def test_bad_trajectories_refused_with_reasons(rig):
     sim, drv = rig
     q0 = drv.joint_state().q
@@ -347,6 +372,9 @@ def test_rates_up_to_333_hz_and_config_validation():
         driver_config_from_dict({"rate": 100})
     with pytest.raises(ConfigError, match="kp"):
         driver_config_from_dict({"torque": {"kp": [1, 2, 3]}})
+    with pytest.raises(ConfigError, match="resume_acceleration_deg"):
+        driver_config_from_dict({"resume_acceleration_deg": 0})
+    assert driver_config_from_dict({"resume_acceleration_deg": 100}).resume_acceleration == pytest.approx(D(100))
     sim, drv = make_rig(drv_cfg=DriverConfig().with_rate(333))
     try:
         c0 = sim.fake.log.by_command.get(0x14, 0)

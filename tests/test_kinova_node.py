@@ -52,6 +52,7 @@ def test_malformed_refused(names, rows, pattern):
 
 def test_result_flattened_row_major():
     q = np.arange(12.0).reshape(2, 6)
-    m = result_to_msg(7, ExecutionResult(np.array([0.0, 0.01]), q, q + 1, True, "", False, 0.5))
+    m = result_to_msg(7, ExecutionResult(np.array([0.0, 0.01]), q, q + 1, True, "", False, 0.5, 0.25))
     assert m.goal_id == 7 and m.ok and list(m.positions) == list(range(12))
+    assert m.max_tracking_error == 0.5 and m.held_back == 0.25
     assert np.array(m.commanded).reshape(-1, 6)[1, 0] == 7.0

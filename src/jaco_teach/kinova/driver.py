@@ -377,6 +377,7 @@ class Driver(TorqueModeMixin):
 
     def _cycle(self, now: float) -> None:
         mode = self._mode
+        ex = self._exec
         extra = []
         if mode == Mode.DEMONSTRATION:
             cmds = self._torque_commands()
@@ -384,11 +385,9 @@ class Driver(TorqueModeMixin):
             extra.append(p.torque_validation_request(ADDR[self._poll]))
         else:
             target = self._hold
-            ex = self._exec
             if mode == Mode.EXECUTING and ex is not None:
-                if ex.t0 is None:
-                    ex.t0 = now
-                target = ex.traj.sample(now - ex.t0) if not ex.cancel else self._prev_cmd
+                self._advance_clock(ex, now)
+                target = ex.traj.sample(ex.t_traj) if not ex.cancel else self._prev_cmd
             q_cmd = self._limit(target, now)
             cmds = {j: p.position_command(a, float(q_cmd[j] * R2D)) for j, a in enumerate(ADDR)}
         budget = self.cfg.period * 0.7 / (self.cfg.retries + 1)
@@ -402,6 +401,35 @@ class Driver(TorqueModeMixin):
             d.qs.append(self.q.copy())
             if now - d.t0 > self.cfg.torque.max_duration:
                 self._end_demo(f"demonstration reached its maximum of {self.cfg.torque.max_duration:.0f} s")
+
+    def _advance_clock(self, ex: _Execution, now: float) -> None:
+        """Move the trajectory's own clock on for this cycle.
+
+        A late cycle (a busy or paused host) must not make the stream jump ahead. On the wall clock
+        the command would then run at the speed limit to catch up with a trajectory the arm has fallen
+        behind: faster than the trajectory itself, with a tracking error that grows past the tolerance.
+        So the clock moves at most 1.5 periods per cycle, and at ``rate`` trajectory seconds per second.
+        Whatever a cycle is late beyond that, the arm spent without new commands, braking; the rate drops
+        as the arm's speed would, then picks up again so that no joint's commanded speed grows faster
+        than ``resume_acceleration``. Without late cycles the rate stays 1 and the clock is the driver's.
+        The command therefore never moves faster than the trajectory asks; a stall makes the execution
+        last longer (``ExecutionResult.held_back``).
+        """
+        if ex.t0 is None:
+            ex.t0 = now
+            ex.last_now = now
+            return
+        period = self.cfg.period
+        gap = max(now - ex.last_now, 0.0)
+        ex.last_now = now
+        v = np.abs(ex.traj.sample(ex.t_traj + period) - ex.traj.sample(ex.t_traj)) / period
+        # clock acceleration (1/s^2) at which the fastest-moving joint accelerates at the limit
+        rate_acc = self.cfg.resume_acceleration / max(float(v.max()), 1e-6)
+        r0 = max(0.0, ex.rate - max(gap - 1.5 * period, 0.0) * rate_acc)
+        dt = min(gap, 1.5 * period)
+        r1 = min(1.0, r0 + dt * rate_acc)
+        ex.t_traj += dt * 0.5 * (r0 + r1)
+        ex.rate = r1
 
     def _limit(self, target: np.ndarray, now: float) -> np.ndarray:
         """Clamp ``target`` into the joint limits and the speed limits relative to the last command."""
@@ -578,8 +606,8 @@ class Driver(TorqueModeMixin):
         if ex is None:
             self._mode = Mode.HOLD
             return
-        t = now - ex.t0
-        ex.ts.append(t)
+        t = ex.t_traj
+        ex.ts.append(now - ex.t0)
         ex.qs.append(self.q.copy())
         ex.cmds.append(self._prev_cmd.copy())
         err = np.abs(self.q - self._prev_cmd)
@@ -628,7 +656,8 @@ class Driver(TorqueModeMixin):
         if self._mode == Mode.EXECUTING:
             self._mode = Mode.HOLD
         ex.result = ExecutionResult(np.array(ex.ts), np.array(ex.qs).reshape(-1, 6),
-                                    np.array(ex.cmds).reshape(-1, 6), ok, error, cancelled, ex.max_err)
+                                    np.array(ex.cmds).reshape(-1, 6), ok, error, cancelled, ex.max_err,
+                                    max(0.0, (ex.last_now - ex.t0) - ex.t_traj) if ex.t0 is not None else 0.0)
         ex.done.set()
 
     def _clear_fault(self) -> None:

@@ -51,6 +51,9 @@ class ExecutionResult:
     error: str = ""
     cancelled: bool = False
     max_tracking_error: float = 0.0  # rad
+    held_back: float = 0.0
+    """s by which the trajectory's own clock fell behind the driver's: a late control cycle does not
+    advance it by more than 1.5 periods (see ``Driver._advance_clock``)."""
 
 
 @dataclass
@@ -83,6 +86,9 @@ class _Execution:
     on_progress: Callable | None
     done: threading.Event = field(default_factory=threading.Event)
     t0: float | None = None
+    t_traj: float = 0.0  # s: the trajectory's own clock, which stalls do not advance
+    last_now: float = 0.0  # s: driver time of the previous cycle
+    rate: float = 1.0  # trajectory seconds per second of the driver's clock, 0..1
     cancel: bool = False
     finished_t: float | None = None
     ts: list = field(default_factory=list)

@@ -62,6 +62,7 @@ class DriverConfig:
     start_tolerance: float = 2.0 * D2R
     home: tuple[float, ...] = tuple(np.deg2rad([275.0, 175.0, 78.0, 243.0, 83.0, 75.0]))
     home_speed_fraction: float = 0.5
+    resume_acceleration: float = 200.0 * D2R  # rad/s^2: how fast a stalled trajectory picks up again
     connect_timeout: float = 0.5
     max_trajectory_duration: float = 120.0
     realtime_priority: int = 0  # SCHED_FIFO priority of the loop thread, 0 = normal scheduling
@@ -81,7 +82,7 @@ class DriverConfig:
 
 DRIVER_KEYS = ("rate_hz", "retries", "silent_cycles", "reconnect_cycles", "joint_limit_margin_deg",
                "speed_fraction", "tracking_tolerance_deg", "goal_tolerance_deg", "settle_timeout",
-               "start_tolerance_deg", "home_deg", "home_speed_fraction", "connect_timeout",
+               "start_tolerance_deg", "home_deg", "home_speed_fraction", "resume_acceleration_deg", "connect_timeout",
                "max_trajectory_duration", "realtime_priority", "torque")
 TORQUE_KEYS = ("kp", "damping", "control_mode", "max_torque", "safety_factor", "gravity_scale",
                "limit_margin_deg", "limit_stiffness", "handshake_timeout", "max_duration")
@@ -136,6 +137,8 @@ def driver_config_from_dict(cfg: Mapping[str, Any], where: str = "driver.yaml") 
         home=tuple(float(x) * D2R for x in home),
         home_speed_fraction=require_number(cfg, "home_speed_fraction", where=where, lo=0, hi=1, lo_open=True,
                                            default=d.home_speed_fraction),
+        resume_acceleration=require_number(cfg, "resume_acceleration_deg", where=where, lo=1, hi=5000,
+                                           default=200.0) * D2R,
         connect_timeout=require_number(cfg, "connect_timeout", where=where, lo=0.01, hi=30,
                                        default=d.connect_timeout),
         max_trajectory_duration=require_number(cfg, "max_trajectory_duration", where=where, lo=1, hi=3600,

@@ -69,7 +69,8 @@ def trajectory_from_msg(msg, joint_names: list[str]) -> tuple[np.ndarray, np.nda
 def result_to_msg(goal_id: int, res: ExecutionResult) -> DriverResult:
     """ExecutionResult -> DriverResult (flattened row-major arrays)."""
     return DriverResult(goal_id=goal_id, ok=res.ok, cancelled=res.cancelled, message=res.error,
-                        max_tracking_error=res.max_tracking_error, time_from_start=list(map(float, res.t)),
+                        max_tracking_error=res.max_tracking_error, held_back=res.held_back,
+                        time_from_start=list(map(float, res.t)),
                         positions=list(map(float, np.ravel(res.q))), commanded=list(map(float, np.ravel(res.q_cmd))))
 
 
