@@ -1,6 +1,7 @@
 """ROS-free tests of the study session state machine (fake learner, kinematic arm, toy judge)."""
 from __future__ import annotations
 
+import dataclasses
 import json
 import threading
 
@@ -193,6 +194,24 @@ def test_arm_fault_pauses_with_reason(tmp_path):
     assert "silent" in st.last_error
     assert s.start_session().ok
     s.wait_for(AWAIT, 10)
+    s.close()
+
+
+def test_a_movement_the_driver_held_back_is_journaled_as_such(tmp_path):
+    class StalledSecond(KinematicArm):
+        # the driver reports how much late cycles of its host lengthened a movement
+        def execute(self, trajectory):
+            res = super().execute(trajectory)
+            if len(self.executed) == 2:
+                res = dataclasses.replace(res, held_back=0.25)
+            return res
+
+    s = make(tmp_path, arm=StalledSecond(), n_trials=1)
+    assert s.start_session().ok
+    s.wait_for(AWAIT, 10)
+    ex = [e for e in read_events(s.journal.path) if e["type"] == "execution"]
+    assert [e["movement"] for e in ex] == [1, 2] and all(e["ok"] for e in ex)
+    assert "held_back" not in ex[0] and ex[1]["held_back"] == 0.25
     s.close()
 
 

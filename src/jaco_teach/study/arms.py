@@ -56,7 +56,8 @@ class DriverArm(Arm):
         q = np.asarray(res.q, float)
         if t.size:
             t = t - t[0]
-        return Followed(bool(res.ok), t, q, error=res.error, cancelled=bool(res.cancelled))
+        return Followed(bool(res.ok), t, q, error=res.error, cancelled=bool(res.cancelled),
+                        held_back=float(res.held_back))
 
     def cancel(self) -> None:
         self.driver.cancel()

@@ -29,13 +29,15 @@ class Pair:
 @dataclass
 class Followed:
     """What the arm did: ``ok`` False when cancelled or faulted (``error`` says why); ``t`` (M,) s from
-    the start of the movement, ``q`` (M, 6) rad as measured (the judge uses this)."""
+    the start of the movement, ``q`` (M, 6) rad as measured (the judge uses this); ``held_back`` s by
+    which late control cycles of the driver's host lengthened it (the driver slows rather than rushes)."""
 
     ok: bool
     t: np.ndarray
     q: np.ndarray
     error: str = ""
     cancelled: bool = False
+    held_back: float = 0.0
 
 
 class LearnerPort(ABC):

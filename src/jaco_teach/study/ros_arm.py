@@ -97,7 +97,8 @@ class RosDriverArm(Arm):
         if tt.size:
             tt = tt - tt[0]
         ok = bool(resp.ok and r.ok)
-        return Followed(ok, tt, qq, error="" if ok else (resp.message or r.message), cancelled=bool(r.cancelled))
+        return Followed(ok, tt, qq, error="" if ok else (resp.message or r.message), cancelled=bool(r.cancelled),
+                        held_back=float(r.held_back))
 
     def cancel(self) -> None:
         self._cancelled.set()

@@ -637,6 +637,8 @@ class Session:
                 fields = dict(movement=m, replay=replay, t_start=t0, t_end=t1, speed=speed, ok=res.ok)
                 if not res.ok:
                     fields["error"] = res.error
+                if res.held_back > 0.0:
+                    fields["held_back"] = float(res.held_back)
                 if outcome is not None:
                     fields["outcome"] = {"hit": outcome.hit, "distance": outcome.distance,
                                          "rest": list(outcome.rest) if outcome.rest is not None else None,
