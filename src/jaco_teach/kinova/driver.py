@@ -422,11 +422,14 @@ class Driver(TorqueModeMixin):
         period = self.cfg.period
         gap = max(now - ex.last_now, 0.0)
         ex.last_now = now
+        dt = min(gap, 1.5 * period)
+        if ex.rate >= 1.0 and gap <= 1.5 * period:
+            ex.t_traj += dt  # the common cycle: no trajectory samples spent on the rate
+            return
         v = np.abs(ex.traj.sample(ex.t_traj + period) - ex.traj.sample(ex.t_traj)) / period
         # clock acceleration (1/s^2) at which the fastest-moving joint accelerates at the limit
         rate_acc = self.cfg.resume_acceleration / max(float(v.max()), 1e-6)
-        r0 = max(0.0, ex.rate - max(gap - 1.5 * period, 0.0) * rate_acc)
-        dt = min(gap, 1.5 * period)
+        r0 = max(0.0, ex.rate - (gap - dt) * rate_acc)
         r1 = min(1.0, r0 + dt * rate_acc)
         ex.t_traj += dt * 0.5 * (r0 + r1)
         ex.rate = r1
