@@ -18,6 +18,9 @@ resume_acceleration_deg: 200  # [deg/s^2] a late control cycle (a busy host) slo
                               # it picks up again within this acceleration (Kinova's base figure)
 connect_timeout: 0.5          # [s] to wait for every actuator's first answer
 max_trajectory_duration: 120  # [s] longest trajectory accepted
+max_trajectory_points: 20000  # [-] most points accepted in one trajectory (checked before any conversion)
+settle_wait: 1.5              # [s] before a point-to-point move, wait at most this long for the arm to be still
+still_speed_deg: 1.15         # [deg/s] every joint slower than this counts as still
 realtime_priority: 0          # SCHED_FIFO priority (1..99) of the control loop thread; 0 = normal.
                               # On a lab PC with CAP_SYS_NICE, 20..50 removes most late cycles.
 
@@ -32,3 +35,6 @@ torque:                       # kinesthetic demonstration (torque mode)
   limit_stiffness: 60.0       # [N m/rad] stiffness of that spring
   handshake_timeout: 0.02     # [s] wait for the replies of one handshake step (resent up to 3 times)
   max_duration: 600           # [s] a demonstration ends by itself after this long
+  brake_speed_fraction: 0.7   # [-] of a joint's speed limit: above it the driver brakes the joint
+  brake_gain: 40.0            # [N m s/rad] braking torque per rad/s above that speed
+  exit_speed_fraction: 0.95   # [-] of the speed limit: a joint faster than this ends the demonstration

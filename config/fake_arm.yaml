@@ -4,6 +4,10 @@
 
 # --- body ---
 mass_scales: [1.04, 0.97, 1.03, 0.96, 1.05, 0.97]  # [-] link_1..link_6 masses (and inertias) x URDF
+urdf_tensor_masses: [null, null, null, 0.1785, 0.1785, 0.727]  # [kg] mass each URDF inertia tensor was
+                             # computed with (kinova-ros's quirk for wrist and hand; null = the declared
+                             # mass). The plant rescales those tensors to the declared masses, so its
+                             # body is consistent; the driver keeps the URDF as shipped (docs/driver.md).
 dt: 0.001                    # [s] integrator substep (1 kHz)
 model_rate_hz: 1000          # [Hz] evaluation rate of M(q), C(q,qd)qd, g(q); held in between
 static_friction: [1.2, 1.5, 1.2, 0.6, 0.6, 0.6]    # [N m] break-away torque per joint

@@ -1,15 +1,14 @@
 """The driver against the fake arm on a virtual CAN bus, no ROS. Faults come from the fake arm only.
 
-Outcomes are checked on the fake arm's own record (its time, its received commands), never with
-wall-clock asserts.
+The rig runs in lockstep on a simulated clock (kinova/sim.py): every wait below is simulated time, so
+no verdict depends on how busy the host is. Outcomes are checked on the fake arm's own record (its
+time, its received commands).
 """
 import itertools
 import threading
-import time
 
 import numpy as np
 
-import waiting
 import pytest
 
 from jaco_teach.kinova import protocol as p
@@ -26,7 +25,7 @@ D = np.deg2rad
 
 def make_rig(fake_cfg=None, drv_cfg=None):
     sim = SimArm(f"test_kinova_driver_{next(_ids)}", fake_cfg or FakeArmConfig(), driver_model=MODEL)
-    drv = Driver(sim.host_link(), MODEL, drv_cfg or DriverConfig())
+    drv = Driver(sim.host_link(), MODEL, drv_cfg or DriverConfig(), clock=sim.clock)
     drv.connect()
     drv.start()
     return sim, drv
@@ -35,13 +34,19 @@ def make_rig(fake_cfg=None, drv_cfg=None):
 @pytest.fixture
 def rig():
     sim, drv = make_rig()
+    _current.append(sim)
     yield sim, drv
+    _current.pop()
     drv.close()
     sim.close()
 
 
+_current = []
+
+
 def wait_for(pred, timeout=3.0):
-    return waiting.wait_for(pred, timeout)
+    """Let simulated time pass until ``pred()`` (at most ``timeout`` simulated s)."""
+    return _current[-1].clock.run_until(pred, timeout)
 
 
 def small_move(drv, delta_deg, duration=None):
@@ -53,7 +58,7 @@ def small_move(drv, delta_deg, duration=None):
 def test_connect_fails_clearly_without_arm():
     sim = SimArm(f"test_kinova_driver_{next(_ids)}", FakeArmConfig(), driver_model=MODEL)
     sim.fake.set_faults(deaf=True)
-    drv = Driver(sim.host_link(), MODEL, DriverConfig(connect_timeout=0.05))
+    drv = Driver(sim.host_link(), MODEL, DriverConfig(connect_timeout=0.05), clock=sim.clock)
     try:
         with pytest.raises(DriverError, match=r"joint 1 \(0x10\).*did not answer a position request"):
             drv.connect()
@@ -78,9 +83,10 @@ def test_trajectory_executed_within_tolerance(rig):
 
 
 def test_a_stalled_loop_slows_the_trajectory_instead_of_rushing_the_arm(rig):
-    # A progress callback that blocks the loop once for 0.25 s mid-move stands for a busy or paused
-    # host. On the wall clock the stream would then jump ahead and the limiter would run the arm at
-    # its speed limit to catch up (twice this move's speed, 6 deg and more of tracking error).
+    # A progress callback that holds the loop once for 0.25 s of simulated time mid-move stands for a
+    # busy or paused host (the plant runs on without commands). Were the stream to jump ahead, the
+    # limiter would run the arm at its speed limit to catch up (twice this move's speed, 6 deg and more
+    # of tracking error). bench/bench_driver.py measures the same on the wall clock.
     sim, drv = rig
     q0 = drv.joint_state().q
     jt = min_jerk_move(q0, q0 + D([0, 0, 0, 30, 0, 40]), MODEL.max_velocity * 0.5)
@@ -89,7 +95,7 @@ def test_a_stalled_loop_slows_the_trajectory_instead_of_rushing_the_arm(rig):
     def stall(fraction, sample):
         if fraction > 0.4 and not stalled:
             stalled.append(fraction)
-            time.sleep(0.25)
+            sim.clock.sleep(0.25)  # from the loop thread: a late cycle
 
     res = drv.execute(jt, on_progress=stall)
     assert res.ok, res.error
@@ -136,6 +142,7 @@ def test_commands_stay_inside_limits_and_speed():
     start = np.array(FakeArmConfig().initial_position)
     start[2] = MODEL.upper[2] - D(6.0)
     sim, drv = make_rig(FakeArmConfig(initial_position=tuple(start)))
+    _current.append(sim)
     try:
         goal = drv.joint_state().q.copy()
         goal[2] = MODEL.upper[2]  # exactly on the limit: allowed, but sent 1 deg inside it
@@ -189,7 +196,55 @@ def test_without_compensation_the_arm_sags(rig):
     wait_for(lambda: sim.fake.time - t0 > 0.5)
     sag = np.abs(sim.fake.snapshot()["q"] - q0)
     drv.stop()
-    assert sag[1] > D(5.0), np.rad2deg(sag)
+    # uncompensated, the arm falls (compensated it drifts under 0.5 deg in 1.5 s, test above) until the
+    # driver's speed rule stops it, before any joint passes its speed limit
+    assert sag.max() > D(0.5), np.rad2deg(sag)
+    assert drv.status().mode == Mode.HOLD
+
+
+def _track_peak_speed(sim):
+    peak = np.zeros(6)
+
+    def hook(t):
+        np.maximum(peak, np.abs(sim.fake.plant.qd), out=peak)
+    sim.clock.on_advance(hook)
+    return peak
+
+
+def test_a_hard_push_ends_the_demonstration_once_a_joint_nears_its_limit(rig):
+    # 8 N m on joint 1 (0.16 kg m^2 here) accelerates it by 50 rad/s^2: faster than any braking from a
+    # 100 Hz loop can hold, so the driver ends the demonstration in the cycle the joint passes 95 % of
+    # its limit, and position mode brings it back under the limit and to rest
+    sim, drv = rig
+    seen = []
+    drv.add_listener(lambda smp: seen.append((drv.status().mode, abs(smp.qd[0]))))
+    drv.start_demonstration()
+    sim.fake.set_external_torque([8.0, 0, 0, 0, 0, 0])
+    assert wait_for(lambda: drv.status().mode != Mode.DEMONSTRATION, 2.0)
+    sim.fake.set_external_torque(np.zeros(6))
+    assert "demonstration ended" in drv.status().message and "joint 1" in drv.status().message
+    exit_speed = DriverConfig().torque.exit_speed_fraction * MODEL.max_velocity[0]
+    in_demo = [v for m, v in seen if m == Mode.DEMONSTRATION]
+    assert in_demo and sum(v > exit_speed for v in in_demo) <= 1  # ended in the first such cycle
+    assert wait_for(lambda: abs(sim.fake.snapshot()["qd"][0]) < 1e-3, 2.0)
+    assert not any(sim.fake.snapshot()["torque_mode"])
+    rec = drv.stop_demonstration()
+    assert "deg/s" in rec.message and len(rec.t) >= 2
+
+
+def test_braking_holds_a_moderate_push_below_the_limit(rig):
+    sim, drv = rig
+    peak = np.zeros(6)
+    sim.clock.on_advance(lambda t: np.maximum(peak, np.abs(sim.fake.plant.qd), out=peak))
+    drv.start_demonstration()
+    sim.fake.set_external_torque([3.0, 0, 0, 0, 0, 0])  # a hand pushing the arm round
+    sim.clock.sleep(1.5)
+    assert drv.status().mode == Mode.DEMONSTRATION  # braked, not ended
+    brake = DriverConfig().torque.brake_speed_fraction * MODEL.max_velocity[0]
+    assert brake < peak[0] < DriverConfig().torque.exit_speed_fraction * MODEL.max_velocity[0], np.rad2deg(peak)
+    sim.fake.set_external_torque(np.zeros(6))
+    rec = drv.stop_demonstration()
+    assert np.rad2deg(rec.q[-1, 0] - rec.q[0, 0]) > 20.0
 
 
 def test_refused_switch_says_why_and_holds(rig):
@@ -300,7 +355,7 @@ def test_fault_during_demonstration_keeps_recording(rig):
 def test_connect_succeeds_once_the_arm_answers():
     sim = SimArm(f"test_kinova_driver_{next(_ids)}", FakeArmConfig(), driver_model=MODEL)
     sim.fake.set_faults(deaf=True)
-    drv = Driver(sim.host_link(), MODEL, DriverConfig(connect_timeout=0.05))
+    drv = Driver(sim.host_link(), MODEL, DriverConfig(connect_timeout=0.05), clock=sim.clock)
     try:
         with pytest.raises(DriverError):
             drv.connect()
@@ -379,9 +434,11 @@ def test_rates_up_to_333_hz_and_config_validation():
     try:
         c0 = sim.fake.log.by_command.get(0x14, 0)
         t0 = sim.fake.time
-        wait_for(lambda: sim.fake.time - t0 > 0.5)
+        sim.clock.sleep(0.5)
         per_s = (sim.fake.log.by_command.get(0x14, 0) - c0) / 6 / (sim.fake.time - t0)
-        assert per_s > 150  # loose: a shared 2-core machine; bench/bench_driver.py measures it
+        # simulated time: every cycle is on time, so the arm hears exactly the configured rate (the
+        # wall-clock rate a host achieves is measured in bench/bench_driver.py)
+        assert per_s == pytest.approx(333.3, rel=0.02)
         assert drv.status().link_ok
     finally:
         drv.close()

@@ -12,7 +12,17 @@ Safety rules that hold whatever a caller asks:
 - every torque sent is bounded by the configured and the URDF's maximum torque;
 - feedback silent for ``silent_cycles`` cycles stops any motion and holds; the loop reconnects by
   itself once every actuator answers again for ``reconnect_cycles`` cycles;
-- an actuator's error report stops everything and holds until :meth:`Driver.clear_fault`.
+- an actuator's error report stops everything and holds until :meth:`Driver.clear_fault`;
+- in demonstration (torque mode) a joint nearing its speed limit is braked, and one that passes it ends
+  the demonstration, so a hand cannot swing the arm faster than position mode may move it.
+
+Readings are fresh: every cycle first drains whatever arrived since the last one and uses the newest
+state per actuator; no reply is left in the receive queue to be read later as current.
+
+Time: every wait is on the driver's :class:`~jaco_teach.clock.Clock`. On the wall clock (a real arm) the
+loop sleeps to its schedule; on a :class:`~jaco_teach.clock.SimClock` (the lockstep simulation) the loop
+is the simulation's stepper: it advances simulated time one period per cycle when there is work (an
+execution, a queued request, a caller waiting on the clock) and stands still otherwise.
 
 Units: rad, rad/s, N m, s; arrays of joints have shape (6,) in joint order 1..6.
 """
@@ -28,6 +38,7 @@ from typing import Callable
 
 import numpy as np
 
+from ..clock import Clock, WallClock
 from . import protocol as p
 from .driver_types import (ADDR, STATE_CMDS as _STATE_CMDS, DriverError, DriverStatus, ExecutionResult,
                            JointSample, Mode, Recording, _Demo, _Execution)
@@ -49,14 +60,16 @@ class Driver(TorqueModeMixin):
     """Driver of one 6-DOF Jaco2 over ``link``.
 
     ``model``: our arm model (``gravity``, ``lower``, ``upper``, ``max_velocity``, ``max_effort``),
-    e.g. ``ArmModel.default()`` or one with the declared payload. ``clock``: seconds, monotonic.
+    e.g. ``ArmModel.default()`` or one with the declared payload. ``clock``: a
+    :class:`~jaco_teach.clock.Clock` (the wall clock by default; a simulation's SimClock, which the loop
+    then steps).
     """
 
-    def __init__(self, link: Link, model, config: DriverConfig | None = None, clock=time.monotonic) -> None:
+    def __init__(self, link: Link, model, config: DriverConfig | None = None, clock: Clock | None = None) -> None:
         self.link = link
         self.model = model
         self.cfg = config or DriverConfig()
-        self.clock = clock
+        self.clock: Clock = clock if clock is not None else WallClock()
         lo = np.asarray(model.lower, float)
         hi = np.asarray(model.upper, float)
         self.lower = lo
@@ -64,7 +77,8 @@ class Driver(TorqueModeMixin):
         m = self.cfg.joint_limit_margin
         self._cmd_lo = np.where(np.isfinite(lo), lo + m, -np.inf)
         self._cmd_hi = np.where(np.isfinite(hi), hi - m, np.inf)
-        self.vmax = np.asarray(model.max_velocity, float) * self.cfg.speed_fraction
+        self.vmax_joint = np.asarray(model.max_velocity, float)  # the joints' own limits (URDF)
+        self.vmax = self.vmax_joint * self.cfg.speed_fraction
         self.tau_max = np.minimum(np.asarray(self.cfg.torque.max_torque, float), np.asarray(model.max_effort, float))
         self._lock = threading.RLock()
         self._requests: queue.Queue = queue.Queue()
@@ -79,6 +93,7 @@ class Driver(TorqueModeMixin):
         self.tau = np.zeros(6)
         self._sample_t = 0.0
         self._last_good_t = np.zeros(6)
+        self._birth = np.zeros(6)  # driver time at which each joint's newest used reading reached the host
         self._rejects = np.zeros(6, int)
         self._silent = np.zeros(6, int)
         self._answering_cycles = 0
@@ -99,6 +114,9 @@ class Driver(TorqueModeMixin):
         self.cycle_starts: deque = deque(maxlen=100000)
         self.cycle_lateness: deque = deque(maxlen=100000)
         self.cycle_busy: deque = deque(maxlen=100000)
+        # age (s) of the oldest of the six readings the cycle acted on: how long it had waited on the host
+        self.reading_ages: deque = deque(maxlen=100000)
+        self.stale_replies = 0  # state replies that came in after their cycle (drained, not lost)
         self._listeners: list[Callable[[JointSample], None]] = []
 
     # -- public API ------------------------------------------------------------------------------
@@ -151,6 +169,7 @@ class Driver(TorqueModeMixin):
             except DriverError as exc:
                 log.warning("leaving torque mode on close: %s", exc)
         self._stop_evt.set()
+        self.clock.notify()
         self._thread.join(timeout=2.0)
         self._thread = None
 
@@ -185,7 +204,8 @@ class Driver(TorqueModeMixin):
         ``on_progress(fraction, sample)`` is called from the loop thread every cycle.
         """
         jt = validate_trajectory(traj, lower=self.lower, upper=self.upper, max_velocity=self.vmax,
-                                 max_duration=self.cfg.max_trajectory_duration)
+                                 max_duration=self.cfg.max_trajectory_duration,
+                                 max_points=self.cfg.max_trajectory_points)
         self._require_mode("execute a trajectory")
         gap = np.abs(jt.q[0] - self.joint_state().q)
         if np.max(gap) > self.cfg.start_tolerance:
@@ -210,9 +230,23 @@ class Driver(TorqueModeMixin):
         frac = self.cfg.home_speed_fraction if speed_fraction is None else float(speed_fraction)
         if not 0.0 < frac <= 1.0:
             raise TrajectoryError(f"speed fraction must be in (0, 1], got {speed_fraction}")
+        # an arm still catching up with the end of a fast swing would trip the tracking check here
+        self.wait_until_still()
         q_goal = np.clip(q_goal, self._cmd_lo, self._cmd_hi)
         jt = min_jerk_move(self.joint_state().q, q_goal, self.vmax * frac, rate_hz=self.cfg.rate_hz)
         return self._run_execution(jt, None)
+
+    def wait_until_still(self, max_wait: float | None = None, speed: float | None = None) -> bool:
+        """Wait (at most ``max_wait`` s of the driver's clock) until every joint moves slower than
+        ``speed`` rad/s; True when it did. Defaults: ``settle_wait`` and ``still_speed_deg`` of the config."""
+        max_wait = self.cfg.settle_wait if max_wait is None else float(max_wait)
+        speed = self.cfg.still_speed if speed is None else float(speed)
+        return self.clock.run_until(lambda: float(np.max(np.abs(self.joint_state().qd))) < speed, max_wait,
+                                    step=self.cfg.period)
+
+    def reading_age(self) -> float:
+        """Age (s) of the oldest reading the last cycle acted on (how long it waited on the host)."""
+        return float(self.reading_ages[-1]) if self.reading_ages else 0.0
 
     def home(self) -> ExecutionResult:
         """Move to the configured home pose (blocks)."""
@@ -280,7 +314,8 @@ class Driver(TorqueModeMixin):
         box: dict = {}
         evt = threading.Event()
         self._requests.put((fn, box, evt))
-        if not evt.wait(timeout):
+        self.clock.notify()
+        if not self.clock.wait(evt, timeout):
             raise DriverError(f"the control loop did not run the request within {timeout} s")
         if "error" in box:
             exc = box["error"]
@@ -307,9 +342,9 @@ class Driver(TorqueModeMixin):
 
         self._call(begin)
         limit = jt.duration + self.cfg.settle_timeout + 5.0
-        if not ex.done.wait(limit):
+        if not self.clock.wait(ex.done, limit):
             self.cancel()
-            ex.done.wait(1.0)
+            self.clock.wait(ex.done, 1.0)
         if ex.result is None:
             return ExecutionResult(np.array(ex.ts), np.array(ex.qs).reshape(-1, 6), np.array(ex.cmds).reshape(-1, 6),
                                    False, "the control loop did not finish the execution")
@@ -327,17 +362,37 @@ class Driver(TorqueModeMixin):
             log.warning("control loop stays at normal priority: SCHED_FIFO %d refused (%s)", prio, exc)
             return False
 
+    def _busy(self) -> bool:
+        """Work that needs simulated time to pass: a queued request or a running execution."""
+        return not self._requests.empty() or self._mode == Mode.EXECUTING
+
     def _loop(self) -> None:
+        clock = self.clock
+        if clock.simulated:
+            clock.attach_stepper()
+            try:
+                self._run_loop(False)
+            finally:
+                clock.detach_stepper()
+        else:
+            self._run_loop(self._set_priority())
+
+    def _run_loop(self, realtime: bool) -> None:
         period = self.cfg.period
-        realtime = self._set_priority()
-        next_t = self.clock()
+        clock = self.clock
+        next_t = clock()
         while not self._stop_evt.is_set():
-            delay = next_t - self.clock()
-            if delay > 0:
-                time.sleep(delay)
-            elif realtime:
-                time.sleep(0.0001)  # a real-time thread that falls behind must still yield the core
-            start = self.clock()
+            if clock.simulated:
+                clock.sleep_until(next_t, busy=self._busy, stop=self._stop_evt.is_set)
+                if self._stop_evt.is_set():
+                    break
+            else:
+                delay = next_t - clock()
+                if delay > 0:
+                    time.sleep(delay)
+                elif realtime:
+                    time.sleep(0.0001)  # a real-time thread that falls behind must still yield the core
+            start = clock()
             late = start - next_t
             if late > period:
                 self.overruns += 1
@@ -399,7 +454,11 @@ class Driver(TorqueModeMixin):
             d = self._demo
             d.ts.append(now - d.t0)
             d.qs.append(self.q.copy())
-            if now - d.t0 > self.cfg.torque.max_duration:
+            too_fast = self._too_fast()
+            if too_fast:
+                self._end_demo(too_fast)
+                log.warning("%s", too_fast)
+            elif now - d.t0 > self.cfg.torque.max_duration:
                 self._end_demo(f"demonstration reached its maximum of {self.cfg.torque.max_duration:.0f} s")
 
     def _advance_clock(self, ex: _Execution, now: float) -> None:
@@ -446,9 +505,15 @@ class Driver(TorqueModeMixin):
 
     # -- traffic ---------------------------------------------------------------------------------
     def _transact(self, msgs: dict, expect, timeout: float, retries: int = 1, extra=()) -> dict:
-        """Send ``msgs`` {joint: Message}, collect the first reply whose command is in ``expect`` from
-        each joint, resending to silent ones; state replies and error reports are used on the way."""
+        """Send ``msgs`` {joint: Message}, collect a reply whose command is in ``expect`` from each joint,
+        resending to silent ones; state replies and error reports are used on the way.
+
+        Before sending, everything that arrived since the last exchange is used (late replies: their
+        states are newer than what the driver holds); after the replies are in, whatever else has already
+        arrived is read too, and a joint's newest reply wins. So nothing is left in the receive queue to
+        be taken for current later, and each reading is the newest the link has."""
         expect = tuple(int(c) for c in expect)
+        self.stale_replies += self._drain(None, msgs, expect)
         got: dict = {}
         pending = dict(msgs)
         for attempt in range(retries + 1):
@@ -471,7 +536,22 @@ class Driver(TorqueModeMixin):
             pending = {j: m for j, m in msgs.items() if j not in got}
             if not pending:
                 break
+        self._drain(got, msgs, expect)
         return got
+
+    def _drain(self, got: dict | None, msgs: dict, expect: tuple) -> int:
+        """Use every message already received (no waiting); with ``got``, a joint's newer reply replaces
+        the one collected. Returns the number of state replies read."""
+        n = 0
+        while True:
+            m = self.link.recv(0.0)
+            if m is None:
+                return n
+            j = self._dispatch(m)
+            if m.command in _STATE_CMDS:
+                n += 1
+            if got is not None and j is not None and m.command in expect and j in msgs:
+                got[j] = m
 
     def _dispatch(self, m: p.Message) -> int | None:
         """Use one incoming message; returns its joint index when it is a good reply from a joint."""
@@ -525,10 +605,12 @@ class Driver(TorqueModeMixin):
             self.q[j], self.qd[j], self.tau[j] = q, qd, s.torque
             self._sample_t = now
         self._last_good_t[j] = now
+        self._birth[j] = now - float(getattr(self.link, "last_age", 0.0))
         return True
 
     # -- bookkeeping of each cycle -----------------------------------------------------------------
     def _account(self, got: dict, now: float) -> None:
+        self.reading_ages.append(max(0.0, self.clock() - float(self._birth.min())))
         answered = np.zeros(6, bool)
         answered[list(got)] = True
         self.missed += int(6 - answered.sum())

@@ -8,7 +8,14 @@ on the arm's side of the link, never in the driver: dropped or corrupted frames,
 that stops answering (``silent``) or stops hearing (``deaf``), and hardware errors.
 
 Time: the fake arm integrates its plant in fixed substeps on its own clock (``time`` below, seconds
-since :meth:`start`); logs are stamped with it, so tests measure in the arm's time and cycles.
+since it started); logs are stamped with it, so tests measure in the arm's time and cycles. It runs in
+one of two ways:
+- *lockstep* (:meth:`attach`, what the simulation uses): no thread of its own. A
+  :class:`~jaco_teach.clock.SimClock` calls :meth:`advance_to` whenever simulated time moves, and the
+  host's end of the link calls :meth:`pump` before it reads, so every frame is answered in the same
+  simulated instant it arrives (or ``latency`` later) whatever the host's load;
+- *threaded* (:meth:`start`, for a fake arm behind a socket or another process): a thread integrates the
+  plant up to the wall clock's "now" whenever a frame arrives.
 """
 from __future__ import annotations
 
@@ -124,9 +131,11 @@ class FakeArm:
         self._outbox: list = []
         self._seq = 0
         self._t = 0.0
+        self._steps = 0
         self._t0: float | None = None
         self._thread: threading.Thread | None = None
         self._running = False
+        self._lockstep = False
         self.link_error = ""
 
     # -- test and simulation API ----------------------------------------------------------------
@@ -135,8 +144,48 @@ class FakeArm:
         """Fake-arm time (s since start), advanced in whole substeps."""
         return self._t
 
+    def attach(self, clock) -> None:
+        """Run in lockstep with ``clock`` (a SimClock): the plant follows its every advance; call
+        :meth:`pump` to have the actuators read and answer what arrived on the link."""
+        if self._thread is not None:
+            raise RuntimeError("the fake arm already runs in its own thread")
+        self.clock = clock
+        self._t0 = clock.now()
+        self._lockstep = True
+        clock.on_advance(self.advance_to)
+
+    def advance_to(self, t_clock: float) -> None:
+        """Integrate the plant up to clock time ``t_clock`` s and send the replies due by then."""
+        with self._lock:
+            self._advance(t_clock - self._t0)
+            self._flush()
+
+    def pump(self) -> int:
+        """Read and answer every frame waiting on the link now (lockstep); returns how many were read."""
+        n = 0
+        with self._lock:
+            while True:
+                try:
+                    msg = self.link.recv(0.0)
+                except LinkError as exc:
+                    self.link_error = str(exc)
+                    return n
+                if msg is None:
+                    break
+                n += 1
+                self._incoming(msg)
+            self._flush()
+        return n
+
+    def next_event(self) -> float:
+        """Clock time (s) of the next delayed reply (``latency``), inf when none is queued."""
+        with self._lock:
+            return self._outbox[0][0] + self._t0 if self._outbox else float("inf")
+
     def start(self) -> None:
-        """Run the actuators in a daemon thread."""
+        """Run the actuators in a daemon thread (on the wall clock)."""
+        if self._lockstep:
+            raise RuntimeError("the fake arm runs in lockstep with a simulated clock")
         if self._thread is not None:
             return
         self._t0 = self.clock()
@@ -232,12 +281,15 @@ class FakeArm:
 
     def _advance(self, t_target: float) -> None:
         dt = self.cfg.dt
-        n = int((t_target - self._t) / dt)
+        # whole substeps counted as an integer, so the time never drifts; a hair of float slack makes a
+        # 10 ms cycle exactly 10 substeps
+        n = int(t_target / dt + 1e-6) - self._steps
         while n > 0:
             k = min(n, 5)  # actuator rules are checked between batches of at most 5 ms
             self._rules()
             hits = self.plant.step(k)
-            self._t += k * dt
+            self._steps += k
+            self._t = self._steps * dt
             n -= k
             for j in hits:
                 if self.actuators[j].fault == p.ErrorKind.NONE:
@@ -437,14 +489,16 @@ class FakeArm:
 
 
 def make_fake_arm_model(config: FakeArmConfig, spec=None):
-    """The fake arm's own ArmModel: the URDF spec with link masses times ``config.mass_scales``."""
-    from .model import ArmModel, load_urdf_spec  # the lead's module (KDL extension)
+    """The fake arm's own ArmModel: the URDF spec with inertia tensors consistent with the declared masses
+    (``config.urdf_tensor_masses``), then link masses times ``config.mass_scales``."""
+    from .model import ArmModel, load_urdf_spec
 
     spec = spec if spec is not None else load_urdf_spec()
-    return ArmModel(spec.scaled_masses(list(config.mass_scales)))
+    return ArmModel(spec.inertia_for_masses(list(config.urdf_tensor_masses)).scaled_masses(list(config.mass_scales)))
 
 
 def make_fake_arm(link: Link, config: FakeArmConfig, *, driver_model=None, clock=time.monotonic) -> FakeArm:
+    # ``clock``: the wall-clock source of the threaded mode; lockstep runs call ``attach(sim_clock)``.
     """A :class:`FakeArm` with its own scaled-mass model and the URDF's limits (from ``driver_model``
     or the default ArmModel)."""
     from .model import ArmModel

@@ -10,7 +10,7 @@ import threading
 import time
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import Iterable
+from typing import Callable, Iterable
 
 import can
 
@@ -25,7 +25,13 @@ class LinkError(RuntimeError):
 
 
 class Link(ABC):
-    """One end of a message transport (thread-safe for one sender and one receiver)."""
+    """One end of a message transport (thread-safe for one sender and one receiver).
+
+    ``last_age``: s that the message the last :meth:`recv` returned had waited on this end since it
+    arrived (0 where the transport cannot tell); the driver reports it as the age of its readings.
+    """
+
+    last_age: float = 0.0
 
     @abstractmethod
     def send(self, msg: Message) -> None:
@@ -79,11 +85,15 @@ class CanLink(Link):
     ``accept``: destination addresses this end listens to (the host listens to 0x00, the fake arm to
     its actuators); other frames are ignored, as a device on a shared bus would. Frames that do not
     decode are counted in ``stats.malformed`` and skipped, so one bad frame cannot stall a cycle.
-    ``owns_bus``: shut the bus down on close.
+    ``owns_bus``: shut the bus down on close. ``clock``: stamp every sent frame with this clock and read
+    ages on it (a simulation's clock, with virtual buses that preserve timestamps); without it a frame's
+    own receive timestamp (unix s, set by the bus or the kernel) is compared with ``time.time()``.
     """
 
-    def __init__(self, bus: can.BusABC, *, accept: Iterable[int] | None = None, owns_bus: bool = False) -> None:
+    def __init__(self, bus: can.BusABC, *, accept: Iterable[int] | None = None, owns_bus: bool = False,
+                 clock: Callable[[], float] | None = None) -> None:
         self._bus = bus
+        self._clock = clock
         self._accept = frozenset(accept) if accept is not None else None
         self._owns_bus = owns_bus
         self._closed = False
@@ -94,6 +104,8 @@ class CanLink(Link):
         if self._closed:
             raise LinkError("link is closed")
         frame = message_to_frame(msg)
+        if self._clock is not None:
+            frame.timestamp = self._clock()
         try:
             with self._send_lock:
                 self._bus.send(frame)
@@ -107,6 +119,7 @@ class CanLink(Link):
             raise LinkError("link is closed")
         deadline = time.monotonic() + max(0.0, timeout)
         while True:
+            # after a skipped frame, keep reading what is already there even past the deadline
             remaining = deadline - time.monotonic()
             try:
                 frame = self._bus.recv(max(0.0, remaining))
@@ -123,10 +136,10 @@ class CanLink(Link):
             else:
                 if self._accept is None or msg.destination in self._accept:
                     self.stats.received += 1
+                    now = self._clock() if self._clock is not None else time.time()
+                    self.last_age = max(0.0, now - frame.timestamp) if frame.timestamp else 0.0
                     return msg
                 self.stats.ignored += 1
-            if time.monotonic() >= deadline:
-                return None
 
     def close(self) -> None:
         if self._closed:

@@ -83,6 +83,29 @@ class ChainSpec:
         """The segments whose joints move, in chain order (length 6 for the Jaco2)."""
         return [s for s in self.segments if s.movable]
 
+    def inertia_for_masses(self, tensor_masses: Sequence[float | None]) -> "ChainSpec":
+        """A copy whose movable links' inertia tensors are rescaled to their declared masses.
+
+        ``tensor_masses`` (kg, one per movable joint, None = the declared mass): the mass each tensor
+        of the URDF was computed with. kinova-ros computes the wrist and hand tensors with 0.1785 and
+        0.727 kg while declaring 0.426367 and 0.99 kg; a rigid body's tensor scales with its mass, so
+        the physically consistent tensor is the URDF's times declared / used.
+        """
+        masses = list(tensor_masses)
+        if len(masses) != len(self.movable):
+            raise ModelError(f"tensor_masses: expected {len(self.movable)} entries, got {len(masses)}")
+        it = iter(masses)
+        segs = []
+        for s in self.segments:
+            if s.movable:
+                m = next(it)
+                if m is not None:
+                    if not (math.isfinite(m) and m > 0):
+                        raise ModelError(f"tensor_masses: {s.name}: must be a positive mass in kg, got {m!r}")
+                    s = replace(s, inertia=tuple(x * s.mass / m for x in s.inertia))
+            segs.append(s)
+        return replace(self, segments=tuple(segs))
+
     def scaled_masses(self, scales: Sequence[float]) -> "ChainSpec":
         """A copy whose movable links' masses are multiplied by ``scales`` (one per movable joint).
 

@@ -90,6 +90,10 @@ class ArmPlant:
         hits: list[int] = []
         fr = self.friction
         dt = self.dt
+        # np.minimum/np.maximum instead of np.clip: the same numbers, a fraction of the cost on (6,)
+        # arrays, and this loop runs 1,000 times per simulated second
+        mn, mx = np.minimum, np.maximum
+        vmax, amax_dt = self.vmax, self.amax * dt
         for _ in range(n):
             if self._n % self.model_every == 0:
                 self._refresh()
@@ -105,8 +109,8 @@ class ArmPlant:
                 e = self.q_target - self.q
                 ff = np.where(self.t < self.ff_until, self.ff_velocity, 0.0)
                 corr = np.minimum(self.kpos * np.abs(e), np.sqrt(2.0 * self.amax * np.abs(e)))
-                v_des = np.clip(ff + np.sign(e) * corr, -self.vmax, self.vmax)
-                dv = np.clip(v_des - self.qd, -self.amax * dt, self.amax * dt)
+                v_des = mn(mx(ff + np.sign(e) * corr, -vmax), vmax)
+                dv = mn(mx(v_des - self.qd, -amax_dt), amax_dt)
                 qdd[pos] = dv[pos] / dt
             tj = self.torque_joint
             if tj.any():
@@ -134,7 +138,7 @@ class ArmPlant:
             high = self.q > self.upper
             if low.any() or high.any():
                 hit = low | high
-                self.q = np.clip(self.q, self.lower, self.upper)
+                self.q = mn(mx(self.q, self.lower), self.upper)
                 self.qd[hit] = 0.0
                 hits.extend(int(i) for i in np.flatnonzero(hit) if int(i) not in hits)
         # joint torque sensors: what the link side carries; in torque mode the motor torque, in

@@ -44,6 +44,9 @@ class TorqueSettings:
     limit_stiffness: float = 60.0  # N m / rad
     handshake_timeout: float = 0.02  # s per handshake step
     max_duration: float = 600.0  # s of recording before the driver ends a demonstration itself
+    brake_speed_fraction: float = 0.7  # of a joint's speed limit: above it the driver brakes the joint
+    brake_gain: float = 40.0  # N m s/rad of braking torque per rad/s above that speed
+    exit_speed_fraction: float = 0.95  # of the speed limit: a joint faster than this ends the demonstration
 
 
 @dataclass(frozen=True)
@@ -65,6 +68,9 @@ class DriverConfig:
     resume_acceleration: float = 200.0 * D2R  # rad/s^2: how fast a stalled trajectory picks up again
     connect_timeout: float = 0.5
     max_trajectory_duration: float = 120.0
+    max_trajectory_points: int = 20000
+    settle_wait: float = 1.5  # s: before a point-to-point move, wait this long at most for the arm to be still
+    still_speed: float = 0.02  # rad/s: every joint slower than this counts as still
     realtime_priority: int = 0  # SCHED_FIFO priority of the loop thread, 0 = normal scheduling
     torque: TorqueSettings = field(default_factory=TorqueSettings)
 
@@ -83,9 +89,11 @@ class DriverConfig:
 DRIVER_KEYS = ("rate_hz", "retries", "silent_cycles", "reconnect_cycles", "joint_limit_margin_deg",
                "speed_fraction", "tracking_tolerance_deg", "goal_tolerance_deg", "settle_timeout",
                "start_tolerance_deg", "home_deg", "home_speed_fraction", "resume_acceleration_deg", "connect_timeout",
-               "max_trajectory_duration", "realtime_priority", "torque")
+               "max_trajectory_duration", "max_trajectory_points", "settle_wait", "still_speed_deg",
+               "realtime_priority", "torque")
 TORQUE_KEYS = ("kp", "damping", "control_mode", "max_torque", "safety_factor", "gravity_scale",
-               "limit_margin_deg", "limit_stiffness", "handshake_timeout", "max_duration")
+               "limit_margin_deg", "limit_stiffness", "handshake_timeout", "max_duration", "brake_speed_fraction",
+               "brake_gain", "exit_speed_fraction")
 
 
 def driver_config_from_dict(cfg: Mapping[str, Any], where: str = "driver.yaml") -> DriverConfig:
@@ -117,7 +125,15 @@ def driver_config_from_dict(cfg: Mapping[str, Any], where: str = "driver.yaml") 
         handshake_timeout=require_number(t, "handshake_timeout", where=tw, lo=0.001, hi=2.0,
                                          default=d.torque.handshake_timeout),
         max_duration=require_number(t, "max_duration", where=tw, lo=1.0, hi=3600.0, default=d.torque.max_duration),
+        brake_speed_fraction=require_number(t, "brake_speed_fraction", where=tw, lo=0.1, hi=1.0,
+                                            default=d.torque.brake_speed_fraction),
+        brake_gain=require_number(t, "brake_gain", where=tw, lo=0.0, hi=1000.0, default=d.torque.brake_gain),
+        exit_speed_fraction=require_number(t, "exit_speed_fraction", where=tw, lo=0.1, hi=1.0,
+                                           default=d.torque.exit_speed_fraction),
     )
+    if torque.exit_speed_fraction <= torque.brake_speed_fraction:
+        raise ConfigError(f"{tw}: 'exit_speed_fraction' ({torque.exit_speed_fraction}) must be above "
+                          f"'brake_speed_fraction' ({torque.brake_speed_fraction}): braking starts first")
     home = require_vector(cfg, "home_deg", where=where, length=6, default=np.rad2deg(d.home))
     return DriverConfig(
         rate_hz=require_number(cfg, "rate_hz", where=where, lo=1.0, hi=333.0, default=d.rate_hz),
@@ -143,6 +159,11 @@ def driver_config_from_dict(cfg: Mapping[str, Any], where: str = "driver.yaml") 
                                        default=d.connect_timeout),
         max_trajectory_duration=require_number(cfg, "max_trajectory_duration", where=where, lo=1, hi=3600,
                                                default=d.max_trajectory_duration),
+        max_trajectory_points=int(require_number(cfg, "max_trajectory_points", where=where, lo=2, hi=1_000_000,
+                                                 integer=True, default=d.max_trajectory_points)),
+        settle_wait=require_number(cfg, "settle_wait", where=where, lo=0.0, hi=30.0, default=d.settle_wait),
+        still_speed=require_number(cfg, "still_speed_deg", where=where, lo=0.01, hi=90.0,
+                                   default=math.degrees(d.still_speed)) * D2R,
         realtime_priority=int(require_number(cfg, "realtime_priority", where=where, lo=0, hi=99, integer=True,
                                              default=d.realtime_priority)),
         torque=torque,
@@ -159,6 +180,9 @@ class FakeArmConfig:
     """The fake arm's own body and actuator behaviour, SI units; see ``config/fake_arm.yaml``."""
 
     mass_scales: tuple[float, ...] = (1.04, 0.97, 1.03, 0.96, 1.05, 0.97)
+    urdf_tensor_masses: tuple = (None, None, None, 0.1785, 0.1785, 0.727)
+    """kg per moving link: the mass the URDF's inertia tensor was computed with (None = its declared mass);
+    the plant rescales those tensors to the declared masses (docs/driver.md, "The plant")."""
     dt: float = 1e-3
     model_rate_hz: float = 1000.0
     static_friction: tuple[float, ...] = (1.2, 1.5, 1.2, 0.6, 0.6, 0.6)
@@ -179,7 +203,7 @@ class FakeArmConfig:
     temperature: float = 35.0
 
 
-FAKE_KEYS = ("mass_scales", "dt", "model_rate_hz", "static_friction", "coulomb_friction", "viscous_friction",
+FAKE_KEYS = ("mass_scales", "urdf_tensor_masses", "dt", "model_rate_hz", "static_friction", "coulomb_friction", "viscous_friction",
              "position_gain", "max_acceleration_deg", "initial_position_deg", "noise_position_deg",
              "noise_velocity_deg", "noise_torque", "seed", "watchdog_timeout", "zero_torque_threshold",
              "zero_check_validity", "switch_max_speed_deg", "reply_all_values", "temperature")
@@ -196,8 +220,15 @@ def fake_arm_config_from_dict(cfg: Mapping[str, Any], where: str = "fake_arm.yam
             raise ConfigError(f"{where}: '{key}' entries must be within [{lo}, {hi}], got {v}")
         return tuple(v)
 
+    tensor_masses = cfg.get("urdf_tensor_masses", list(d.urdf_tensor_masses))
+    if not isinstance(tensor_masses, (list, tuple)) or len(tensor_masses) != 6 or not all(
+            m is None or (isinstance(m, (int, float)) and not isinstance(m, bool) and math.isfinite(m) and m > 0)
+            for m in tensor_masses):
+        raise ConfigError(f"{where}: 'urdf_tensor_masses' must be 6 entries, each a positive mass in kg or null, "
+                          f"got {tensor_masses!r}")
     return FakeArmConfig(
         mass_scales=vec("mass_scales", d.mass_scales, 0.5, 2.0),
+        urdf_tensor_masses=tuple(None if m is None else float(m) for m in tensor_masses),
         dt=require_number(cfg, "dt", where=where, lo=1e-4, hi=1e-3, default=d.dt),
         model_rate_hz=require_number(cfg, "model_rate_hz", where=where, lo=10, hi=10000, default=d.model_rate_hz),
         static_friction=vec("static_friction", d.static_friction, 0, 50),

@@ -1,42 +1,109 @@
-"""Wiring for simulation: a fake arm on a python-can ``virtual`` channel, and the host's link to it.
+"""The simulation rig: a fake arm on a python-can ``virtual`` channel, its clock, and the host's link to it.
 
-Virtual buses connect only within one process, so the fake arm lives beside the driver (in the node
-when ``fake_arm`` is set, in tests, in the benchmark). Both ends speak CAN FD frames, the same bytes a
-lab bus would carry.
+Virtual buses connect only within one process, so the fake arm lives beside the driver (in the driver
+node with ``link: fake``, in the teach node with ``arm: sim``, in tests and the benchmark). Both ends
+speak CAN FD frames, the same bytes a lab bus would carry.
+
+By default the rig runs in *lockstep* on a :class:`~jaco_teach.clock.SimClock`: the fake arm has no
+thread; the plant integrates exactly the simulated time the clock moves, and the host's link
+(:class:`LockstepLink`) has the actuators answer what the driver sent before it reads. Waiting for a
+reply that has not come (a silent arm, latency) costs simulated time, not wall time. Give the driver
+``rig.clock`` and it steps the whole simulation from its control loop: as fast as the CPU allows, and
+with the same result at any host load. ``lockstep=False`` runs the fake arm in its own thread on the
+wall clock (the benchmark's stand-in for a real arm).
 """
 from __future__ import annotations
 
 import can
 
+from ..clock import SimClock
 from . import protocol as p
 from .fake_arm import FakeArm, make_fake_arm
-from .link import CanLink, open_can_bus
+from .link import CanLink, Link, open_can_bus
+from .protocol import Message
 from .settings import FakeArmConfig
 
 
-class SimArm:
-    """A running :class:`FakeArm` on virtual channel ``channel``; :meth:`host_link` gives the driver's end."""
+class LockstepLink(Link):
+    """The host's end of a lockstep rig: a :class:`CanLink` whose reads first let the fake arm answer.
 
-    def __init__(self, channel: str, config: FakeArmConfig | None = None, driver_model=None) -> None:
+    ``recv(timeout)`` pumps the fake arm, returns the first frame for the host, and otherwise advances the
+    rig's clock to the next delayed reply or to the timeout, whichever comes first.
+    """
+
+    def __init__(self, inner: CanLink, fake: FakeArm, clock: SimClock) -> None:
+        self.inner = inner
+        self.fake = fake
+        self.clock = clock
+
+    @property
+    def stats(self):
+        return self.inner.stats
+
+    def send(self, msg: Message) -> None:
+        self.inner.send(msg)
+
+    def recv(self, timeout: float) -> Message | None:
+        clock = self.clock
+        deadline = clock.now() + max(0.0, timeout)
+        while True:
+            self.fake.pump()
+            msg = self.inner.recv(0.0)
+            if msg is not None:
+                self.last_age = self.inner.last_age
+                return msg
+            t_next = min(deadline, self.fake.next_event())
+            if t_next <= clock.now():
+                return None
+            clock.advance_to(t_next)
+
+    def close(self) -> None:
+        self.inner.close()
+
+
+class SimArm:
+    """A fake arm on virtual channel ``channel``; :meth:`host_link` gives the driver's end.
+
+    ``clock``: the SimClock to run on (a new one starting at 0 s by default; ``rig.clock``), ignored when
+    ``lockstep`` is False (then the fake arm runs its own thread on the wall clock and ``clock`` is None).
+    """
+
+    def __init__(self, channel: str, config: FakeArmConfig | None = None, driver_model=None, *,
+                 clock: SimClock | None = None, lockstep: bool = True) -> None:
         self.channel = channel
+        self.lockstep = lockstep
+        self.clock: SimClock | None = (clock if clock is not None else SimClock()) if lockstep else None
         self._buses: list[can.BusABC] = []
-        arm_bus = self._bus()
-        self.fake: FakeArm = make_fake_arm(CanLink(arm_bus, accept=p.JOINT_ADDRESSES), config or FakeArmConfig(),
-                                           driver_model=driver_model)
-        self.fake.start()
+        self._links: list[Link] = []
+        arm_link = CanLink(self._bus(), accept=p.JOINT_ADDRESSES, clock=self.clock)
+        self.fake: FakeArm = make_fake_arm(arm_link, config or FakeArmConfig(), driver_model=driver_model)
+        if lockstep:
+            self.fake.attach(self.clock)
+        else:
+            self.fake.start()
 
     def _bus(self) -> can.BusABC:
-        bus = open_can_bus("virtual", self.channel)
+        # a lockstep rig stamps frames with simulated time: the bus must keep those stamps
+        bus = open_can_bus("virtual", self.channel, preserve_timestamps=self.lockstep)
         self._buses.append(bus)
         return bus
 
-    def host_link(self) -> CanLink:
+    def host_link(self) -> Link:
         """A new host-side link (listens to address 0x00) on the same channel."""
-        return CanLink(self._bus(), accept=[p.HOST])
+        inner = CanLink(self._bus(), accept=[p.HOST], clock=self.clock)
+        link: Link = LockstepLink(inner, self.fake, self.clock) if self.lockstep else inner
+        self._links.append(link)
+        return link
 
     def close(self) -> None:
         """Stop the fake arm and shut every bus it opened."""
         self.fake.stop()
+        for link in self._links:
+            link.close()
+        self._links.clear()
         for bus in self._buses:
-            bus.shutdown()
+            try:
+                bus.shutdown()
+            except can.CanError:
+                pass
         self._buses.clear()

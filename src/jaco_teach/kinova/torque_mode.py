@@ -30,9 +30,24 @@ class TorqueModeMixin:
         lo = self.lower + T.limit_margin
         hi = self.upper - T.limit_margin
         tau += T.limit_stiffness * (np.clip(lo - q, 0, None) - np.clip(q - hi, 0, None))
+        # a hand must not swing a joint past the speed position mode may move it: brake above a fraction
+        # of the limit (the cycle ends the demonstration if a joint still gets too fast)
+        qd = self.qd
+        excess = np.clip(np.abs(qd) - T.brake_speed_fraction * self.vmax_joint, 0.0, None)
+        tau -= T.brake_gain * excess * np.sign(qd)
         tau = np.clip(tau, -self.tau_max, self.tau_max)
         return {j: p.torque_command(a, p.TorqueCommand(float(q[j] * R2D), float(tau[j]), T.kp[j], T.control_mode,
                                                         T.damping)) for j, a in enumerate(ADDR)}
+
+    def _too_fast(self) -> str:
+        """Why the demonstration must end now for speed, or ''."""
+        limit = self.cfg.torque.exit_speed_fraction * self.vmax_joint
+        over = np.flatnonzero(np.abs(self.qd) > limit)
+        if not over.size:
+            return ""
+        j = int(over[0])
+        return (f"joint {j + 1} moved at {abs(self.qd[j]) * R2D:.1f} deg/s, beyond {limit[j] * R2D:.1f} deg/s "
+                f"({self.cfg.torque.exit_speed_fraction:.0%} of its limit): demonstration ended; holding")
 
     def _enter_torque_mode(self) -> None:
         """The handshake, in the loop thread: positions, torque configuration, safety, zero-torque

@@ -49,14 +49,26 @@ class JointTrajectory:
                 + (-2 * s3 + 3 * s2) * q1 + (s3 - s2) * m1)
 
 
+def check_request_size(n_points: int, duration: float, *, max_points: int, max_duration: float) -> None:
+    """Refuse (``TrajectoryError``) a request of ``n_points`` points lasting ``duration`` s before anything
+    is converted: a huge request must cost its sender, not the control loop."""
+    if n_points > max_points:
+        raise TrajectoryError(f"trajectory has {n_points} points, more than the allowed {max_points}")
+    if not np.isfinite(duration):
+        raise TrajectoryError(f"trajectory duration is not finite: {duration!r}")
+    if duration > max_duration:
+        raise TrajectoryError(f"trajectory lasts {duration:.1f} s, more than the allowed {max_duration:.0f} s")
+
+
 def validate_trajectory(traj, *, lower: np.ndarray, upper: np.ndarray, max_velocity: np.ndarray,
-                        max_duration: float, velocity_tolerance: float = 0.02) -> JointTrajectory:
+                        max_duration: float, velocity_tolerance: float = 0.02,
+                        max_points: int | None = None) -> JointTrajectory:
     """Check ``traj`` and return it as a :class:`JointTrajectory` with time starting at 0.
 
     Refuses (``TrajectoryError``, saying which joint and point): wrong shapes, fewer than 2 points,
     NaN/inf, times not strictly increasing, a duration above ``max_duration`` s, any position
     outside ``[lower, upper]`` (rad, (6,)), and any segment faster than ``max_velocity`` (rad/s,
-    (6,)) by more than ``velocity_tolerance`` (relative).
+    (6,)) by more than ``velocity_tolerance`` (relative); more than ``max_points`` points when given.
     """
     if isinstance(traj, tuple) and len(traj) in (2, 3):
         t, q, qd = (tuple(traj) + (None,))[:3]
@@ -73,6 +85,8 @@ def validate_trajectory(traj, *, lower: np.ndarray, upper: np.ndarray, max_veloc
     n = len(lower)
     if t.ndim != 1 or t.size < 2:
         raise TrajectoryError(f"t must have shape (N,) with N >= 2, got {t.shape}")
+    if max_points is not None and t.size > max_points:
+        raise TrajectoryError(f"trajectory has {t.size} points, more than the allowed {max_points}")
     if q.shape != (t.size, n):
         raise TrajectoryError(f"q must have shape ({t.size}, {n}) to match t, got {q.shape}")
     if qd is not None and qd.size == 0:
