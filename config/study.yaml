@@ -12,6 +12,10 @@ session:
   # (~/.ros by default). (param ~journal_dir)
   journal_dir: jaco_teach/journals
   export_on_finish: true        # write <participant>.bag and .csv beside the journal when finished
+  # [s] after a movement the arm could not complete (lost feedback, tracking stop, fault) the session
+  # offers resume only once the driver reports the arm back, or after this long with a message saying
+  # it did not come back (param ~arm_recovery_timeout)
+  arm_recovery_timeout: 30.0
 
 execution:
   # What executes the movements (param ~arm):
@@ -21,10 +25,12 @@ execution:
   #   kinematic = an ideal in-process arm, no driver (tests and quick desk runs)
   arm: sim
   kinematic_time_scale: 1.0     # [s/s] wall seconds per trajectory second for the kinematic arm (0 = instant)
-  # [deg] driver's tracking check for arm: sim only (the driver's own default, 5 deg, stays for real
-  # arms). The fake arm is a Python plant: on a busy 2-core machine it lags its commands by 5 deg and
-  # more on fast swings that it follows within 3 deg when the machine is idle. (param ~sim_tracking_tolerance_deg)
-  sim_tracking_tolerance_deg: 10.0
+  # [deg] driver's tracking check for arm: sim. The simulation runs in lockstep on simulated time, so
+  # the real arm's 5 deg holds whatever the host's load. (param ~sim_tracking_tolerance_deg)
+  sim_tracking_tolerance_deg: 5.0
+  # arm: sim: pace the simulated clock at wall-clock speed (a person at the GUI); false = as fast as
+  # the CPU allows, with the same result at any load (param ~real_time)
+  real_time: false
   driver_ns: /driver            # namespace of the driver node's services and topics
   driver_timeout: 5.0           # [s] waiting for the driver's services at start-up
   # Judge (param ~judge): sim = the minigolf model rates every executed movement from the joint

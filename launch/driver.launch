@@ -16,10 +16,16 @@
   <arg name="gravity_scale" default="-1" doc="demonstration gravity compensation scale; -1 = config (1.0)"/>
   <arg name="robot_state_publisher" default="true" doc="start robot_state_publisher with urdf/j2n6s300.urdf"/>
   <arg name="required" default="false" doc="end the launch when the driver dies"/>
+  <arg name="real_time" default="false" doc="link:=fake only: pace the simulated clock at wall-clock speed; false = as fast as the CPU allows"/>
+  <arg name="respawn" default="false" doc="restart the driver node when it dies"/>
 
   <param name="robot_description" textfile="$(find jaco_teach)/urdf/j2n6s300.urdf"/>
+  <!-- link:=fake: the fake arm and the driver run on a simulated clock that the driver publishes on /clock -->
+  <param if="$(eval arg('link') == 'fake')" name="/use_sim_time" value="true"/>
 
-  <node name="driver" pkg="jaco_teach" type="driver_node" output="screen" required="$(arg required)">
+  <node name="driver" pkg="jaco_teach" type="driver_node" output="screen" required="$(arg required)"
+        respawn="$(arg respawn)" respawn_delay="1">
+    <param name="real_time" value="$(arg real_time)"/>
     <param name="link" value="$(arg link)"/>
     <param name="interface" value="$(arg interface)"/>
     <param name="channel" value="$(arg channel)" if="$(eval arg('channel') != '')"/>

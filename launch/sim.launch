@@ -3,6 +3,9 @@
      node on a python-can virtual bus (virtual buses do not cross processes), speaking the real
      protocol bytes, and the teach node publishes /joint_states; with arm:=driver the driver node
      (launch/driver.launch) runs them in its own process and the teach node commands it over ROS.
+     Time: the fake arm and the driver run in lockstep on one simulated clock, published on /clock by
+     whichever node owns it (use_sim_time is set for every node): as fast as the CPU allows by default,
+     at wall-clock speed with real_time:=true (a person at the GUI).
      Example:
        ./run.sh roslaunch jaco_teach sim.launch participant:=SIM01 group:=2 -->
 <launch>
@@ -19,12 +22,16 @@
   <arg name="learner_config" default="" doc="learner YAML (absolute path); empty = config/learner.yaml; this package's config/learner_paper.yaml = the paper's learner as literally described"/>
   <arg name="respawn_teach" default="false" doc="restart the teach node when it dies (it resumes from its journal)"/>
   <arg name="export_on_finish" default="true" doc="write the bag and CSV beside the journal when the session ends"/>
+  <arg name="real_time" default="$(arg gui)" doc="pace the simulated clock at wall-clock speed (default: with the GUI); false = as fast as the CPU allows"/>
 
   <param name="robot_description" textfile="$(find jaco_teach)/urdf/j2n6s300.urdf"/>
+  <!-- the fake arm's simulated clock drives /clock; the kinematic arm has none -->
+  <param name="use_sim_time" value="$(eval arg('arm') != 'kinematic')"/>
 
   <group if="$(eval arg('arm') == 'driver')">
     <include file="$(find jaco_teach)/launch/driver.launch">
       <arg name="link" value="fake"/>
+      <arg name="real_time" value="$(arg real_time)"/>
     </include>
   </group>
   <node if="$(eval arg('arm') == 'sim')" name="robot_state_publisher" pkg="robot_state_publisher"
@@ -41,6 +48,7 @@
     <param name="journal_dir" value="$(arg journal_dir)"/>
     <param name="arm" value="$(arg arm)"/>
     <param name="kinematic_time_scale" value="$(arg kinematic_time_scale)"/>
+    <param name="real_time" value="$(arg real_time)"/>
     <param name="learner" value="$(arg learner)"/>
     <param name="judge" value="sim"/>
     <param name="export_on_finish" value="$(arg export_on_finish)"/>

@@ -19,6 +19,7 @@ uint16 n_fallbacks            # saved fallback movements available to load
 uint16 hits                   # hits so far (first executions of each pair)
 bool simulated                # true: the minigolf model judges every execution
 bool resumed                  # true: this session was resumed from its journal
+bool waiting_for_arm          # true: paused after an arm failure until the arm reports back (start refused)
 MovementOutcome[] outcomes    # two entries, movements 1 and 2 of the current pair
 string last_error             # reason of the last refused command; empty after an accepted one
 string last_message

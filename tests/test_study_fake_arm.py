@@ -2,8 +2,6 @@
 (real protocol bytes), minigolf judge on the followed joints; a kinesthetic demonstration included."""
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 
@@ -19,16 +17,12 @@ from jaco_teach.study.session import Session, SessionConfig  # noqa: E402
 
 
 def test_one_trial_with_demonstration_on_the_fake_arm(tmp_path):
-    # This test is about the session's flow on the driver and the fake arm, not about tracking (the
-    # driver tests hold the 5 deg check). The fake arm is a Python plant in this test's own process:
-    # on an idle 2-core machine one run in five failed with 5.3 deg on an approach that otherwise tracks
-    # within 0.4 deg, which takes a stall of some hundred ms (the driver's own loop showed stalls of up
-    # to 56 ms a minute there). So the check is widened here, as SimRig's docstring allows for
-    # simulations; a real arm keeps 5 deg.
-    rig = SimRig(tracking_tolerance=np.radians(10.0))
+    # The whole rig runs on one simulated clock (lockstep), so the driver's own 5 deg tracking check
+    # holds here as on a real arm, whatever the host's load.
+    rig = SimRig()
     try:
         s = Session(SessionConfig("FA01", Group(2), n_trials=1), RealLearnerFactory(), rig.arm,
-                    Journal(tmp_path / "FA01.jsonl"), judge=MinigolfJudge())
+                    Journal(tmp_path / "FA01.jsonl", clock=rig.clock), judge=MinigolfJudge(), clock=rig.clock)
         assert s.start_session().ok
         st = s.wait_for(lambda st: st.phase in (Phase.AWAITING_FEEDBACK, Phase.PAUSED), 90)
         assert st.phase == Phase.AWAITING_FEEDBACK, st.last_error
@@ -38,7 +32,7 @@ def test_one_trial_with_demonstration_on_the_fake_arm(tmp_path):
         assert all(isinstance(e["outcome"]["hit"], bool) and e["outcome"]["distance"] >= 0 for e in ex)
         assert s.start_demonstration().ok
         assert s.state().phase == Phase.DEMONSTRATING
-        time.sleep(1.0)
+        rig.clock.sleep(1.0)  # a second of simulated time with the arm floating
         r = s.stop_demonstration()
         assert r.ok, r.message
         demo = s.journal.last("demonstration")
@@ -52,3 +46,54 @@ def test_one_trial_with_demonstration_on_the_fake_arm(tmp_path):
         rig.close()
     types = [e["type"] for e in read_events(tmp_path / "FA01.jsonl")]
     assert types[-1] == "session_finished" and types.count("feedback") == 1
+
+
+def _silence_mid_movement(rig, s):
+    """Start the session and make the fake arm stop answering once movement 1 runs."""
+    from jaco_teach.kinova.driver import Mode
+    assert s.start_session().ok
+    assert rig.clock.run_until(lambda: rig.driver.status().mode == Mode.EXECUTING
+                               and s.state().phase == Phase.EXECUTING_1, 60)
+    rig.clock.sleep(0.3)
+    rig.fake.set_faults(silent=True)
+    return s.wait_for(lambda st: st.phase == Phase.PAUSED, 60)
+
+
+def test_resume_waits_until_the_arm_reports_back(tmp_path):
+    rig = SimRig()
+    try:
+        s = Session(SessionConfig("FA02", Group(2), n_trials=1, arm_recovery_timeout=30.0), RealLearnerFactory(),
+                    rig.arm, Journal(tmp_path / "FA02.jsonl", clock=rig.clock), judge=MinigolfJudge(), clock=rig.clock)
+        st = _silence_mid_movement(rig, s)
+        assert "no feedback" in st.last_error
+        assert st.waiting_for_arm and not st.controls.start_session
+        r = s.start_session()
+        assert not r.ok and "has not reported back" in r.message
+        rig.clock.sleep(2.0)  # still silent: still waiting
+        assert s.state().waiting_for_arm
+        rig.fake.set_faults(silent=False)
+        st = s.wait_for(lambda st: not st.waiting_for_arm, 60)
+        assert st.controls.start_session and "the arm is back" in st.last_message
+        assert s.start_session().ok
+        st = s.wait_for(lambda st: st.phase in (Phase.AWAITING_FEEDBACK, Phase.PAUSED), 90)
+        assert st.phase == Phase.AWAITING_FEEDBACK, st.last_error
+        arm = [e for e in s.journal.events if e["type"] == "arm_status"]
+        assert len(arm) == 1 and arm[0]["ready"] is True
+        s.close()
+    finally:
+        rig.close()
+
+
+def test_resume_offered_after_the_configured_wait_with_a_clear_message(tmp_path):
+    rig = SimRig()
+    try:
+        s = Session(SessionConfig("FA03", Group(2), n_trials=1, arm_recovery_timeout=3.0), RealLearnerFactory(),
+                    rig.arm, Journal(tmp_path / "FA03.jsonl", clock=rig.clock), judge=MinigolfJudge(), clock=rig.clock)
+        _silence_mid_movement(rig, s)
+        st = s.wait_for(lambda st: not st.waiting_for_arm, 60)
+        assert st.controls.start_session
+        assert "did not report back within 3 s" in st.last_message and "lost" in st.last_message
+        assert s.journal.last("arm_status")["ready"] is False
+        s.close()
+    finally:
+        rig.close()

@@ -72,10 +72,13 @@ class Clock(ABC):
 
 
 class WallClock(Clock):
-    """``time.monotonic`` and real sleeps."""
+    """``time.monotonic`` (``unix``: ``time.time``, for stamps a person reads) and real sleeps."""
+
+    def __init__(self, unix: bool = False) -> None:
+        self._now = time.time if unix else time.monotonic
 
     def now(self) -> float:
-        return time.monotonic()
+        return self._now()
 
     def sleep(self, seconds: float) -> None:
         if seconds > 0:

@@ -92,9 +92,13 @@ class DriverBasic(unittest.TestCase):
         self.assertTrue(r.success, r.message)
         home = D([275, 175, 78, 243, 83, 75])
         self.assertLess(np.max(np.abs(self.p.q_true() - home)), D(1.0))
-        # robot_state_publisher turns our joint states into TF (tf2_msgs is not installed: any message)
-        msg = rospy.wait_for_message("/tf", rospy.AnyMsg, timeout=10)
-        self.assertIn(b"j2n6s300_link", msg._buff)
+        # robot_state_publisher turns our joint states into TF (tf2_msgs is not installed: any message);
+        # joint states flow while simulated time does, so the wait lets it pass
+        got = []
+        sub = rospy.Subscriber("/tf", rospy.AnyMsg, got.append)
+        self.assertTrue(self.p.wait(lambda: got))
+        sub.unregister()
+        self.assertIn(b"j2n6s300_link", got[-1]._buff)
         self.assertTrue(self.p.wait(lambda: self.p.status.mode == "hold" and self.p.status.link_ok))
 
 

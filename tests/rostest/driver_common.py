@@ -1,4 +1,9 @@
-"""Shared helpers of the driver's rostest nodes: a probe on the driver's topics and services."""
+"""Shared helpers of the driver's rostest nodes: a probe on the driver's topics and services.
+
+With ``link: fake`` the driver runs the fake arm in lockstep on simulated time: nothing moves unless
+someone waits on that clock. The probe's waits therefore let simulated time pass through the driver's
+``sim/advance`` service (a step per poll), so each verdict is reached after the same simulated time
+whatever the host's load; the wall-clock timeout is only a guard against a dead node."""
 import time
 
 import numpy as np
@@ -7,7 +12,8 @@ from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from jaco_teach.msg import DriverFakeArmState, DriverResult, DriverStatus
-from jaco_teach.srv import DemoStop, DriverCancel, DriverExecute, DriverFakeArmFault, DriverSetGravityScale
+from jaco_teach.srv import (DemoStop, DriverCancel, DriverExecute, DriverFakeArmFault, DriverSetGravityScale,
+                            DriverSimAdvance)
 
 NS = "/driver"
 JOINTS = [f"j2n6s300_joint_{i}" for i in range(1, 7)]
@@ -15,8 +21,9 @@ D = np.deg2rad
 
 
 
-def wait(pred, timeout=10.0):
-    """Poll ``pred`` until true or ``timeout`` s; a message not yet received (None) counts as false."""
+def wait(pred, timeout=10.0, advance=None):
+    """Poll ``pred`` until true or ``timeout`` s; a message not yet received (None) counts as false.
+    ``advance(dt)``: let ``dt`` s of simulated time pass between polls (else a wall-clock sleep)."""
     end = time.monotonic() + timeout
     while time.monotonic() < end and not rospy.is_shutdown():
         try:
@@ -24,7 +31,9 @@ def wait(pred, timeout=10.0):
                 return True
         except (AttributeError, TypeError):
             pass
-        time.sleep(0.02)
+        if advance is not None:
+            advance(0.02)
+        time.sleep(0.005)  # let the topics' callbacks run
     return pred()
 
 class Probe:
@@ -47,6 +56,14 @@ class Probe:
         for n, t in names.items():
             rospy.wait_for_service(f"{NS}/{n}", timeout=60)
             self.srv[n] = rospy.ServiceProxy(f"{NS}/{n}", t)
+        rospy.wait_for_service(f"{NS}/sim/advance", timeout=60)
+        self._advance = rospy.ServiceProxy(f"{NS}/sim/advance", DriverSimAdvance)
+
+    def advance(self, dt):
+        """Let ``dt`` s of simulated time pass (blocks until the driver's clock moved that far)."""
+        r = self._advance(duration=dt)
+        assert r.ok, r.message
+        return r.time
 
     def _status(self, m):
         self.status = m
@@ -54,16 +71,17 @@ class Probe:
     def _fake(self, m):
         self.fake = m
 
-    def wait(self, pred, timeout=10.0):
-        return wait(pred, timeout)
+    def wait(self, pred, timeout=30.0):
+        return wait(pred, timeout, advance=self.advance)
 
     def wait_ready(self):
         assert self.wait(lambda: self.status.mode == "hold" and self.fake is not None, 60), self.status
 
     def wait_fake_time(self, dt):
-        """Wait until the fake arm's own clock advanced by ``dt`` s."""
+        """Let ``dt`` s of simulated time pass, then wait until the fake arm's state topic shows it."""
         t0 = self.fake.time
-        assert self.wait(lambda: self.fake.time - t0 >= dt, dt * 5 + 10)
+        self.advance(dt)
+        assert self.wait(lambda: self.fake.time - t0 >= dt - 0.03, 30)
 
     def q_true(self):
         return np.array(self.fake.position)

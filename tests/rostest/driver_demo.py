@@ -53,7 +53,9 @@ class DriverDemo(unittest.TestCase):
 
     def test_2_moved_by_a_hand(self):
         self.start_demo()
-        self.p.inject("external_torque", values=[2.5, 0, 0, 0, 0, 1.2])
+        # a hand turning joints 1 and 6 below their speed limits (joint 1 braked near 26 deg/s, the light
+        # wrist at about 29 deg/s); a push that would swing a joint past its limit ends the demonstration
+        self.p.inject("external_torque", values=[2.5, 0, 0, 0, 0, 0.7])
         self.p.wait_fake_time(1.0)
         self.p.inject("external_torque", values=[0] * 6)
         self.p.wait_fake_time(0.5)
@@ -108,7 +110,10 @@ class DriverDemo(unittest.TestCase):
             self.p.call("stop")
         finally:
             self.assertTrue(self.p.call("set_gravity_scale", scale=1.0).ok)
-        self.assertGreater(sag[1], 5.0, sag)
+        # uncompensated the arm falls (compensated it drifts under 1 deg in 10 s, test 1) until the
+        # driver's speed rule ends the demonstration, before a joint passes its speed limit
+        self.assertGreater(sag.max(), 0.2, sag)
+        self.assertIn("demonstration ended", self.p.status.message)
 
 
 if __name__ == "__main__":

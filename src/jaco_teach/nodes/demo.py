@@ -7,9 +7,13 @@ watches /teach/state, sees where each ball went, and answers with a preference p
 correction, fallback save and load, exploration and speed by the participant's documented rules. One
 line per trial, a summary, and the paths of the journal, the bag and the CSV.
 
-Run: ``./run.sh scripts/demo`` (``--fast``: the kinematic arm instead of the fake arm, seconds
-instead of minutes; ``--gui``: open the participant window and the experimenter panel on the same
-stack and let a person take part instead of the simulated participant; ``--help`` for the rest).
+The fake arm and the driver run in lockstep on simulated time (the teach node publishes ``/clock``),
+as fast as the CPU allows: the same seed gives the same trials, hits and summary at any host load.
+``--real-time`` paces the simulation at wall-clock speed instead (the GUI does so for a person).
+
+Run: ``./run.sh scripts/demo`` (``--fast``: the kinematic arm instead of the fake arm; ``--gui``: open
+the participant window and the experimenter panel on the same stack and let a person take part instead
+of the simulated participant; ``--help`` for the rest).
 """
 from __future__ import annotations
 
@@ -128,8 +132,10 @@ def run_participant(client, n_trials: int, seed: int, trial_timeout: float, out=
                 return st
             if st.phase == Phase.FINISHED:
                 raise RuntimeError(f"session finished early, at trial {st.trial}: {st.last_message}")
-            # A movement the arm could not complete pauses the session; resume as the experimenter would.
-            out(f"            arm: {st.last_error or 'paused'}; resuming")
+            # A movement the arm could not complete pauses the session; resume as the experimenter would:
+            # once the session says the arm is back (or gave up waiting for it)
+            out(f"            arm: {st.last_error or 'paused'}; resuming once the arm is back")
+            st = client.wait_for(lambda s: not s.waiting_for_arm, trial_timeout)
             usage["arm_resumes"] += 1
             failures += 1
             if failures >= 2 and st.speed - 0.2 >= st.speed_min:
@@ -242,6 +248,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                     help="sim (default): fake arm + driver inside the teach node; driver: the driver node")
     ap.add_argument("--gui", action="store_true",
                     help="open the GUI (needs a display) and wait for a person to finish the session")
+    ap.add_argument("--real-time", action="store_true",
+                    help="pace the simulation at wall-clock speed (default: as fast as the CPU allows; with --gui: real time)")
     a = ap.parse_args(argv)
     if a.gui and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         ap.error("--gui needs a display (DISPLAY or WAYLAND_DISPLAY); without one the simulated participant plays")
@@ -261,7 +269,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
           f"{'kinematic (--fast)' if a.fast else ARMS[a.arm]}; output in {out}")
     stack = Stack(port, [f"participant:={a.participant}", "group:=2", f"n_trials:={a.trials}",
                          f"journal_dir:={out}", f"arm:={arm}", "kinematic_time_scale:=0.0",
-                         "export_on_finish:=true", f"gui:={'true' if a.gui else 'false'}"],
+                         "export_on_finish:=true", f"gui:={'true' if a.gui else 'false'}",
+                         f"real_time:={'true' if (a.real_time or a.gui) else 'false'}"],
                   out / "roslaunch.log")
     t0 = time.monotonic()
     _exit_on_signal()

@@ -6,13 +6,17 @@ executing), ``~result`` (DriverResult, latched).
 Services: ``~execute`` (DriverExecute; ``wait`` blocks until done), ``~cancel`` (DriverCancel),
 ``~home``, ``~stop``, ``~start_demonstration``, ``~clear_fault`` (std_srvs/Trigger),
 ``~stop_demonstration`` (DemoStop, returns the recording), ``~set_gravity_scale`` (DriverSetGravityScale).
-With ``~link: fake`` the fake arm runs in this process on a python-can virtual bus and adds
-``~fake_arm/state`` (DriverFakeArmState) and ``~fake_arm/inject`` (DriverFakeArmFault).
+With ``~link: fake`` the fake arm runs in this process on a python-can virtual bus, in lockstep with the
+driver on one simulated clock that this node publishes on ``/clock`` (run every node with
+``use_sim_time``; ``~real_time`` paces it against the wall clock), and adds ``~fake_arm/state``
+(DriverFakeArmState), ``~fake_arm/inject`` (DriverFakeArmFault) and ``~sim/advance`` (DriverSimAdvance:
+let simulated time pass).
 
 Parameters: ``~link`` (fake | can | sdk, see ``kinova.link_factory``), ``~interface`` (python-can
 interface, e.g. socketcan), ``~channel``, ``~config``/``~transport``/``~library`` (sdk link), ``~rate`` (Hz, overrides driver.yaml; 0 = keep), ``~driver_config`` and
 ``~fake_arm_config`` (YAML paths; empty = the package's), ``~payload`` (kg), ``~gravity_scale``
-(-1 = driver.yaml), ``~status_rate`` (Hz), ``~publish_fingers`` (finger joints at 0 for the URDF).
+(-1 = driver.yaml), ``~status_rate`` (Hz), ``~publish_fingers`` (finger joints at 0 for the URDF),
+``~real_time`` (fake link: pace the simulation at wall-clock speed).
 """
 from __future__ import annotations
 
@@ -20,6 +24,7 @@ import dataclasses
 import itertools
 import sys
 import threading
+import time
 
 import numpy as np
 import rospy
@@ -29,14 +34,16 @@ from std_srvs.srv import Trigger, TriggerResponse
 from jaco_teach.msg import DriverFakeArmState, DriverProgress, DriverResult, DriverStatus, JointRecording
 from jaco_teach.srv import (DemoStop, DemoStopResponse, DriverCancel, DriverCancelResponse, DriverExecute,
                             DriverExecuteResponse, DriverFakeArmFault, DriverFakeArmFaultResponse,
-                            DriverSetGravityScale, DriverSetGravityScaleResponse)
+                            DriverSetGravityScale, DriverSetGravityScaleResponse, DriverSimAdvance,
+                            DriverSimAdvanceResponse)
 
 from jaco_teach.config import ConfigError
 from jaco_teach.kinova import protocol as p
 from jaco_teach.kinova.driver import Driver, DriverError, ExecutionResult, Mode
 from jaco_teach.kinova.link import LinkError
 from jaco_teach.kinova.settings import load_driver_config, load_fake_arm_config
-from jaco_teach.kinova.trajectory import TrajectoryError
+from jaco_teach.kinova.trajectory import TrajectoryError, check_request_size
+from jaco_teach.nodes.ros_clock import ClockPublisher, sim_clock_start, stamp
 
 FINGER_JOINTS = [f"j2n6s300_joint_finger_{i}" for i in (1, 2, 3)] + \
                 [f"j2n6s300_joint_finger_tip_{i}" for i in (1, 2, 3)]
@@ -92,12 +99,17 @@ class DriverNode:
         self.publish_fingers = bool(rospy.get_param("~publish_fingers", True))
         kind = rospy.get_param("~link", "fake")
         self.sim = None
+        self.clock_pub = None
+        clock = None
         if kind == "fake":
+            from jaco_teach.clock import SimClock
             from jaco_teach.kinova.sim import SimArm
 
             fcfg = load_fake_arm_config(rospy.get_param("~fake_arm_config", "") or None)
             channel = rospy.get_param("~channel", "jaco_sim")
-            self.sim = SimArm(channel, fcfg, driver_model=self.model)
+            clock = SimClock(sim_clock_start(), real_time=bool(rospy.get_param("~real_time", False)))
+            self.clock_pub = ClockPublisher(clock)
+            self.sim = SimArm(channel, fcfg, driver_model=self.model, clock=clock)
             self.fake_cfg = fcfg
             link = self.sim.host_link()
         else:
@@ -108,7 +120,7 @@ class DriverNode:
                                                                  "library")}
             link = make_link(kind, params, logger=rospy.logwarn)
         self.link = link
-        self.driver = Driver(link, self.model, self.cfg)
+        self.driver = Driver(link, self.model, self.cfg, clock=clock)
         if gscale >= 0:
             self.driver.set_gravity_scale(gscale)
         self._goal_ids = itertools.count(1)
@@ -132,7 +144,7 @@ class DriverNode:
             except (DriverError, LinkError) as exc:
                 rospy.logwarn_throttle(5.0, f"driver: waiting for the arm: {exc}")
                 self._publish_status()
-                rospy.sleep(0.5)
+                time.sleep(0.5)  # wall clock: retrying a real arm (a simulated one answers at once)
         if rospy.is_shutdown():
             return False
         self.driver.add_listener(self._on_cycle)
@@ -151,6 +163,7 @@ class DriverNode:
         if self.sim is not None:
             self.fake_pub = rospy.Publisher("~fake_arm/state", DriverFakeArmState, queue_size=5)
             srv("~fake_arm/inject", DriverFakeArmFault, self._inject)
+            srv("~sim/advance", DriverSimAdvance, self._advance)
             rospy.Timer(rospy.Duration(0.02), lambda ev: self._publish_fake())
         rate = float(rospy.get_param("~status_rate", 10.0))
         rospy.Timer(rospy.Duration(1.0 / max(rate, 0.1)), lambda ev: self._publish_status())
@@ -162,11 +175,13 @@ class DriverNode:
         self.link.close()
         if self.sim is not None:
             self.sim.close()
+        if self.clock_pub is not None:
+            self.clock_pub.close()
 
     # -- publishing ------------------------------------------------------------------------------
     def _on_cycle(self, s) -> None:
         js = self._js
-        js.header.stamp = rospy.Time.now()
+        js.header.stamp = stamp(self.driver.clock)
         js.position = list(s.q) + self._pad
         js.velocity = list(s.qd) + self._pad
         js.effort = list(s.tau) + self._pad
@@ -177,7 +192,7 @@ class DriverNode:
         msg = DriverStatus(mode=st.mode.value, link_ok=st.link_ok, fault=st.fault, message=st.message,
                            rate_hz=st.rate_hz, cycles=st.cycles, missed_replies=st.missed_replies,
                            rejected_replies=st.rejected_replies, overruns=st.overruns)
-        msg.header.stamp = rospy.Time.now()
+        msg.header.stamp = stamp(self.driver.clock)
         self.status_pub.publish(msg)
 
     def _publish_fake(self) -> None:
@@ -210,6 +225,10 @@ class DriverNode:
 
     def _execute(self, req) -> DriverExecuteResponse:
         try:
+            pts = req.trajectory.points
+            check_request_size(len(pts), pts[-1].time_from_start.to_sec() if pts else 0.0,
+                               max_points=self.cfg.max_trajectory_points,
+                               max_duration=self.cfg.max_trajectory_duration)
             t, q, qd = trajectory_from_msg(req.trajectory, self.joint_names)
         except TrajectoryError as exc:
             return DriverExecuteResponse(ok=False, message=str(exc))
@@ -240,10 +259,10 @@ class DriverNode:
         else:
             th = threading.Thread(target=run, daemon=True)
             th.start()
-            # answer once the driver took it (or refused it)
-            end = rospy.get_time() + 2.0
-            while th.is_alive() and self.driver.status().mode != Mode.EXECUTING and rospy.get_time() < end:
-                rospy.sleep(0.005)
+            # answer once the driver took it (or refused it); wall clock: this waits for a thread
+            end = time.monotonic() + 5.0
+            while th.is_alive() and self.driver.status().mode != Mode.EXECUTING and time.monotonic() < end:
+                time.sleep(0.005)
             if not th.is_alive() and "error" in outcome:
                 return DriverExecuteResponse(ok=False, message=outcome["error"], goal_id=gid)
             return DriverExecuteResponse(ok=True, message="accepted", goal_id=gid)
@@ -277,6 +296,13 @@ class DriverNode:
         except ValueError as exc:
             return DriverSetGravityScaleResponse(ok=False, message=str(exc))
         return DriverSetGravityScaleResponse(ok=True, message=f"gravity scale {req.scale}")
+
+    def _advance(self, req) -> DriverSimAdvanceResponse:
+        if not 0.0 <= req.duration <= 60.0:
+            return DriverSimAdvanceResponse(ok=False, message=f"duration must be within 0..60 s, got {req.duration}",
+                                            time=self.sim.clock.now())
+        self.sim.clock.sleep(req.duration)
+        return DriverSimAdvanceResponse(ok=True, message="ok", time=self.sim.clock.now())
 
     def _inject(self, req) -> DriverFakeArmFaultResponse:
         f = self.sim.fake

@@ -9,8 +9,14 @@ Topics: ~state (jaco_teach/SessionState, latched, on every change), ~outcome
 Parameters (defaults from config/study.yaml): ~participant (required), ~group (1|2), ~lang (de|en),
 ~n_trials, ~seed (-1 = from the participant id), ~journal_dir, ~arm (sim|can|driver|kinematic),
 ~can_interface, ~can_channel (arm can),
-~kinematic_time_scale, ~driver_ns, ~judge (sim|none), ~learner (real|fake; fake only for tests).
+~kinematic_time_scale, ~driver_ns, ~judge (sim|none), ~learner (real|fake; fake only for tests),
+~real_time (arm sim: pace the simulation at wall-clock speed, for a person at the GUI).
 On start it resumes the participant's journal if there is one.
+
+Time: with ``~arm: sim`` the fake arm, the driver and the session run in lockstep on one simulated clock
+that this node publishes on ``/clock`` (launch/sim.launch sets ``use_sim_time``); with ``~arm: driver``
+on the driver node's simulated clock when it has one (``<driver_ns>/sim/advance``); otherwise on the
+wall clock. The journal's stamps use the same clock, so decision times stay consistent.
 """
 from __future__ import annotations
 
@@ -41,35 +47,67 @@ def _param(name: str, default: Any) -> Any:
 
 
 def build_arm(kind: str, settings: Any):
-    """The session's arm and what owns it (closed on shutdown):
-    sim = fake arm + driver in this process on a virtual bus (real protocol bytes);
-    can = the driver in this process on a real python-can bus (~can_interface, ~can_channel);
-    driver = the driver node over ROS (~driver_ns); kinematic = ideal arm, no driver.
-    Returns (arm, owner or None, driver or None)."""
+    """The session's arm, what owns it (closed on shutdown), the in-process driver and the clock:
+    sim = fake arm + driver in this process on a virtual bus (real protocol bytes), lockstep on a
+    SimClock published on /clock; can = the driver in this process on a real python-can bus
+    (~can_interface, ~can_channel); driver = the driver node over ROS (~driver_ns), on its simulated
+    clock when it has one; kinematic = ideal arm, no driver.
+    Returns (arm, owner or None, driver or None, clock)."""
+    from jaco_teach.clock import WallClock
+    wall = WallClock(unix=True)
     if kind == "kinematic":
         from jaco_teach.study.ports import KinematicArm
-        return KinematicArm(time_scale=float(_param("kinematic_time_scale", settings.kinematic_time_scale))), None, None
+        return (KinematicArm(time_scale=float(_param("kinematic_time_scale", settings.kinematic_time_scale))),
+                None, None, wall)
     if kind == "sim":
+        from jaco_teach.clock import SimClock
+        from jaco_teach.nodes.ros_clock import ClockPublisher, sim_clock_start
         from jaco_teach.study.arms import SimRig
         tol = float(_param("sim_tracking_tolerance_deg", settings.sim_tracking_tolerance_deg))
-        rig = SimRig(tracking_tolerance=math.radians(tol))
-        return rig.arm, rig, rig.driver
+        clock = SimClock(sim_clock_start(), real_time=bool(_param("real_time", settings.real_time)))
+        rig = SimRig(tracking_tolerance=math.radians(tol), clock=clock)
+        return rig.arm, _Closing(rig, ClockPublisher(clock)), rig.driver, clock
     if kind == "can":
         from jaco_teach.study.arms import CanRig
         rig = CanRig(str(_param("can_interface", "socketcan")), str(_param("can_channel", "can0")))
-        return rig.arm, rig, rig.driver
+        return rig.arm, rig, rig.driver, wall
     if kind == "driver":
         from jaco_teach.study.ros_arm import RosDriverArm
-        arm = RosDriverArm(_param("driver_ns", settings.driver_ns),
-                           timeout=float(_param("driver_timeout", settings.driver_timeout)))
-        return arm, arm, None
+        ns = str(_param("driver_ns", settings.driver_ns)).rstrip("/")
+        arm = RosDriverArm(ns, timeout=float(_param("driver_timeout", settings.driver_timeout)))
+        clock = wall
+        if f"{ns}/sim/advance" in _services():
+            from jaco_teach.nodes.ros_clock import RemoteSimClock
+            clock = RemoteSimClock(f"{ns}/sim/advance")
+        return arm, arm, None, clock
     raise ValueError(f"~arm must be sim, can, driver or kinematic, got {kind!r}")
 
 
+class _Closing:
+    """Closes its parts in order (the rig, then its /clock publisher)."""
+
+    def __init__(self, *parts: Any) -> None:
+        self.parts = parts
+
+    def close(self) -> None:
+        for p in self.parts:
+            p.close()
+
+
+def _services() -> set:
+    import rosservice
+    try:
+        return set(rosservice.get_service_list())
+    except rosservice.ROSServiceIOException:
+        return set()
+
+
 def publish_joint_states(driver: Any, every: int = 2) -> Any:
-    """Publish the in-process driver's joints on /joint_states (every ``every``-th control cycle)."""
+    """Publish the in-process driver's joints on /joint_states (every ``every``-th control cycle),
+    stamped with the driver's clock."""
     from sensor_msgs.msg import JointState
     from jaco_teach.kinova.model import ArmModel
+    from jaco_teach.nodes.ros_clock import stamp
     names = list(ArmModel.default().joint_names)
     pub = rospy.Publisher("/joint_states", JointState, queue_size=10)
     count = [0]
@@ -79,7 +117,7 @@ def publish_joint_states(driver: Any, every: int = 2) -> Any:
         if count[0] % every:
             return
         msg = JointState(name=names, position=list(sample.q), velocity=list(sample.qd), effort=list(sample.tau))
-        msg.header.stamp = rospy.Time.now()
+        msg.header.stamp = stamp(driver.clock)
         pub.publish(msg)
     driver.add_listener(on_sample)
     return pub
@@ -112,13 +150,14 @@ def build_session(settings: Any) -> Session:
     if _param("judge", settings.judge) == "sim":
         from jaco_teach.study.judge import MinigolfJudge
         judge = MinigolfJudge()
-    arm, owner, driver = build_arm(_param("arm", settings.arm), settings)
+    arm, owner, driver, clock = build_arm(_param("arm", settings.arm), settings)
     cfg = SessionConfig(participant=participant, group=group, n_trials=n_trials, lang=lang,
                         seed=None if seed < 0 else seed, speed_min=speed_lo, speed_max=speed_hi,
+                        arm_recovery_timeout=float(_param("arm_recovery_timeout", settings.arm_recovery_timeout)),
                         extra={"arm": _param("arm", settings.arm), "judge": judge is not None,
                                "learner": learner_kind})
-    journal = Journal(journal_path(jdir, participant))
-    session = Session(cfg, learners, arm, journal, judge=judge, log=_log)
+    journal = Journal(journal_path(jdir, participant), clock=clock)
+    session = Session(cfg, learners, arm, journal, judge=judge, clock=clock, log=_log)
     session.arm_owner = owner
     if driver is not None:
         session.joint_state_pub = publish_joint_states(driver)
@@ -171,7 +210,8 @@ class TeachNode:
         return rospy.Service(f"~{name}", srv_type, wrapped)
 
     def _on_state(self, st) -> None:
-        self.state_pub.publish(state_to_msg(st, rospy.Time.now()))
+        from jaco_teach.nodes.ros_clock import stamp
+        self.state_pub.publish(state_to_msg(st, stamp(self.session.clock)))
         if st.phase == Phase.FINISHED and self.export_on_finish and not self._exported:
             self._exported = True
             threading.Thread(target=self._export, daemon=True).start()

@@ -44,7 +44,8 @@ __all__ = [
 JOURNAL_VERSION = 1
 
 EVENT_TYPES = ("session_started", "pair_proposed", "execution", "control", "feedback", "hit_mark",
-               "demonstration", "learner_state", "session_paused", "session_resumed", "session_finished")
+               "demonstration", "learner_state", "session_paused", "session_resumed", "session_finished",
+               "arm_status")
 
 USAGE_MODALITIES: Tuple[str, ...] = ("guidance", "correction", "demonstration", "exploration", "speed",
                                      "fallback_save", "fallback_load")

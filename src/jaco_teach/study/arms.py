@@ -28,13 +28,10 @@ class DriverArm(Arm):
 
     def prepare(self, trajectory: Any) -> None:
         """Minimum-jerk move to the trajectory's first pose at ``approach_fraction`` of the speed limits
-        (None: the driver's home speed; faster approaches trip the driver's tracking check on big moves)."""
+        (None: the driver's home speed; faster approaches trip the driver's tracking check on big moves).
+        The driver first lets an arm still moving after a fast swing come to rest (on its own clock)."""
         from jaco_teach.kinova.driver import DriverError
         from jaco_teach.kinova.trajectory import TrajectoryError
-        import time
-        end = time.monotonic() + 1.5
-        while time.monotonic() < end and float(np.max(np.abs(self.driver.joint_state().qd))) > 0.02:
-            time.sleep(0.02)        # let the arm settle after a fast swing before the approach
         q0 = np.asarray(trajectory.q, float)[0]
         if np.max(np.abs(q0 - self.driver.joint_state().q)) < 1e-3:
             return
@@ -44,6 +41,14 @@ class DriverArm(Arm):
             raise ArmError(f"cannot reach the movement's start: {exc}") from exc
         if not res.ok:
             raise ArmError(f"cannot reach the movement's start: {res.error}")
+
+    def ready(self) -> Tuple[bool, str]:
+        """Ready when the driver holds with a live link and no fault."""
+        from jaco_teach.kinova.driver import Mode
+        st = self.driver.status()
+        if st.mode == Mode.HOLD and st.link_ok and not st.fault:
+            return True, ""
+        return False, f"driver in {st.mode.value} mode: {st.message}"
 
     def execute(self, trajectory: Any) -> Followed:
         from jaco_teach.kinova.driver import DriverError
@@ -83,59 +88,43 @@ class DriverArm(Arm):
 
 
 class SimRig:
-    """Fake arm + driver on a private virtual CAN bus, both running; ``arm`` is the session's DriverArm.
+    """The lockstep simulation rig for a session: fake arm + driver on a private virtual CAN bus, stepped
+    by the driver's loop on one :class:`~jaco_teach.clock.SimClock` (``clock``); ``arm`` is the
+    session's DriverArm.
 
     ``driver_config``/``fake_config``: DriverConfig / FakeArmConfig (config/driver.yaml and
-    config/fake_arm.yaml when present, else the defaults). ``tracking_tolerance`` (rad) overrides the
-    driver's: the fake arm is a Python plant whose timing suffers when the machine is busy, so a
-    simulation may widen the check that a real arm needs tight.
+    config/fake_arm.yaml by default). ``tracking_tolerance`` (rad) overrides the driver's.
+    ``clock``: the SimClock to run on (default: a new one starting at the current unix time, so journal
+    stamps read as dates); ``real_time`` paces it against the wall clock (a person takes part).
     """
 
     def __init__(self, driver_config: Any = None, fake_config: Any = None, model: Any = None,
-                 tracking_tolerance: Optional[float] = None) -> None:
+                 tracking_tolerance: Optional[float] = None, clock: Any = None, real_time: bool = False) -> None:
         import dataclasses
+        import time
 
-        import can
-        from jaco_teach.kinova import protocol as p
+        from jaco_teach.clock import SimClock
         from jaco_teach.kinova import settings as ks
         from jaco_teach.kinova.driver import Driver
-        from jaco_teach.kinova.fake_arm import make_fake_arm
-        from jaco_teach.kinova.link import CanLink
         from jaco_teach.kinova.model import ArmModel
-        if driver_config is None:
-            try:
-                driver_config = ks.load_driver_config()
-            except Exception:      # no config/driver.yaml yet: the dataclass defaults
-                driver_config = ks.DriverConfig()
+        from jaco_teach.kinova.sim import SimArm
+        driver_config = driver_config if driver_config is not None else ks.load_driver_config()
         if tracking_tolerance is not None:
             driver_config = dataclasses.replace(driver_config, tracking_tolerance=float(tracking_tolerance))
-        if fake_config is None:
-            try:
-                fake_config = ks.load_fake_arm_config()
-            except Exception:
-                fake_config = ks.FakeArmConfig()
+        fake_config = fake_config if fake_config is not None else ks.load_fake_arm_config()
         self.model = model or ArmModel.default()
-        ch = f"jaco_teach_sim_{id(self)}_{next(_channels)}"
-        self._buses = [can.Bus(interface="virtual", channel=ch, fd=True) for _ in range(2)]
-        self.host_link = CanLink(self._buses[0], accept=[p.HOST])
-        self.fake_link = CanLink(self._buses[1], accept=p.JOINT_ADDRESSES)
-        self.fake = make_fake_arm(self.fake_link, fake_config, driver_model=self.model)
-        self.fake.start()
-        self.driver = Driver(self.host_link, self.model, driver_config)
+        self.clock = clock if clock is not None else SimClock(time.time(), real_time=real_time)
+        self.sim = SimArm(f"jaco_teach_sim_{id(self)}_{next(_channels)}", fake_config, driver_model=self.model,
+                          clock=self.clock)
+        self.fake = self.sim.fake
+        self.driver = Driver(self.sim.host_link(), self.model, driver_config, clock=self.clock)
         self.driver.connect()
         self.driver.start()
         self.arm = DriverArm(self.driver)
 
     def close(self) -> None:
         self.driver.close()
-        self.fake.stop()
-        for link in (self.host_link, self.fake_link):
-            link.close()
-        for bus in self._buses:
-            try:
-                bus.shutdown()
-            except Exception:
-                pass
+        self.sim.close()
 
 
 class CanRig:
@@ -147,11 +136,7 @@ class CanRig:
         from jaco_teach.kinova.driver import Driver
         from jaco_teach.kinova.link import CanLink, open_can_bus
         from jaco_teach.kinova.model import ArmModel
-        if driver_config is None:
-            try:
-                driver_config = ks.load_driver_config()
-            except Exception:
-                driver_config = ks.DriverConfig()
+        driver_config = driver_config if driver_config is not None else ks.load_driver_config()
         self.model = model or ArmModel.default()
         self.link = CanLink(open_can_bus(interface, channel), accept=[p.HOST], owns_bus=True)
         self.driver = Driver(self.link, self.model, driver_config)

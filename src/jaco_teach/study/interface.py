@@ -173,6 +173,8 @@ class SessionState:
     hits: int = 0
     simulated: bool = True
     resumed: bool = False
+    waiting_for_arm: bool = False
+    """Paused after an arm failure until the arm reports back (or the configured wait ends)."""
 
     def with_changes(self, **changes: Any) -> "SessionState":
         """Copy with ``changes`` applied (dataclasses.replace)."""
@@ -269,20 +271,21 @@ def check_speed(value: Any, lo: float, hi: float) -> float:
 
 
 def allowed_controls(group: Group, phase: Phase, *, n_fallbacks: int = 0,
-                     demonstration_pending: bool = False) -> Controls:
+                     demonstration_pending: bool = False, waiting_for_arm: bool = False) -> Controls:
     """Which commands the session accepts for ``group`` in ``phase``.
 
     Group 1 only ever gets preference feedback and replay; the meta-modalities (guidance, correction,
     fallback save and load, exploration, speed, demonstration) are Group 2's. Experimenter commands
     (start/pause/stop session, mark hit, emergency stop) do not depend on the group.
-    ``demonstration_pending``: unused, reserved.
+    ``demonstration_pending``: unused, reserved. ``waiting_for_arm``: paused after an arm failure and
+    the arm has not reported back yet: no start until it has.
     """
     meta = group == Group.META_MODALITIES
     if phase == Phase.IDLE:
         return Controls(start_session=True, stop_session=True)
     if phase == Phase.PAUSED:
         # Group 2 may change speed/exploration while paused (e.g. slower after the arm failed a swing).
-        return Controls(start_session=True, stop_session=True, speed=meta, exploration=meta)
+        return Controls(start_session=not waiting_for_arm, stop_session=True, speed=meta, exploration=meta)
     if phase == Phase.FINISHED:
         return Controls(emergency_stop=True)
     if phase in (Phase.PROPOSING, Phase.UPDATING):

@@ -21,7 +21,7 @@ JOURNAL_VERSION = 1
 
 EVENT_TYPES = (
     "session_started", "pair_proposed", "execution", "control", "feedback", "hit_mark",
-    "demonstration", "learner_state", "session_paused", "session_resumed", "session_finished",
+    "demonstration", "learner_state", "session_paused", "session_resumed", "session_finished", "arm_status",
 )
 """Types a version-1 journal may hold."""
 

@@ -92,6 +92,11 @@ class Arm(ABC):
         """Bring the arm to the trajectory's start (blocks; not part of the judged movement).
         Raise ArmError when that fails. Default: nothing to do."""
 
+    def ready(self) -> Tuple[bool, str]:
+        """(True, '') when the arm can move; else (False, why), e.g. after a lost link until the driver
+        reports it back. Default: always ready."""
+        return True, ""
+
     @abstractmethod
     def execute(self, trajectory: Any) -> Followed:
         """Run the trajectory, blocking until done, cancelled or faulted."""

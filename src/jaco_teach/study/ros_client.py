@@ -60,6 +60,7 @@ def state_to_msg(st: SessionState, stamp: Any = None):
     m.pair_id, m.exploration, m.speed = st.pair_id, st.exploration, st.speed
     m.speed_min, m.speed_max, m.speed_note = st.speed_min, st.speed_max, st.speed_note
     m.n_fallbacks, m.hits, m.simulated, m.resumed = st.n_fallbacks, st.hits, st.simulated, st.resumed
+    m.waiting_for_arm = st.waiting_for_arm
     m.outcomes = [outcome_to_msg(o, st.trial, i + 1) for i, o in enumerate(st.outcomes)]
     m.last_error, m.last_message, m.journal_path = st.last_error, st.last_message, st.journal_path
     return m
@@ -76,7 +77,7 @@ def msg_to_state(m) -> SessionState:
         exploration=m.exploration, speed=m.speed, last_error=m.last_error, last_message=m.last_message,
         speed_note=m.speed_note, journal_path=m.journal_path, lang=m.lang, speed_min=m.speed_min,
         speed_max=m.speed_max, n_fallbacks=m.n_fallbacks, pair_id=m.pair_id, outcomes=tuple(outs),
-        hits=m.hits, simulated=m.simulated, resumed=m.resumed)
+        hits=m.hits, simulated=m.simulated, resumed=m.resumed, waiting_for_arm=m.waiting_for_arm)
 
 
 class RosTeachClient(TeachClient):

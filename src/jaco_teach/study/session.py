@@ -27,6 +27,7 @@ from typing import Any, Callable, List, Optional, Tuple
 
 import numpy as np
 
+from ..clock import Clock, WallClock
 from .interface import (ArgumentError, Controls, Group, Outcome, Phase, RECORDABLE_CONTROLS, Reply,
                         SessionState, _Subscribers, allowed_controls, check_exploration,
                         check_feedback, check_movement, check_speed)
@@ -52,6 +53,7 @@ class SessionConfig:
     speed_default: float = 1.0
     speed_min: float = 0.5
     speed_max: float = 2.0
+    arm_recovery_timeout: float = 30.0    # s the session waits for a failed arm to report back
     extra: Optional[dict] = None          # journaled with session_started (config used)
 
     @property
@@ -73,18 +75,21 @@ class Session:
     """One participant's study session.
 
     ``learners`` makes or restores the learner; ``arm`` executes; ``judge`` (simulation) rates every
-    followed movement; ``journal`` holds every event. ``log(level, text)`` receives diagnostics.
+    followed movement; ``journal`` holds every event. ``clock``: stamps of executions and the waits of
+    the session (the wall clock in unix s by default; a simulation's SimClock, on which the journal
+    should run too). ``log(level, text)`` receives diagnostics.
     """
 
     def __init__(self, config: SessionConfig, learners: LearnerFactory, arm: Arm, journal: Journal,
-                 judge: Optional[Judge] = None, clock: Callable[[], float] = time.time,
+                 judge: Optional[Judge] = None, clock: Optional[Clock] = None,
                  log: Callable[[str, str], None] = lambda level, text: None) -> None:
         self.cfg = config
         self.arm = arm
         self.judge = judge
         self.journal = journal
-        self._clock = clock
+        self._clock: Clock = clock if clock is not None else WallClock(unix=True)
         self._log = log
+        self._arm_waiting = False
         self._lock = threading.RLock()
         self._subs = _Subscribers()
         self._outcome_subs = _Subscribers()
@@ -158,6 +163,11 @@ class Session:
         return learner
 
     # ------------------------------------------------------------------ state
+    @property
+    def clock(self) -> Clock:
+        """The session's clock (stamps and waits)."""
+        return self._clock
+
     def state(self) -> SessionState:
         """Snapshot of the session now."""
         with self._lock:
@@ -171,10 +181,11 @@ class Session:
                 n_fallbacks=self.learner.n_fallbacks(),
                 pair_id=self._pair.pair_id if self._pair is not None else -1,
                 outcomes=tuple(self._outcomes), hits=sum(1 for v in self._hits.values() if v),
-                simulated=self.judge is not None, resumed=self._resumed)
+                simulated=self.judge is not None, resumed=self._resumed, waiting_for_arm=self._arm_waiting)
 
     def _controls(self) -> Controls:
-        return allowed_controls(self.cfg.group, self._phase, n_fallbacks=self.learner.n_fallbacks())
+        return allowed_controls(self.cfg.group, self._phase, n_fallbacks=self.learner.n_fallbacks(),
+                                waiting_for_arm=self._arm_waiting)
 
     def subscribe(self, callback: Callable[[SessionState], None]) -> Callable[[], None]:
         """``callback(state)`` on every change and once now; returns the unsubscribe function."""
@@ -213,6 +224,9 @@ class Session:
             return f"{control} is not available to group 1 (preference only)"
         if control == "load_fallback" and self._phase == Phase.AWAITING_FEEDBACK:
             return "no fallback movement has been saved yet"
+        if control == "start_session" and self._arm_waiting:
+            return (f"the arm has not reported back yet ({self.arm.ready()[1] or 'no reason given'}); the session "
+                    f"can resume once it has, or after {self.cfg.arm_recovery_timeout:.0f} s")
         return f"{control} is not possible in phase {self._phase.value}"
 
     def _event(self, type_: str, **fields: Any) -> dict:
@@ -559,6 +573,8 @@ class Session:
                     self._run_trial(job[1])
                 elif job[0] == "show":
                     self._show(job[1], job[2], job[3])
+                elif job[0] == "await_arm":
+                    self._await_arm(job[1])
             except Exception as exc:  # a worker failure pauses the session and says why
                 self._log("error", f"session worker: {type(exc).__name__}: {exc}")
                 with self._lock:
@@ -594,6 +610,26 @@ class Session:
         self._publish()
         if gen >= 0:
             self._show(gen, (1, 2), False)
+
+    def _await_arm(self, gen: int) -> None:
+        """Wait (session clock) until the arm reports back, then offer resume; after
+        ``arm_recovery_timeout`` offer it anyway, saying the arm did not come back."""
+        def settled() -> bool:
+            return gen != self._gen or self.arm.ready()[0]
+
+        back = self._clock.run_until(settled, self.cfg.arm_recovery_timeout, step=0.05)
+        with self._lock:
+            if not self._arm_waiting:
+                return
+            self._arm_waiting = False
+            ok, why = self.arm.ready()
+            if back and ok:
+                self._last_message = "the arm is back; press start to show the movement again"
+            else:
+                self._last_message = (f"the arm did not report back within {self.cfg.arm_recovery_timeout:.0f} s"
+                                      f" ({why or 'no reason given'}); check it, then press start to try again")
+            self._event("arm_status", ready=bool(ok), reason=why)
+        self._publish()
 
     def _completed_in_trial(self) -> bool:
         # True once the current trial got its feedback (then the next pair opens a new trial).
@@ -659,6 +695,10 @@ class Session:
                     self._gen += 1
                     self._event("session_paused", reason=self._last_error, phase=self._phase.value)
                     self._set_phase(Phase.PAUSED)
+                    if not res.cancelled:
+                        # resume only once the arm is back (a lost link reconnects, a fault is cleared)
+                        self._arm_waiting = True
+                        self._jobs.put(("await_arm", self._gen))
                 trial = self._trial
             if outcome is not None:
                 self._outcome_subs.emit((trial, m, replay, outcome))

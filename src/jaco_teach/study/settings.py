@@ -17,9 +17,11 @@ class StudySettings:
     seed: Optional[int] = None
     journal_dir: str = "jaco_teach/journals"
     export_on_finish: bool = True
+    arm_recovery_timeout: float = 30.0
     arm: str = "sim"
     kinematic_time_scale: float = 1.0
-    sim_tracking_tolerance_deg: float = 10.0
+    sim_tracking_tolerance_deg: float = 5.0
+    real_time: bool = False
     driver_ns: str = "/driver"
     driver_timeout: float = 5.0
     judge: str = "sim"
@@ -52,9 +54,10 @@ def study_settings_from_dict(d: Mapping[str, Any], where: str = "config/study.ya
     s = _section(d, "session", where)
     e = _section(d, "execution", where)
     m = _section(d, "demo", where)
-    reject_unknown(s, ("n_trials", "group", "lang", "seed", "journal_dir", "export_on_finish"), where=f"{where}: session")
-    reject_unknown(e, ("arm", "kinematic_time_scale", "sim_tracking_tolerance_deg", "driver_ns", "driver_timeout",
-                       "judge"), where=f"{where}: execution")
+    reject_unknown(s, ("n_trials", "group", "lang", "seed", "journal_dir", "export_on_finish", "arm_recovery_timeout"),
+                   where=f"{where}: session")
+    reject_unknown(e, ("arm", "kinematic_time_scale", "sim_tracking_tolerance_deg", "real_time", "driver_ns",
+                       "driver_timeout", "judge"), where=f"{where}: execution")
     reject_unknown(m, ("participant", "group", "n_trials", "seed", "call_timeout", "trial_timeout"), where=f"{where}: demo")
     ws, we, wm = f"{where}: session", f"{where}: execution", f"{where}: demo"
     seed = s.get("seed")
@@ -65,6 +68,8 @@ def study_settings_from_dict(d: Mapping[str, Any], where: str = "config/study.ya
             raise ConfigError(f"{w}: '{key}' must be a string, got {sec[key]!r}")
     if "export_on_finish" in s and not isinstance(s["export_on_finish"], bool):
         raise ConfigError(f"{ws}: 'export_on_finish' must be true or false")
+    if "real_time" in e and not isinstance(e["real_time"], bool):
+        raise ConfigError(f"{we}: 'real_time' must be true or false")
     return StudySettings(
         n_trials=int(require_number(s, "n_trials", where=ws, lo=1, hi=10000, integer=True, default=40)),
         group=int(require_number(s, "group", where=ws, lo=1, hi=2, integer=True, default=2)),
@@ -72,10 +77,12 @@ def study_settings_from_dict(d: Mapping[str, Any], where: str = "config/study.ya
         seed=seed,
         journal_dir=s.get("journal_dir", "jaco_teach/journals"),
         export_on_finish=s.get("export_on_finish", True),
+        arm_recovery_timeout=require_number(s, "arm_recovery_timeout", where=ws, lo=0, hi=3600, default=30.0),
         arm=require_choice(e, "arm", ("sim", "can", "driver", "kinematic"), where=we, default="sim"),
         kinematic_time_scale=require_number(e, "kinematic_time_scale", where=we, lo=0, hi=100, default=1.0),
         sim_tracking_tolerance_deg=require_number(e, "sim_tracking_tolerance_deg", where=we, lo=0.1, hi=90,
-                                                  default=10.0),
+                                                  default=5.0),
+        real_time=e.get("real_time", False),
         driver_ns=e.get("driver_ns", "/driver"),
         driver_timeout=require_number(e, "driver_timeout", where=we, lo=0, lo_open=True, default=5.0),
         judge=require_choice(e, "judge", ("sim", "none"), where=we, default="sim"),
