@@ -1,5 +1,8 @@
-"""Driver closed loop (issue 4): the driver and the fake arm in one process on a python-can virtual bus,
-as in simulation, at 100 Hz and at 333 Hz, while the arm executes back-and-forth trajectories.
+"""Driver closed loop on the wall clock, the real-arm path: the driver and a fake arm in its own thread
+(``SimArm(lockstep=False)``, a stand-in for the real arm) on a python-can virtual bus, at 100 Hz and
+at 333 Hz, while the arm executes back-and-forth trajectories; idle, and with two CPU-bound processes
+beside it. The simulation itself runs in lockstep on simulated time (tests); its speed (simulated
+seconds per wall second) is measured here too, idle and loaded, and the stall table of late cycles.
 
 Per rate: achieved rate; cycle start jitter against the schedule (p50 / p99 / max); cycles on time
 (started within 20 % of a period of their slot and finished before the next one); replies missed;
@@ -8,13 +11,17 @@ scheduling first (the default); where the machine allows it, again with the loop
 20 (driver.yaml ``realtime_priority``, the lab option). "late/overrun": cycles that started more than
 20 % of a period late / that ran into the next slot; "missed/lost": replies missing after resends /
 times feedback was silent for 3 cycles (the driver stops, holds, and reconnects).
+"reading age": how long the reading a cycle acted on had waited on the host (median / p99; the old
+driver left replies in the queue and its reading lagged by up to 1.6 s).
 Target: 100 Hz with 99.5 % of cycles on time on the shared 2-core machine. Kinova's own figures:
 feedback 10 Hz by default, 40-60 Hz over USB; base loop 100 Hz; direct actuator loops 300-500 Hz.
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import os
+import subprocess
 import sys
 import threading
 import time
@@ -32,9 +39,21 @@ from jaco_teach.kinova.trajectory import min_jerk_move
 SECONDS = 20.0  # measured per rate
 
 
-def _run(rate: float, seconds: float, priority: int = 0) -> dict:
+@contextlib.contextmanager
+def cpu_hogs(n: int):
+    """``n`` CPU-bound processes beside the measurement (the busy CI machine), ended afterwards."""
+    procs = [subprocess.Popen(["/usr/bin/python3", "-c", "while True: pass"]) for _ in range(n)]
+    try:
+        yield
+    finally:
+        for p in procs:
+            p.kill()
+            p.wait()
+
+
+def _run(rate: float, seconds: float, priority: int = 0, tag: str = "") -> dict:
     model = ArmModel.default()
-    sim = SimArm(f"bench_driver_{rate:.0f}_{priority}", FakeArmConfig(), driver_model=model)
+    sim = SimArm(f"bench_driver_{rate:.0f}_{priority}{tag}", FakeArmConfig(), driver_model=model, lockstep=False)
     cfg = dataclasses.replace(DriverConfig().with_rate(rate), realtime_priority=priority)
     drv = Driver(sim.host_link(), model, cfg)
     drv.connect()
@@ -61,6 +80,7 @@ def _run(rate: float, seconds: float, priority: int = 0) -> dict:
     cpu0, wall0 = time.process_time(), time.perf_counter()
     time.sleep(seconds)
     cpu1, wall1 = time.process_time(), time.perf_counter()
+    ages = np.array(list(drv.reading_ages)[n0:])
     starts = np.array(list(drv.cycle_starts)[n0:])
     late = np.array(list(drv.cycle_lateness)[n0:len(starts) + n0])
     busy = np.array(list(drv.cycle_busy)[n0:len(starts) + n0])
@@ -89,7 +109,55 @@ def _run(rate: float, seconds: float, priority: int = 0) -> dict:
         "missed_replies": int(missed),
         "link_losses": int(losses),
         "cpu_pct_of_one_core": float(100.0 * (cpu1 - cpu0) / (wall1 - wall0)),
+        "reading_age_p50_ms": float(np.percentile(ages, 50) * 1e3),
+        "reading_age_p99_ms": float(np.percentile(ages, 99) * 1e3),
     }
+
+
+def _lockstep_speed(sim_seconds: float) -> dict:
+    """Simulated seconds per wall second of the lockstep rig executing back-and-forth moves."""
+    model = ArmModel.default()
+    sim = SimArm(f"bench_lockstep_{time.monotonic_ns()}", FakeArmConfig(), driver_model=model)
+    drv = Driver(sim.host_link(), model, DriverConfig(), clock=sim.clock)
+    drv.connect()
+    drv.start()
+    q0 = drv.joint_state().q
+    t0, w0, sign = sim.clock.now(), time.perf_counter(), 1.0
+    while sim.clock.now() - t0 < sim_seconds:
+        goal = q0 + sign * np.deg2rad([20, 10, -10, 20, 20, 20])
+        drv.execute(min_jerk_move(drv.joint_state().q, goal, model.max_velocity * 0.8))
+        sign = -sign
+    wall = time.perf_counter() - w0
+    simt = sim.clock.now() - t0
+    drv.close()
+    sim.close()
+    return {"sim_seconds": simt, "wall_seconds": wall, "speed_x_real_time": simt / wall,
+            "ms_per_cycle": wall / (simt * DriverConfig().rate_hz) * 1e3}
+
+
+def _stall(speed: float, stall: float) -> tuple[float, bool]:
+    """One 30/40 deg move of joints 4 and 6 on the wall clock with one stall of ``stall`` s mid-move:
+    (largest tracking error in deg, stopped on the tracking tolerance)."""
+    model = ArmModel.default()
+    sim = SimArm(f"bench_stall_{time.monotonic_ns()}", FakeArmConfig(), driver_model=model, lockstep=False)
+    drv = Driver(sim.host_link(), model, DriverConfig())
+    drv.connect()
+    drv.start()
+    try:
+        q0 = drv.joint_state().q
+        jt = min_jerk_move(q0, q0 + np.deg2rad([0, 0, 0, 30, 0, 40]), model.max_velocity * speed)
+        done = []
+
+        def cb(fraction, sample):
+            if fraction > 0.4 and not done:
+                done.append(1)
+                time.sleep(stall)
+
+        res = drv.execute(jt, on_progress=cb)
+        return float(np.rad2deg(res.max_tracking_error)), (not res.ok and "tracking" in res.error)
+    finally:
+        drv.close()
+        sim.close()
 
 
 def _can_use_fifo() -> bool:
@@ -105,20 +173,43 @@ def _can_use_fifo() -> bool:
 def main(results: dict) -> None:
     # as in the node: a 3 ms cycle must not wait out another thread's default 5 ms time slice
     sys.setswitchinterval(0.0005)
-    runs = [(100.0, 0), (333.0, 0)]
+    runs = [(100.0, 0, 0), (333.0, 0, 0), (100.0, 0, 2)]
     if _can_use_fifo():  # the lab option (driver.yaml realtime_priority); off by default
-        runs += [(100.0, 20), (333.0, 20)]
+        runs += [(100.0, 20, 0), (333.0, 20, 0), (100.0, 20, 2)]
     rows = []
-    for rate, prio in runs:
-        r = _run(rate, SECONDS, prio)
-        key = f"closed_loop_{rate:.0f}hz" + (f"_fifo{prio}" if prio else "")
+    for rate, prio, hogs in runs:
+        with cpu_hogs(hogs):
+            r = _run(rate, SECONDS, prio, tag=f"_{hogs}")
+        key = f"closed_loop_{rate:.0f}hz" + (f"_fifo{prio}" if prio else "") + (f"_{hogs}hogs" if hogs else "")
         results[key] = r
-        rows.append((f"{rate:.0f} Hz", "normal" if not prio else f"FIFO {prio}", f"{r['rate_achieved_hz']:.1f}",
+        rows.append((f"{rate:.0f} Hz", "normal" if not prio else f"FIFO {prio}", "idle" if not hogs else f"{hogs} CPU hogs",
+                     f"{r['rate_achieved_hz']:.1f}",
                      f"{r['jitter_p50_ms']:.3f}", f"{r['jitter_p99_ms']:.3f}", f"{r['jitter_max_ms']:.2f}",
                      f"{r['busy_p99_ms']:.2f}", f"{r['on_time_pct']:.2f} %", f"{r['late_starts']}/{r['ran_into_next_slot']}",
-                     f"{r['missed_replies']}/{r['link_losses']}", f"{r['cpu_pct_of_one_core']:.0f} %"))
-    print(table(rows, ("target", "scheduling", "achieved Hz", "jitter p50 ms", "p99 ms", "max ms", "busy p99 ms",
-                       "on time", "late/overrun", "missed/lost", "CPU")))
+                     f"{r['missed_replies']}/{r['link_losses']}", f"{r['reading_age_p50_ms']:.3f}/{r['reading_age_p99_ms']:.3f}",
+                     f"{r['cpu_pct_of_one_core']:.0f} %"))
+    print(table(rows, ("target", "scheduling", "load", "achieved Hz", "jitter p50 ms", "p99 ms", "max ms", "busy p99 ms",
+                       "on time", "late/overrun", "missed/lost", "age p50/p99 ms", "CPU")))
+    rows = []
+    for hogs in (0, 2):
+        with cpu_hogs(hogs):
+            r = _lockstep_speed(30.0)
+        results[f"lockstep_speed_{hogs}hogs"] = r
+        rows.append(("idle" if not hogs else f"{hogs} CPU hogs", f"{r['sim_seconds']:.1f}", f"{r['wall_seconds']:.1f}",
+                     f"{r['speed_x_real_time']:.2f}x", f"{r['ms_per_cycle']:.2f}"))
+    print("\nlockstep simulation (fake arm + driver on simulated time, executing moves):")
+    print(table(rows, ("load", "simulated s", "wall s", "speed", "wall ms per 10 ms cycle")))
+    rows, stalls = [], {}
+    for stall in (0.10, 0.25, 0.50, 1.00):
+        cells = [f"{stall:.2f} s"]
+        for speed in (0.5, 1.0):
+            errs = [_stall(speed, stall) for _ in range(2)]
+            stalls[f"{speed}_{stall}"] = errs
+            cells.append(f"{max(e for e, _ in errs):.2f} deg, {sum(s for _, s in errs)} of 2 stopped")
+        rows.append(tuple(cells))
+    results["stall_table"] = stalls
+    print("\none stall of the wall-clock loop mid-move (largest tracking error; stopped on the 5 deg tolerance):")
+    print(table(rows, ("stall", "half speed", "full speed")))
     r100 = results["closed_loop_100hz"]
     results["target_100hz_on_time_met"] = bool(r100["on_time_pct"] >= 99.5)
     print(f"target (100 Hz, normal scheduling, >= 99.5 % of cycles on time): "

@@ -65,8 +65,17 @@ def stub_lib(workdir):
 @pytest.fixture(scope="module")
 def arm(workdir):
     sock, ctl = str(workdir / "arm.sock"), str(workdir / "arm.ctl")
+
+    def above_the_host():
+        # The fake arm stands for hardware, which a busy host does not slow down: where allowed (root,
+        # as in CI) its process gets a higher priority than the host's ordinary processes.
+        try:
+            os.nice(-10)
+        except OSError:
+            pass
+
     proc = subprocess.Popen([sys.executable, "-m", "jaco_teach.kinova.fake_arm_server", "--socket", sock,
-                             "--control", ctl], stdout=subprocess.PIPE, text=True)
+                             "--control", ctl], stdout=subprocess.PIPE, text=True, preexec_fn=above_the_host)
     try:
         line = proc.stdout.readline()
         assert line.strip() == "ready", f"fake arm server did not start (exit {proc.poll()})"
@@ -308,10 +317,22 @@ def test_recv_waits_out_the_read_delay_after_a_burst():
 
 
 # -- the driver over the SDK link --------------------------------------------------------------------
+# The real-arm path: the driver on the wall clock, the fake arm in another process behind the library
+# stand-in. It cannot run in lockstep, so these are wall-clock smoke tests with generous margins
+# (tests/rostest/wall_clock_driver.yaml); the driver's behaviour is tested on simulated time in
+# test_kinova_driver.py and test_kinova_lockstep.py, and its timing in bench/bench_driver.py.
+def _wall_clock_config() -> DriverConfig:
+    from jaco_teach.kinova.settings import load_driver_config
+    return load_driver_config(str(Path(__file__).parent / "rostest" / "wall_clock_driver.yaml"))
+
+
+WALL = _wall_clock_config()
+
+
 @pytest.fixture
 def rig(stub_lib, env):
     link = SdkLink.open(cfg_for(stub_lib), logger=lambda s: None)
-    drv = Driver(link, MODEL, DriverConfig())
+    drv = Driver(link, MODEL, WALL)
     try:
         drv.connect()
         drv.start()
@@ -346,7 +367,7 @@ def test_driver_executes_a_trajectory_within_tolerance(rig):
     jt = small_move(drv, [8, -6, 6, 10, -10, 12])
     res = drv.execute(jt)
     assert res.ok, res.error
-    assert res.max_tracking_error < D(3.0)
+    assert res.max_tracking_error < WALL.tracking_tolerance
     truth = np.array(ctl.call("snapshot")["q"])
     assert np.max(np.abs(truth - jt.q[-1])) < D(1.0)
     assert ctl.call("log")["limit_violations"] == 0
@@ -396,7 +417,7 @@ def test_driver_detects_a_silent_arm_and_recovers(rig):
     # (t_silent is read before the control request that silences the arm: allow its round trip)
     assert wait_for(lambda: np.max(np.abs(ctl.call("snapshot")["qd"])) < 1e-3)
     lg = ctl.call("log")
-    assert lg["last_target_change_t"] - t_silent <= 0.1
+    assert lg["last_target_change_t"] - t_silent <= WALL.silent_cycles * WALL.period + 0.1
     ctl.call("set_faults", faults={"silent": False})
     assert wait_for(lambda: drv.status().mode == Mode.HOLD)
     assert drv.status().link_ok and "restored" in drv.status().message

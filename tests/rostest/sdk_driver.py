@@ -60,7 +60,7 @@ class SdkDriver(unittest.TestCase):
         self.assertTrue(r.ok, r.message)
         q = np.array(r.result.positions).reshape(-1, 6)
         qc = np.array(r.result.commanded).reshape(-1, 6)
-        self.assertLess(np.max(np.abs(q - qc)), D(3.0))
+        self.assertLess(np.max(np.abs(q - qc)), D(15.0))  # wall clock: tests/rostest/wall_clock_driver.yaml
         self.wait_arm(0.1)
         self.assertLess(np.max(np.abs(self.truth() - jt.q[-1])), D(1.0))
 

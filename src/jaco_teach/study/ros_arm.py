@@ -7,7 +7,6 @@ movement alone. Cancel, stop and the demonstration use the driver's services of 
 from __future__ import annotations
 
 import threading
-import time
 from typing import Any, Tuple
 
 import numpy as np
@@ -44,9 +43,9 @@ class RosDriverArm(Arm):
         self._types = {"execute": DriverExecute, "cancel": DriverCancel, "stop": Trigger,
                        "start_demonstration": Trigger, "stop_demonstration": DemoStop}
         self._cancelled = threading.Event()
-        self._qd = None
-        from sensor_msgs.msg import JointState
-        self._js_sub = rospy.Subscriber("/joint_states", JointState, self._on_joints, queue_size=1)
+        from jaco_teach.msg import DriverStatus
+        self._status = None
+        self._status_sub = rospy.Subscriber(f"{self.ns}/status", DriverStatus, self._on_status, queue_size=1)
         try:
             rospy.wait_for_service(f"{self.ns}/execute", timeout=timeout)
         except rospy.ROSException:
@@ -61,22 +60,20 @@ class RosDriverArm(Arm):
         except (rospy.ROSException, rospy.ServiceException) as exc:
             raise ArmError(f"driver {full}: {exc}") from exc
 
-    def _on_joints(self, msg: Any) -> None:
-        if len(msg.velocity) >= 6:
-            self._qd = np.asarray(msg.velocity[:6], float)
+    def _on_status(self, msg: Any) -> None:
+        self._status = msg
 
-    def settle(self, max_wait: float = 1.5, speed: float = 0.02) -> None:
-        """Wait (at most ``max_wait`` s) until every joint moves slower than ``speed`` rad/s: an arm still
-        catching up with the end of a fast swing would trip the driver's tracking check on the approach."""
-        end = time.monotonic() + max_wait
-        while time.monotonic() < end and not self._cancelled.is_set():
-            qd = self._qd
-            if qd is not None and float(np.max(np.abs(qd))) < speed:
-                return
-            time.sleep(0.02)
+    def ready(self) -> Tuple[bool, str]:
+        """Ready when the driver node's latest status says it holds with a live link and no fault."""
+        st = self._status
+        if st is None:
+            return False, f"no status from {self.ns} yet"
+        if st.mode == "hold" and st.link_ok and not st.fault:
+            return True, ""
+        return False, f"driver in {st.mode} mode: {st.message}"
 
     def prepare(self, trajectory: Any) -> None:
-        self.settle()
+        # the approach: the driver lets an arm still moving after a fast swing come to rest first
         q0 = np.asarray(trajectory.q, float)[0]
         hold = trajectory_to_msg(np.array([0.0, 0.05]), np.vstack([q0, q0]))
         self._cancelled.clear()
@@ -130,4 +127,4 @@ class RosDriverArm(Arm):
         return (t - t[0] if t.size else t), q[:, order]
 
     def close(self) -> None:
-        self._js_sub.unregister()
+        self._status_sub.unregister()

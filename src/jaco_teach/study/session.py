@@ -695,7 +695,7 @@ class Session:
                     self._gen += 1
                     self._event("session_paused", reason=self._last_error, phase=self._phase.value)
                     self._set_phase(Phase.PAUSED)
-                    if not res.cancelled:
+                    if not res.cancelled and not self.arm.ready()[0]:
                         # resume only once the arm is back (a lost link reconnects, a fault is cleared)
                         self._arm_waiting = True
                         self._jobs.put(("await_arm", self._gen))
