@@ -21,6 +21,7 @@
   <arg name="learner" default="real" doc="real = PIBB^2 learner; fake = toy learner (tests of the node only)"/>
   <arg name="learner_config" default="" doc="learner YAML (absolute path); empty = config/learner.yaml; this package's config/learner_paper.yaml = the paper's learner as literally described"/>
   <arg name="respawn_teach" default="false" doc="restart the teach node when it dies (it resumes from its journal)"/>
+  <arg name="respawn_driver" default="false" doc="arm:=driver only: restart the driver node when it dies"/>
   <arg name="export_on_finish" default="true" doc="write the bag and CSV beside the journal when the session ends"/>
   <arg name="real_time" default="$(arg gui)" doc="pace the simulated clock at wall-clock speed (default: with the GUI); false = as fast as the CPU allows"/>
 
@@ -32,6 +33,7 @@
     <include file="$(find jaco_teach)/launch/driver.launch">
       <arg name="link" value="fake"/>
       <arg name="real_time" value="$(arg real_time)"/>
+      <arg name="respawn" value="$(arg respawn_driver)"/>
     </include>
   </group>
   <node if="$(eval arg('arm') == 'sim')" name="robot_state_publisher" pkg="robot_state_publisher"

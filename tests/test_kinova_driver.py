@@ -14,6 +14,7 @@ import pytest
 from jaco_teach.kinova import protocol as p
 from jaco_teach.kinova.driver import Driver, DriverError, Mode
 from jaco_teach.kinova.model import ArmModel
+from kinova_rig import make_rig
 from jaco_teach.kinova.settings import DriverConfig, FakeArmConfig
 from jaco_teach.kinova.sim import SimArm
 from jaco_teach.kinova.trajectory import TrajectoryError, min_jerk_move
@@ -21,14 +22,6 @@ from jaco_teach.kinova.trajectory import TrajectoryError, min_jerk_move
 _ids = itertools.count()
 MODEL = ArmModel.default()
 D = np.deg2rad
-
-
-def make_rig(fake_cfg=None, drv_cfg=None):
-    sim = SimArm(f"test_kinova_driver_{next(_ids)}", fake_cfg or FakeArmConfig(), driver_model=MODEL)
-    drv = Driver(sim.host_link(), MODEL, drv_cfg or DriverConfig(), clock=sim.clock)
-    drv.connect()
-    drv.start()
-    return sim, drv
 
 
 @pytest.fixture

@@ -14,6 +14,7 @@ import pytest
 from jaco_teach.clock import SimClock
 from jaco_teach.kinova.driver import Driver, Mode
 from jaco_teach.kinova.model import ArmModel
+from kinova_rig import make_rig
 from jaco_teach.kinova.settings import DriverConfig, FakeArmConfig
 from jaco_teach.kinova.sim import SimArm
 from jaco_teach.kinova.trajectory import TrajectoryError, check_request_size, min_jerk_move, validate_trajectory
@@ -22,14 +23,6 @@ _ids = itertools.count()
 MODEL = ArmModel.default()
 D = np.deg2rad
 PERIOD = DriverConfig().period
-
-
-def make_rig(fake_cfg=None, drv_cfg=None):
-    sim = SimArm(f"test_lockstep_{next(_ids)}", fake_cfg or FakeArmConfig(), driver_model=MODEL)
-    drv = Driver(sim.host_link(), MODEL, drv_cfg or DriverConfig(), clock=sim.clock)
-    drv.connect()
-    drv.start()
-    return sim, drv
 
 
 @pytest.fixture
@@ -67,14 +60,15 @@ def test_readings_stay_fresh_over_a_minute_of_holding(rig):
     # The old driver kept the first reply per joint and left the rest in the receive queue: after 60 s
     # its reading lagged the arm by 1.6 s. Now every cycle drains what arrived and nothing is left over.
     sim, drv = rig
+    left = []  # frames still queued for the host at the end of each cycle (read in the loop thread)
+    drv.add_listener(lambda smp: left.append(sim._links[0].inner._bus.queue.qsize()))
     n0 = len(drv.reading_ages)
     sim.clock.sleep(60.0)
     ages = list(drv.reading_ages)[n0:]
     assert len(ages) >= 5990
     assert max(ages) < PERIOD
     assert drv.stale_replies == 0
-    host_link = sim._links[0]
-    assert host_link.inner._bus.queue.qsize() == 0  # nothing left behind
+    assert len(left) >= 5990 and max(left) == 0  # nothing left behind, ever
     assert drv.status().link_ok and drv.status().mode == Mode.HOLD
 
 
@@ -82,11 +76,13 @@ def test_late_replies_are_used_not_left_behind(rig):
     # 15 ms latency: replies land in the next cycle; they are drained and used, never queued up
     sim, drv = rig
     sim.fake.set_faults(latency=0.015)
+    left = []
+    drv.add_listener(lambda smp: left.append(sim._links[0].inner._bus.queue.qsize()))
     n0 = len(drv.reading_ages)
     sim.clock.sleep(5.0)
     ages = list(drv.reading_ages)[n0 + 10:]
     assert max(ages) < 2 * PERIOD
-    assert sim._links[0].inner._bus.queue.qsize() == 0
+    assert max(left[10:]) == 0
     assert drv.status().link_ok
 
 

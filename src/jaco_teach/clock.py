@@ -108,6 +108,10 @@ class SimClock(Clock):
 
     Hooks given to :meth:`on_advance` are called with the new time by the thread that advances it, before
     any waiter is woken: the fake arm integrates its plant there, so the physics is always at ``now()``.
+
+    Waiters are woken only between the stepper's cycles (when it next waits), never while a cycle runs:
+    a thread that sleeps one period and then reads the driver's state always sees the cycle complete,
+    so what it does next does not depend on which thread the host ran first.
     """
 
     def __init__(self, start: float = 0.0, *, real_time: bool = False, speed: float = 1.0,
@@ -115,6 +119,7 @@ class SimClock(Clock):
         if not speed > 0:
             raise ValueError(f"speed must be positive, got {speed!r}")
         self._t = float(start)
+        self._done = self._t  # time up to which the stepper's cycles are complete (what waiters see)
         self.real_time = bool(real_time)
         self.speed = float(speed)
         self.guard = float(guard)
@@ -149,6 +154,7 @@ class SimClock(Clock):
         with self._cond:
             if self._stepper is threading.current_thread():
                 self._stepper = None
+            self._done = self._t
             self._cond.notify_all()
 
     def _self_driven(self) -> bool:
@@ -164,7 +170,9 @@ class SimClock(Clock):
             fn(t)
         with self._cond:
             self._t = t
-            self._cond.notify_all()
+            if threading.current_thread() is not self._stepper:
+                self._done = t  # no cycle runs on this advance: it is complete at once
+                self._cond.notify_all()
 
     def advance(self, seconds: float) -> None:
         """``advance_to(now() + seconds)``."""
@@ -173,7 +181,7 @@ class SimClock(Clock):
     def demand(self) -> bool:
         """True while some thread waits for simulated time to pass."""
         with self._cond:
-            now = self._t
+            now = self._done
             return any(w.pending(now) for w in self._waiters)
 
     def notify(self) -> None:
@@ -185,7 +193,8 @@ class SimClock(Clock):
         """The stepper's wait for its next cycle: stand still (blocking on the wall clock) until there
         is work (``busy()``), a waiter, or ``stop()``; then pace (``real_time``) and advance to ``t``."""
         with self._cond:
-            self._cond.notify_all()  # waiters whose event was set in the last cycle look again
+            self._done = self._t      # the last cycle is complete: waiters due by now may go on
+            self._cond.notify_all()
             while not (self.real_time or busy() or stop() or any(w.pending(self._t) for w in self._waiters)):
                 self._cond.wait(0.05)
                 self._pace_wall = None  # standing still is not lateness: pacing restarts from here
@@ -233,13 +242,13 @@ class SimClock(Clock):
             self._waiters.append(w)
             self._cond.notify_all()  # the stepper may be standing still
             try:
-                last_t, last_wall = self._t, time.monotonic()
-                while w.pending(self._t):
+                last_t, last_wall = self._done, time.monotonic()
+                while w.pending(self._done):
                     if self._self_driven():
                         break  # the stepper went away: finish below on our own
                     self._cond.wait(0.05)
-                    if self._t != last_t:
-                        last_t, last_wall = self._t, time.monotonic()
+                    if self._done != last_t:
+                        last_t, last_wall = self._done, time.monotonic()
                     elif w.event is not None and w.event.is_set():
                         break
                     elif time.monotonic() - last_wall > self.guard:
@@ -247,5 +256,5 @@ class SimClock(Clock):
                                            "of wall time: the simulation's stepper is not running")
             finally:
                 self._waiters.remove(w)
-        if w.pending(self._t) and self._self_driven():
+        if w.pending(self._done) and self._self_driven():
             self.advance_to(w.deadline)
