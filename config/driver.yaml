@@ -21,6 +21,8 @@ max_trajectory_duration: 120  # [s] longest trajectory accepted
 max_trajectory_points: 20000  # [-] most points accepted in one trajectory (checked before any conversion)
 settle_wait: 1.5              # [s] before a point-to-point move, wait at most this long for the arm to be still
 still_speed_deg: 1.15         # [deg/s] every joint slower than this counts as still
+start_settle_tolerance_deg: 0.05  # [deg] an approached start (the session's movements) is reached within this,
+start_hold: 0.2               # [s] then held this long, so each movement starts from the same state
 realtime_priority: 0          # SCHED_FIFO priority (1..99) of the control loop thread; 0 = normal.
                               # On a lab PC with CAP_SYS_NICE, 20..50 removes most late cycles.
 

@@ -200,7 +200,10 @@ class Driver(TorqueModeMixin):
 
         Refuses (``TrajectoryError``) malformed, non-finite, beyond-limit or too-fast trajectories, and
         (``DriverError``) any start farther than ``start_tolerance`` from the arm unless ``approach``,
-        which first moves there at ``home_speed_fraction`` of the speed limits.
+        which first moves there at ``home_speed_fraction`` of the speed limits and then holds the start
+        until the arm rests on it (``start_settle_tolerance_deg``, then ``start_hold`` s): every movement
+        so approached starts from the same state, whatever the arm did before (the two movements of a
+        pair are compared from the same start).
         ``on_progress(fraction, sample)`` is called from the loop thread every cycle.
         """
         jt = validate_trajectory(traj, lower=self.lower, upper=self.upper, max_velocity=self.vmax,
@@ -216,7 +219,25 @@ class Driver(TorqueModeMixin):
             first = self.move_to(jt.q[0])
             if not first.ok:
                 return first
+        elif approach and np.max(gap) > self.cfg.start_settle_tolerance:
+            first = self.move_to(jt.q[0])  # close, but the hold target is elsewhere: move it onto the start
+            if not first.ok:
+                return first
+        if approach:
+            self._settle_at(jt.q[0])
         return self._run_execution(jt, on_progress)
+
+    def _settle_at(self, q0: np.ndarray) -> None:
+        """Hold until the arm rests within ``start_settle_tolerance`` of ``q0`` (at most ``settle_wait`` s),
+        then ``start_hold`` s more, on the driver's clock."""
+        tol, still = self.cfg.start_settle_tolerance, self.cfg.still_speed
+
+        def resting() -> bool:
+            s = self.joint_state()
+            return float(np.max(np.abs(s.q - q0))) < tol and float(np.max(np.abs(s.qd))) < still
+
+        self.clock.run_until(resting, self.cfg.settle_wait, step=self.cfg.period)
+        self.clock.sleep(self.cfg.start_hold)
 
     def move_to(self, q_goal, speed_fraction: float | None = None) -> ExecutionResult:
         """Minimum-jerk move to ``q_goal`` (6,) rad at ``speed_fraction`` of the speed limits (blocks)."""

@@ -71,6 +71,8 @@ class DriverConfig:
     max_trajectory_points: int = 20000
     settle_wait: float = 1.5  # s: before a point-to-point move, wait this long at most for the arm to be still
     still_speed: float = 0.02  # rad/s: every joint slower than this counts as still
+    start_settle_tolerance: float = 0.05 * D2R  # rad: an approached start is reached within this
+    start_hold: float = 0.2  # s: then held this long before the movement starts
     realtime_priority: int = 0  # SCHED_FIFO priority of the loop thread, 0 = normal scheduling
     torque: TorqueSettings = field(default_factory=TorqueSettings)
 
@@ -90,6 +92,7 @@ DRIVER_KEYS = ("rate_hz", "retries", "silent_cycles", "reconnect_cycles", "joint
                "speed_fraction", "tracking_tolerance_deg", "goal_tolerance_deg", "settle_timeout",
                "start_tolerance_deg", "home_deg", "home_speed_fraction", "resume_acceleration_deg", "connect_timeout",
                "max_trajectory_duration", "max_trajectory_points", "settle_wait", "still_speed_deg",
+               "start_settle_tolerance_deg", "start_hold",
                "realtime_priority", "torque")
 TORQUE_KEYS = ("kp", "damping", "control_mode", "max_torque", "safety_factor", "gravity_scale",
                "limit_margin_deg", "limit_stiffness", "handshake_timeout", "max_duration", "brake_speed_fraction",
@@ -164,6 +167,9 @@ def driver_config_from_dict(cfg: Mapping[str, Any], where: str = "driver.yaml") 
         settle_wait=require_number(cfg, "settle_wait", where=where, lo=0.0, hi=30.0, default=d.settle_wait),
         still_speed=require_number(cfg, "still_speed_deg", where=where, lo=0.01, hi=90.0,
                                    default=math.degrees(d.still_speed)) * D2R,
+        start_settle_tolerance=require_number(cfg, "start_settle_tolerance_deg", where=where, lo=0.001, hi=10.0,
+                                              default=0.05) * D2R,
+        start_hold=require_number(cfg, "start_hold", where=where, lo=0.0, hi=10.0, default=d.start_hold),
         realtime_priority=int(require_number(cfg, "realtime_priority", where=where, lo=0, hi=99, integer=True,
                                              default=d.realtime_priority)),
         torque=torque,

@@ -92,17 +92,25 @@ class RemoteSimClock(Clock):
     def now(self) -> float:
         return rospy.get_time()
 
+    def _pass(self, d: float) -> None:
+        try:
+            self._advance(duration=d)
+        except (rospy.ServiceException, rospy.ROSException):
+            # the owner is gone (killed, restarting): no simulated time passes without it, so wait on
+            # the wall clock for it to come back
+            time.sleep(min(d, 0.5))
+
     def sleep(self, seconds: float) -> None:
         left = float(seconds)
         while left > 1e-9:
             d = min(left, 60.0)
-            self._advance(duration=d)
+            self._pass(d)
             left -= d
 
     def wait(self, event: threading.Event, timeout: float) -> bool:
         left = float(timeout)
         while not event.is_set() and left > 1e-9:
             d = min(self._step, left)
-            self._advance(duration=d)
+            self._pass(d)
             left -= d
         return event.is_set()

@@ -579,6 +579,7 @@ class Session:
                 self._log("error", f"session worker: {type(exc).__name__}: {exc}")
                 with self._lock:
                     self._playing = 0
+                    self._arm_waiting = False
                     self._last_error = f"internal error: {exc}"
                     self._resume_phase = Phase.PROPOSING if self._pair is None else Phase.EXECUTING_1
                     self._gen += 1
