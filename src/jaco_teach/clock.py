@@ -120,6 +120,7 @@ class SimClock(Clock):
             raise ValueError(f"speed must be positive, got {speed!r}")
         self._t = float(start)
         self._done = self._t  # time up to which the stepper's cycles are complete (what waiters see)
+        self._cycling = False  # the stepper is running a cycle: no waiter goes on until it is done
         self.real_time = bool(real_time)
         self.speed = float(speed)
         self.guard = float(guard)
@@ -155,6 +156,7 @@ class SimClock(Clock):
             if self._stepper is threading.current_thread():
                 self._stepper = None
             self._done = self._t
+            self._cycling = False
             self._cond.notify_all()
 
     def _self_driven(self) -> bool:
@@ -173,6 +175,8 @@ class SimClock(Clock):
             if threading.current_thread() is not self._stepper:
                 self._done = t  # no cycle runs on this advance: it is complete at once
                 self._cond.notify_all()
+            else:
+                self._cycling = True
 
     def advance(self, seconds: float) -> None:
         """``advance_to(now() + seconds)``."""
@@ -194,6 +198,7 @@ class SimClock(Clock):
         is work (``busy()``), a waiter, or ``stop()``; then pace (``real_time``) and advance to ``t``."""
         with self._cond:
             self._done = self._t      # the last cycle is complete: waiters due by now may go on
+            self._cycling = False
             self._cond.notify_all()
             while not (self.real_time or busy() or stop() or any(w.pending(self._t) for w in self._waiters)):
                 self._cond.wait(0.05)
@@ -228,9 +233,9 @@ class SimClock(Clock):
 
     def wait(self, event: threading.Event, timeout: float) -> bool:
         """Block until ``event`` is set or ``timeout`` s of simulated time passed."""
-        if event.is_set():
-            return True
         if self._self_driven():
+            if event.is_set():
+                return True
             # nobody else moves the clock: an event not set by now is not set by waiting
             self.advance(max(0.0, timeout))
             return event.is_set()
@@ -243,14 +248,13 @@ class SimClock(Clock):
             self._cond.notify_all()  # the stepper may be standing still
             try:
                 last_t, last_wall = self._done, time.monotonic()
-                while w.pending(self._done):
+                # an event set inside a cycle is seen once the cycle is complete, like a deadline
+                while w.pending(self._done) or self._cycling:
                     if self._self_driven():
                         break  # the stepper went away: finish below on our own
                     self._cond.wait(0.05)
                     if self._done != last_t:
                         last_t, last_wall = self._done, time.monotonic()
-                    elif w.event is not None and w.event.is_set():
-                        break
                     elif time.monotonic() - last_wall > self.guard:
                         raise ClockTimeout(f"simulated time stood still at {self._t:.3f} s for {self.guard:.0f} s "
                                            "of wall time: the simulation's stepper is not running")
