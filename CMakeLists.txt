@@ -35,14 +35,20 @@ catkin_package(CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs
 # The compiled kernels: jaco_teach.kinova_kdl_ext (KDL + Eigen). It lands beside catkin's generated
 # __init__.py, which merges the devel folder with src/jaco_teach, so `import jaco_teach.kinova_kdl_ext`
 # works from the devel space as from an install.
+# module.cpp and py_args.cpp are the bindings; the other files are the kernels. The optimisation level
+# is the build type's (Release: -O3); the vector kernels pick AVX2 or AVX-512 at run time (simd.hpp),
+# so the module is built for the baseline CPU and runs anywhere.
 pybind11_add_module(kinova_kdl_ext
   cpp/kinova_kdl_ext/module.cpp
+  cpp/kinova_kdl_ext/py_args.cpp
   cpp/kinova_kdl_ext/arm_model.cpp
+  cpp/kinova_kdl_ext/fk_batch.cpp
   cpp/kinova_kdl_ext/ik.cpp
-  cpp/kinova_kdl_ext/promp.cpp)
+  cpp/kinova_kdl_ext/promp.cpp
+  cpp/kinova_kdl_ext/simd.cpp)
 target_include_directories(kinova_kdl_ext PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 target_link_libraries(kinova_kdl_ext PRIVATE ${orocos_kdl_LIBRARIES})
-target_compile_options(kinova_kdl_ext PRIVATE -Wall -Wextra -O2)
+target_compile_options(kinova_kdl_ext PRIVATE -Wall -Wextra)
 set_target_properties(kinova_kdl_ext PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
 install(TARGETS kinova_kdl_ext LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})

@@ -51,6 +51,102 @@ def promp_fit(t, pos, n_basis, sigma, ridge):
     return wt.T.reshape(-1)
 
 
+# ----------------------------------------------------------------------------- exact-constant chain
+# The j2n6s300 chain (shared/reference/jaco2.md) written with exact multiples of math.pi, independent of
+# the URDF file and its parser: (origin xyz m, origin rpy rad, movable about z).
+EXACT_CHAIN = (
+    ((0.0, 0.0, 0.15675), (0.0, math.pi, 0.0), True),
+    ((0.0, 0.0016, -0.11875), (-math.pi / 2, 0.0, math.pi), True),
+    ((0.0, -0.41, 0.0), (0.0, math.pi, 0.0), True),
+    ((0.0, 0.2073, -0.0114), (-math.pi / 2, 0.0, math.pi), True),
+    ((0.0, -0.03703, -0.06414), (math.pi / 3, 0.0, math.pi), True),
+    ((0.0, -0.03703, -0.06414), (math.pi / 3, 0.0, math.pi), True),
+    ((0.0, 0.0, -0.16), (math.pi, 0.0, math.pi / 2), False),
+)
+
+
+def rpy_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """URDF origin rotation (3, 3): Rz(yaw) Ry(pitch) Rx(roll)."""
+    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch),
+                              math.cos(yaw), math.sin(yaw))
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+def chain_steps(chain=EXACT_CHAIN):
+    """(xyz (3,), R (3, 3), movable) per segment, for :func:`fk_numpy` and :func:`fk_batch_numpy`."""
+    return [(np.array(xyz, float), rpy_matrix(*rpy), movable) for xyz, rpy, movable in chain]
+
+
+def steps_from_spec(spec):
+    """The same steps from a parsed URDF (jaco_teach.kinova.model.ChainSpec); z axes only."""
+    out = []
+    for s in spec.segments:
+        if s.movable:
+            assert tuple(s.axis) == (0.0, 0.0, 1.0), "reference supports z axes only"
+        out.append((np.array(s.xyz, float), rpy_matrix(*s.rpy), s.movable))
+    return out
+
+
+EXACT_STEPS = chain_steps()
+
+
+def fk_numpy(q: np.ndarray, steps=EXACT_STEPS) -> np.ndarray:
+    """End-effector pose (4, 4) for joints q (6,) rad: T = prod(origin_i Rz(q_i)), scalar loop."""
+    T = np.eye(4)
+    j = 0
+    for xyz, R, movable in steps:
+        A = np.eye(4)
+        A[:3, :3] = R
+        A[:3, 3] = xyz
+        T = T @ A
+        if movable:
+            c, s = math.cos(q[j]), math.sin(q[j])
+            j += 1
+            T = T @ np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+    return T
+
+
+def fk_batch_numpy(Q: np.ndarray, steps=EXACT_STEPS):
+    """Vectorised FK over configurations: Q (N, 6) rad -> positions (N, 3) m, rotations (N, 3, 3).
+
+    As one would write it in numpy: each fixed origin is one BLAS product over the whole stack, each
+    joint rotation two column updates."""
+    Q = np.asarray(Q, float)
+    n = len(Q)
+    R = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
+    p = np.zeros((n, 3))
+    cs, sn = np.cos(Q), np.sin(Q)
+    j = 0
+    for xyz, Rf, movable in steps:
+        p += R.reshape(-1, 3).dot(xyz).reshape(n, 3)
+        R = (R.reshape(-1, 3) @ Rf).reshape(n, 3, 3)
+        if movable:
+            c, s = cs[:, j, None], sn[:, j, None]
+            j += 1
+            c0, c1 = R[:, :, 0].copy(), R[:, :, 1].copy()
+            R[:, :, 0] = c * c0 + s * c1
+            R[:, :, 1] = c * c1 - s * c0
+    return p, R
+
+
+def pose_error(T: np.ndarray, target: np.ndarray) -> tuple[float, float]:
+    """Largest position component (m) and largest rotation-vector component (rad) of the error from
+    pose T (4, 4) to ``target`` (4, 4), both in the base frame (KDL::diff, TRAC-IK's measure)."""
+    dp = float(np.abs(target[:3, 3] - T[:3, 3]).max())
+    Rerr = target[:3, :3] @ T[:3, :3].T
+    cos_a = max(-1.0, min(1.0, (np.trace(Rerr) - 1.0) / 2.0))
+    ang = math.acos(cos_a)
+    v = np.array([Rerr[2, 1] - Rerr[1, 2], Rerr[0, 2] - Rerr[2, 0], Rerr[1, 0] - Rerr[0, 1]])
+    nv = np.linalg.norm(v)
+    if ang < 1e-6 or nv == 0.0:
+        rotvec = 0.5 * v            # small angles: sin(a) ~ a, the skew part is the rotation vector
+    else:
+        rotvec = v / nv * ang
+    return dp, float(np.abs(rotvec).max())
+
+
 # ----------------------------------------------------------------------------- Kinova DH model
 def kinova_dh_fk(q: np.ndarray) -> np.ndarray:
     """End-effector pose of Kinova's own DH model of the j2n6s300 (kinova_arm_kinematics.cpp)."""

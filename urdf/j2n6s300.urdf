@@ -8,7 +8,9 @@
      Inertias are solid cylinders I_perp = m(3r^2+h^2)/12, I_axis = m r^2/2 about the COM,
      reproducing a kinova-ros quirk: the wrist and hand tensors use masses 0.1785 and 0.727 kg
      while the declared masses (used for gravity) are 0.426367 and 0.99 kg.
-     Velocity limits: 36 deg/s (joints 1-3), 48 deg/s (joints 4-6). -->
+     Velocity limits: 36 deg/s (joints 1-3), 48 deg/s (joints 4-6).
+     Multiples of pi and the degree limits are written to double precision (pi = 3.141592653589793):
+     ten digits would move the end effector by about 1e-9 m against the exact model. -->
 <robot name="j2n6s300">
   <link name="root"/>
   <joint name="j2n6s300_joint_base" type="fixed">
@@ -69,49 +71,49 @@
     <parent link="j2n6s300_link_base"/>
     <child link="j2n6s300_link_1"/>
     <axis xyz="0 0 1"/>
-    <origin xyz="0 0 0.15675" rpy="0 3.141592654 0"/>
-    <limit velocity="0.6283185307" effort="40"/>
+    <origin xyz="0 0 0.15675" rpy="0 3.141592653589793 0"/>
+    <limit velocity="0.6283185307179586" effort="40"/>
   </joint>
   <joint name="j2n6s300_joint_2" type="revolute">
     <parent link="j2n6s300_link_1"/>
     <child link="j2n6s300_link_2"/>
     <axis xyz="0 0 1"/>
-    <origin xyz="0 0.0016 -0.11875" rpy="-1.570796327 0 3.141592654"/>
-    <limit lower="0.8203047484" upper="5.462880559" velocity="0.6283185307" effort="80"/>
+    <origin xyz="0 0.0016 -0.11875" rpy="-1.5707963267948966 0 3.141592653589793"/>
+    <limit lower="0.8203047484373349" upper="5.462880558742252" velocity="0.6283185307179586" effort="80"/>
   </joint>
   <joint name="j2n6s300_joint_3" type="revolute">
     <parent link="j2n6s300_link_2"/>
     <child link="j2n6s300_link_3"/>
     <axis xyz="0 0 1"/>
-    <origin xyz="0 -0.41 0" rpy="0 3.141592654 0"/>
-    <limit lower="0.3316125579" upper="5.951572749" velocity="0.6283185307" effort="40"/>
+    <origin xyz="0 -0.41 0" rpy="0 3.141592653589793 0"/>
+    <limit lower="0.33161255787892263" upper="5.951572749300664" velocity="0.6283185307179586" effort="40"/>
   </joint>
   <joint name="j2n6s300_joint_4" type="continuous">
     <parent link="j2n6s300_link_3"/>
     <child link="j2n6s300_link_4"/>
     <axis xyz="0 0 1"/>
-    <origin xyz="0 0.2073 -0.0114" rpy="-1.570796327 0 3.141592654"/>
-    <limit velocity="0.837758041" effort="20"/>
+    <origin xyz="0 0.2073 -0.0114" rpy="-1.5707963267948966 0 3.141592653589793"/>
+    <limit velocity="0.8377580409572782" effort="20"/>
   </joint>
   <joint name="j2n6s300_joint_5" type="continuous">
     <parent link="j2n6s300_link_4"/>
     <child link="j2n6s300_link_5"/>
     <axis xyz="0 0 1"/>
-    <origin xyz="0 -0.03703 -0.06414" rpy="1.047197551 0 3.141592654"/>
-    <limit velocity="0.837758041" effort="20"/>
+    <origin xyz="0 -0.03703 -0.06414" rpy="1.0471975511965976 0 3.141592653589793"/>
+    <limit velocity="0.8377580409572782" effort="20"/>
   </joint>
   <joint name="j2n6s300_joint_6" type="continuous">
     <parent link="j2n6s300_link_5"/>
     <child link="j2n6s300_link_6"/>
     <axis xyz="0 0 1"/>
-    <origin xyz="0 -0.03703 -0.06414" rpy="1.047197551 0 3.141592654"/>
-    <limit velocity="0.837758041" effort="20"/>
+    <origin xyz="0 -0.03703 -0.06414" rpy="1.0471975511965976 0 3.141592653589793"/>
+    <limit velocity="0.8377580409572782" effort="20"/>
   </joint>
   <link name="j2n6s300_end_effector"/>
   <joint name="j2n6s300_joint_end_effector" type="fixed">
     <parent link="j2n6s300_link_6"/>
     <child link="j2n6s300_end_effector"/>
-    <origin xyz="0 0 -0.16" rpy="3.141592654 0 1.570796327"/>
+    <origin xyz="0 0 -0.16" rpy="3.141592653589793 0 1.5707963267948966"/>
   </joint>
   <!-- Fingers (approximate mounting from kinova-ros kinova_3fingers; not part of the arm chain). -->
   <link name="j2n6s300_link_finger_1">
@@ -125,7 +127,7 @@
     <parent link="j2n6s300_link_6"/>
     <child link="j2n6s300_link_finger_1"/>
     <axis xyz="0 0 1"/>
-    <origin xyz="0.00279 0.03126 -0.11467" rpy="-1.570796327 0.6492624817 1.359611486"/>
+    <origin xyz="0.00279 0.03126 -0.11467" rpy="-1.5707963267948966 0.6492624817 1.359611486"/>
     <limit lower="0" upper="1.51" velocity="1" effort="2"/>
   </joint>
   <link name="j2n6s300_link_finger_tip_1">
@@ -153,7 +155,7 @@
     <parent link="j2n6s300_link_6"/>
     <child link="j2n6s300_link_finger_2"/>
     <axis xyz="0 0 1"/>
-    <origin xyz="0.02226 -0.02707 -0.11482" rpy="-1.570796327 0.6492624817 -1.386140492"/>
+    <origin xyz="0.02226 -0.02707 -0.11482" rpy="-1.5707963267948966 0.6492624817 -1.386140492"/>
     <limit lower="0" upper="1.51" velocity="1" effort="2"/>
   </joint>
   <link name="j2n6s300_link_finger_tip_2">
@@ -181,7 +183,7 @@
     <parent link="j2n6s300_link_6"/>
     <child link="j2n6s300_link_finger_3"/>
     <axis xyz="0 0 1"/>
-    <origin xyz="-0.02226 -0.02707 -0.11482" rpy="-1.570796327 0.6492624817 -1.755452162"/>
+    <origin xyz="-0.02226 -0.02707 -0.11482" rpy="-1.5707963267948966 0.6492624817 -1.755452162"/>
     <limit lower="0" upper="1.51" velocity="1" effort="2"/>
   </joint>
   <link name="j2n6s300_link_finger_tip_3">

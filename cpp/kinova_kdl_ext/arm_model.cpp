@@ -79,6 +79,7 @@ ArmModel::ArmModel(const std::vector<SegmentSpec>& segments, double payload_kg, 
     KDL::RigidBodyInertia pay(payload_kg, KDL::Vector::Zero(), KDL::RotationalInertia::Zero());
     chain_.addSegment(KDL::Segment("payload", KDL::Joint("payload_fixed", KDL::Joint::None), KDL::Frame::Identity(), pay));
   }
+  batch_ops_ = make_batch_ops(steps_);
   fk_solver_ = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain_);
   jac_solver_ = std::make_unique<KDL::ChainJntToJacSolver>(chain_);
   dyn_solver_ = std::make_unique<KDL::ChainDynParam>(chain_, KDL::Vector(gravity.x(), gravity.y(), gravity.z()));

@@ -63,8 +63,13 @@ class ArmModel {
 
   // Pose of the chain tip (end effector), or of the named link's frame.
   Mat4 fk(const Vec& q) const;
-  // Tip position and rotation for q[0..dof) (no allocation: the batch path's kernel).
+  // Tip position and rotation for q[0..dof) (no allocation; the batch kernels' scalar path).
   void fk_tip(const double* q, Mat3& r, Vec3& p) const { fk_raw(q, static_cast<int>(steps_.size()), r, p); }
+  // Batch FK over n configurations q (n x dof, row-major), SIMD across configurations where the CPU
+  // allows (fk_batch.cpp): tip positions pos (n x 3) m and rotations rot (n x 3 x 3), both row-major.
+  void fk_batch(const double* q, long n, double* pos, double* rot) const;
+  // Base-frame positions out (n x 3) m of a point (m) fixed in the tip frame.
+  void point_batch(const double* q, long n, const Vec3& point, double* out) const;
   Mat4 fk_link(const Vec& q, const std::string& link) const;
   // Tip pose and 6xdof geometric Jacobian (rows vx vy vz wx wy wz) in one pass, own Eigen code.
   void fk_jacobian(const Vec& q, Mat4& pose, Eigen::Matrix<double, 6, Eigen::Dynamic>& jac) const;
@@ -77,25 +82,44 @@ class ArmModel {
   Vec coriolis(const Vec& q, const Vec& qd) const;
   Vec forward_dynamics(const Vec& q, const Vec& qd, const Vec& tau) const;
 
-  IkResult ik(const Mat4& target, const Vec& seed, double tol, double timeout_s,
-              unsigned long long rng_seed, int max_iterations_per_try) const;
+  // IK to a pose (ik.cpp): from seed, then seeded random restarts until the error is within tol
+  // (m and rad, each component), timeout_s passes, or max_restarts restarts were made (< 0: no limit).
+  IkResult ik(const Mat4& target, const Vec& seed, double tol, double timeout_s, unsigned long long rng_seed,
+              int max_iterations_per_try, long max_restarts = -1) const;
 
- private:
-  struct Step {            // the fast path's view of one segment: T = origin * Rot(axis, q)
+  struct Step {            // the fast paths' view of one segment: T = origin * Rot(axis, q)
     Mat3 rot;              // origin rotation
     Vec3 pos;              // origin translation
     Vec3 axis;
     bool z_axis = false;   // axis == +z: rotate two columns instead of a full matrix product
     int q_index = -1;      // -1 for fixed segments
   };
+  const std::vector<Step>& steps() const { return steps_; }
+  // A segment as the batch kernels read it (fk_batch.cpp): x <- origin.R (Rot(axis, q) x) + origin.p,
+  // with Rot(a, q) = a0 + cos(q) ac + sin(q) as (a0 = a a^T, ac = I - a a^T, as = [a]x) unless the
+  // axis is z. Matrices row-major. When origin.R is a signed permutation (a rotation by multiples of
+  // 90 degrees), perm (0..5, see fk_batch.cpp) and sign (0.0 or -0.0, XOR masks) replace it.
+  struct BatchOp {
+    double rot[9];
+    double pos[3];
+    double a0[9], ac[9], as[9];
+    double sign[3];
+    int perm;  // -1: dense
+    int q_index;
+    bool z_axis;
+  };
+
+ private:
   // Pose of the frame after the first `upto` segments.
   void fk_raw(const double* q, int upto, Mat3& r, Vec3& p) const;
+  static std::vector<BatchOp> make_batch_ops(const std::vector<Step>& steps);
 
   KDL::Chain chain_;
   std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk_solver_;
   std::unique_ptr<KDL::ChainJntToJacSolver> jac_solver_;
   std::unique_ptr<KDL::ChainDynParam> dyn_solver_;
   std::vector<Step> steps_;
+  std::vector<BatchOp> batch_ops_;  // from steps_, made once (make_batch_ops)
   std::map<std::string, int> link_index_;  // link -> number of segments up to and including it
   std::vector<std::string> joint_names_, link_names_;
   std::vector<bool> limited_;

@@ -1,175 +1,31 @@
-// Python bindings: jaco_teach.kinova_kdl_ext. Every entry point checks its arguments and raises
-// ValueError naming the argument (std::invalid_argument maps to ValueError in pybind11), so bad
-// input never reaches KDL or Eigen. Batch calls release the GIL.
+// Python bindings of jaco_teach.kinova_kdl_ext: argument checks (py_args.hpp) and the calls into the
+// kernels, nothing else. The kernels live beside: arm_model.cpp (FK, Jacobian, dynamics), fk_batch.cpp
+// (SIMD batch FK), ik.cpp, promp.cpp (basis, evaluation, sampling, fit). Every entry point raises
+// ValueError naming the argument on bad input. Calls with enough work release the GIL.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <cmath>
-#include <cstring>
-#include <map>
 #include <memory>
-#include <mutex>
-#include <sstream>
-#include <stdexcept>
-#include <tuple>
+#include <optional>
+#include <string>
 
 #include "arm_model.hpp"
 #include "promp.hpp"
+#include "py_args.hpp"
+#include "simd.hpp"
 
 namespace py = pybind11;
 using jaco::ArmModel;
+using jaco::PrompKernel;
 using jaco::RowMat;
-using Arr = py::array_t<double, py::array::c_style | py::array::forcecast>;
+using namespace jaco::py_args;
 
 namespace {
 
-[[noreturn]] void fail(const std::string& msg) { throw std::invalid_argument(msg); }
-
-std::string shape_str(const Arr& a) {
-  std::ostringstream s;
-  s << "(";
-  for (py::ssize_t i = 0; i < a.ndim(); ++i) s << (i ? ", " : "") << a.shape(i);
-  if (a.ndim() == 1) s << ",";
-  s << ")";
-  return s.str();
-}
-
-// x * 0 is NaN exactly when x is NaN or infinite, so one vectorisable sum screens the whole array;
-// only a failing array is searched for the index to report.
-bool all_finite(const double* p, py::ssize_t n) {
-  return std::isfinite((Eigen::Map<const Eigen::ArrayXd>(p, n) * 0.0).sum());
-}
-
-void check_finite(const Arr& a, const char* name) {
-  const double* p = a.data();
-  if (all_finite(p, a.size())) return;
-  for (py::ssize_t i = 0; i < a.size(); ++i) {
-    if (!std::isfinite(p[i])) {
-      fail(std::string(name) + ": contains NaN or infinity at flat index " + std::to_string(i));
-    }
-  }
-}
-
-// An array of exactly the given shape (-1 = any length along that axis), values not inspected.
-Arr checked_shape(const py::handle& obj, const char* name, std::initializer_list<py::ssize_t> shape) {
-  Arr a;
-  try {
-    a = Arr::ensure(obj);
-  } catch (...) {
-    a = Arr();
-  }
-  if (!a) fail(std::string(name) + ": expected an array of numbers");
-  const py::ssize_t nd = static_cast<py::ssize_t>(shape.size());
-  bool ok = a.ndim() == nd;
-  if (ok) {
-    py::ssize_t i = 0;
-    for (auto s : shape) {
-      if (s >= 0 && a.shape(i) != s) ok = false;
-      ++i;
-    }
-  }
-  if (!ok) {
-    std::ostringstream want;
-    want << "(";
-    py::ssize_t i = 0;
-    for (auto s : shape) {
-      want << (i++ ? ", " : "") << (s >= 0 ? std::to_string(s) : std::string("N"));
-    }
-    if (nd == 1) want << ",";
-    want << ")";
-    fail(std::string(name) + ": expected shape " + want.str() + ", got " + shape_str(a));
-  }
-  return a;
-}
-
-// A finite array of exactly the given shape.
-Arr checked(const py::handle& obj, const char* name, std::initializer_list<py::ssize_t> shape) {
-  Arr a = checked_shape(obj, name, shape);
-  check_finite(a, name);
-  return a;
-}
-
-// Only the lower triangle of a Cholesky factor is used, so only it must be finite.
-void check_lower_finite(const Arr& a, const char* name) {
-  const py::ssize_t n = a.shape(0);
-  const double* p = a.data();
-  bool ok = true;
-  for (py::ssize_t r = 0; r < n && ok; ++r) ok = all_finite(p + r * n, r + 1);
-  if (ok) return;
-  for (py::ssize_t r = 0; r < n; ++r) {
-    for (py::ssize_t c = 0; c <= r; ++c) {
-      if (!std::isfinite(p[r * n + c])) {
-        fail(std::string(name) + ": contains NaN or infinity at (" + std::to_string(r) + ", " + std::to_string(c) + ")");
-      }
-    }
-  }
-}
-
-Eigen::VectorXd as_vec(const Arr& a) { return Eigen::Map<const Eigen::VectorXd>(a.data(), a.size()); }
-
-void check_positive(double v, const char* name) {
-  if (!std::isfinite(v) || !(v > 0.0)) fail(std::string(name) + ": must be a finite number > 0, got " + std::to_string(v));
-}
-
-void check_count(long v, const char* name, long lo) {
-  if (v < lo) fail(std::string(name) + ": must be at least " + std::to_string(lo) + ", got " + std::to_string(v));
-}
-
-template <typename T>
-T get_item(const py::dict& d, const char* key, int index) {
-  if (!d.contains(key)) fail("segments[" + std::to_string(index) + "]: missing key '" + key + "'");
-  return d[key].cast<T>();
-}
-
-jaco::Vec3 get_vec3(const py::dict& d, const char* key, int index) {
-  const Arr a = checked(d[key], (std::string("segments[") + std::to_string(index) + "]." + key).c_str(), {3});
-  return jaco::Vec3(a.data()[0], a.data()[1], a.data()[2]);
-}
-
-std::vector<jaco::SegmentSpec> parse_segments(const py::list& segs) {
-  std::vector<jaco::SegmentSpec> out;
-  int i = 0;
-  for (const auto& item : segs) {
-    const py::dict d = item.cast<py::dict>();
-    jaco::SegmentSpec s;
-    s.link = get_item<std::string>(d, "link", i);
-    s.joint = get_item<std::string>(d, "joint", i);
-    s.movable = get_item<bool>(d, "movable", i);
-    s.xyz = get_vec3(d, "xyz", i);
-    s.rpy = get_vec3(d, "rpy", i);
-    s.axis = get_vec3(d, "axis", i);
-    if (s.movable && s.axis.norm() < 1e-9) fail("segments[" + std::to_string(i) + "].axis: zero axis");
-    s.mass = get_item<double>(d, "mass", i);
-    if (!std::isfinite(s.mass) || s.mass < 0) fail("segments[" + std::to_string(i) + "].mass: must be >= 0");
-    s.com = get_vec3(d, "com", i);
-    const Arr in = checked(d["inertia"], ("segments[" + std::to_string(i) + "].inertia").c_str(), {6});
-    for (int k = 0; k < 6; ++k) s.inertia[k] = in.data()[k];
-    s.limited = get_item<bool>(d, "limited", i);
-    if (s.limited) {
-      s.lower = get_item<double>(d, "lower", i);
-      s.upper = get_item<double>(d, "upper", i);
-    }
-    out.push_back(s);
-    ++i;
-  }
-  return out;
-}
-
-// Bases are cached by (K, N, sigma): a trajectory evaluation is then one small matrix product.
-std::shared_ptr<const jaco::Basis> cached_basis(int n_basis, int n_steps, double sigma) {
-  static std::mutex mu;
-  static std::map<std::tuple<int, int, double>, std::shared_ptr<const jaco::Basis>> cache;
-  std::lock_guard<std::mutex> lock(mu);
-  const auto key = std::make_tuple(n_basis, n_steps, sigma);
-  auto it = cache.find(key);
-  if (it != cache.end()) return it->second;
-  if (cache.size() >= 32) cache.clear();
-  auto b = std::make_shared<const jaco::Basis>(jaco::make_basis(jaco::phase_grid(n_steps), n_basis, sigma));
-  cache[key] = b;
-  return b;
-}
+// Below this many output values a call takes about as long as releasing and retaking the GIL.
+constexpr py::ssize_t kReleaseGil = 20000;
 
 void check_promp_args(long n_dof, long n_steps, double duration, double sigma, py::ssize_t w_size) {
   check_count(n_dof, "n_dof", 1);
@@ -181,18 +37,52 @@ void check_promp_args(long n_dof, long n_steps, double duration, double sigma, p
   }
 }
 
-Arr time_grid(long n_steps, double duration) {
-  Arr t(n_steps);
-  double* p = t.mutable_data();
-  for (long i = 0; i < n_steps; ++i) p[i] = duration * static_cast<double>(i) / (n_steps - 1);
-  return t;
+Arr time_grid(const Eigen::VectorXd& t) {
+  Arr out(t.size());
+  std::copy(t.data(), t.data() + t.size(), out.mutable_data());
+  return out;
 }
 
-}  // namespace
+// The sampling arguments of a kernel with dk weights: (mean, chol, eps) checked, eps as (S, dk).
+std::tuple<Arr, Arr, Arr> checked_sample_args(const py::object& mean, const py::object& chol, const py::object& eps,
+                                              py::ssize_t dk) {
+  Arr ma = checked(mean, "mean", {dk});
+  Arr ca = checked_shape(chol, "chol", {dk, dk});
+  check_lower_finite(ca, "chol");
+  Arr ea = checked(eps, "eps", {-1, dk});
+  return {ma, ca, ea};
+}
 
-PYBIND11_MODULE(kinova_kdl_ext, m) {
-  m.doc() = "Jaco2 kinematics and dynamics (KDL + Eigen) and ProMP kernels for jaco_teach.";
+// Samples and their trajectories from a kernel; returns (w, pos, vel or None).
+py::tuple run_sample(const PrompKernel& k, const Arr& ma, const Arr& ca, const Arr& ea, bool with_velocity) {
+  const py::ssize_t s = ea.shape(0), dk = k.n_weights(), n = k.n_steps(), d = k.n_dof();
+  Arr w({s, dk});
+  Arr pos({s, n, d});
+  std::optional<Arr> vel;
+  if (with_velocity) vel.emplace(std::vector<py::ssize_t>{s, n, d});
+  double* velp = vel ? vel->mutable_data() : nullptr;
+  {
+    std::optional<py::gil_scoped_release> release;
+    if (s * n * d >= kReleaseGil) release.emplace();
+    k.sample(ma.data(), ca.data(), ea.data(), s, w.mutable_data(), pos.mutable_data(), velp);
+  }
+  if (!vel) return py::make_tuple(w, pos, py::none());
+  return py::make_tuple(w, pos, *vel);
+}
 
+py::tuple run_mean(const PrompKernel& k, const Arr& wa, bool with_velocity) {
+  const py::ssize_t n = k.n_steps(), d = k.n_dof();
+  Arr pos({n, d});
+  if (!with_velocity) {
+    k.mean(wa.data(), pos.mutable_data(), nullptr);
+    return py::make_tuple(pos, py::none());
+  }
+  Arr vel({n, d});
+  k.mean(wa.data(), pos.mutable_data(), vel.mutable_data());
+  return py::make_tuple(pos, vel);
+}
+
+void bind_arm(py::module_& m) {
   py::class_<jaco::IkResult>(m, "IkResult", "Outcome of one IK solve: q (rad), ok, iterations, restarts, errors.")
       .def_readonly("q", &jaco::IkResult::q)
       .def_readonly("ok", &jaco::IkResult::ok)
@@ -247,18 +137,10 @@ PYBIND11_MODULE(kinova_kdl_ext, m) {
              const double* qp = q.data();
              double* pp = pos.mutable_data();
              double* rp = rot.mutable_data();
-             const int dof = a.dof();
              {
-               py::gil_scoped_release release;
-               jaco::Mat3 rm;
-               jaco::Vec3 pv;
-               for (py::ssize_t i = 0; i < n; ++i) {
-                 a.fk_tip(qp + i * dof, rm, pv);
-                 for (int r = 0; r < 3; ++r) {
-                   pp[i * 3 + r] = pv(r);
-                   for (int c = 0; c < 3; ++c) rp[i * 9 + r * 3 + c] = rm(r, c);
-                 }
-               }
+               std::optional<py::gil_scoped_release> release;
+               if (n * 12 >= kReleaseGil) release.emplace();
+               a.fk_batch(qp, n, pp, rp);
              }
              return py::make_tuple(pos, rot);
            },
@@ -267,21 +149,15 @@ PYBIND11_MODULE(kinova_kdl_ext, m) {
            [](const ArmModel& a, const py::object& qs, const py::object& point) {
              const Arr q = checked(qs, "q", {-1, a.dof()});
              const Arr pt = checked(point, "point", {3});
-             const Eigen::Vector3d p(pt.data()[0], pt.data()[1], pt.data()[2]);
+             const jaco::Vec3 p(pt.data()[0], pt.data()[1], pt.data()[2]);
              const py::ssize_t n = q.shape(0);
              Arr out({n, py::ssize_t(3)});
              const double* qp = q.data();
              double* op = out.mutable_data();
-             const int dof = a.dof();
              {
-               py::gil_scoped_release release;
-               jaco::Mat3 rm;
-               jaco::Vec3 pv;
-               for (py::ssize_t i = 0; i < n; ++i) {
-                 a.fk_tip(qp + i * dof, rm, pv);
-                 const Eigen::Vector3d w = rm * p + pv;
-                 for (int r = 0; r < 3; ++r) op[i * 3 + r] = w(r);
-               }
+               std::optional<py::gil_scoped_release> release;
+               if (n * 3 >= kReleaseGil) release.emplace();
+               a.point_batch(qp, n, p, op);
              }
              return out;
            },
@@ -307,7 +183,7 @@ PYBIND11_MODULE(kinova_kdl_ext, m) {
            "Joint accelerations (dof,) rad/s^2 from M qdd + C qd + g = tau.")
       .def("ik",
            [](const ArmModel& a, const py::object& target, const py::object& seed, double tol, double timeout,
-              unsigned long long rng_seed, int max_iterations) {
+              unsigned long long rng_seed, int max_iterations, long max_restarts) {
              const Arr t = checked(target, "target", {4, 4});
              const Arr s = checked(seed, "seed", {a.dof()});
              check_positive(tol, "tol");
@@ -316,18 +192,16 @@ PYBIND11_MODULE(kinova_kdl_ext, m) {
              const jaco::Mat4 tm = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(t.data());
              const Eigen::VectorXd sv = as_vec(s);
              py::gil_scoped_release release;
-             return a.ik(tm, sv, tol, timeout, rng_seed, max_iterations);
+             return a.ik(tm, sv, tol, timeout, rng_seed, max_iterations, max_restarts);
            },
            py::arg("target"), py::arg("seed"), py::arg("tol") = 1e-5, py::arg("timeout") = 0.005,
-           py::arg("rng_seed") = 0, py::arg("max_iterations") = 60,
+           py::arg("rng_seed") = 0, py::arg("max_iterations") = 60, py::arg("max_restarts") = -1,
            "IK to a full pose target (4, 4): position and angle-axis error each within tol (m, rad), "
-           "joint limits respected, seeded restarts until timeout (s).");
+           "joint limits respected, seeded restarts until timeout (s) or max_restarts restarts (< 0: no "
+           "limit; a budget in restarts gives the same answer however busy the machine is).");
+}
 
-  m.def("simd_level", &jaco::simd_level,
-        "Trajectory evaluation path in use: 0 portable C++, 1 AVX2+FMA, 2 AVX-512F.");
-  m.def("_set_simd_level", &jaco::set_simd_level, py::arg("level"),
-        "Testing aid: cap the evaluation path (0, 1 or 2); the CPU's best path below the cap is used.");
-
+void bind_promp(py::module_& m) {
   m.def("basis",
         [](const py::object& z, long n_basis, double sigma) {
           const Arr za = checked(z, "z", {-1});
@@ -339,66 +213,69 @@ PYBIND11_MODULE(kinova_kdl_ext, m) {
         py::arg("z"), py::arg("n_basis"), py::arg("sigma"),
         "Normalised Gaussian basis at phases z (N,): (phi, dphi/dz, d2phi/dz2), each (N, K).");
 
+  py::class_<PrompKernel, std::shared_ptr<PrompKernel>>(
+      m, "Promp",
+      "A ProMP of fixed size (n_dof joints, n_basis Gaussians per joint, n_steps samples over duration s, width "
+      "sigma in phase units) whose basis is made once: each call is the arithmetic alone. Weights (D*K,) are "
+      "joint-major; trajectories (N, D) rad and rad/s. Same results as promp_mean and promp_sample.")
+      .def(py::init([](long n_dof, long n_basis, long n_steps, double duration, double sigma) {
+             check_count(n_dof, "n_dof", 1);
+             check_count(n_basis, "n_basis", 1);
+             check_count(n_steps, "n_steps", 2);
+             check_positive(duration, "duration");
+             check_positive(sigma, "sigma");
+             return std::make_shared<PrompKernel>(static_cast<int>(n_dof), static_cast<int>(n_basis),
+                                                  static_cast<int>(n_steps), duration, sigma);
+           }),
+           py::arg("n_dof"), py::arg("n_basis"), py::arg("n_steps"), py::arg("duration"), py::arg("sigma"))
+      .def_property_readonly("n_dof", &PrompKernel::n_dof)
+      .def_property_readonly("n_basis", &PrompKernel::n_basis)
+      .def_property_readonly("n_steps", &PrompKernel::n_steps)
+      .def_property_readonly("n_weights", &PrompKernel::n_weights)
+      .def_property_readonly("duration", &PrompKernel::duration)
+      .def_property_readonly("sigma", &PrompKernel::sigma)
+      .def_property_readonly("t", [](const PrompKernel& k) { return time_grid(k.t()); },
+                             "Sample times (N,) s: t_i = duration * i / (N - 1) (a new array each time).")
+      .def("mean",
+           [](const PrompKernel& k, const py::object& w, bool with_velocity) {
+             return run_mean(k, checked(w, "weights", {k.n_weights()}), with_velocity);
+           },
+           py::arg("weights"), py::arg("with_velocity") = true,
+           "Mean trajectory of weights (D*K,): (pos (N, D) rad, vel (N, D) rad/s or None).")
+      .def("sample",
+           [](const PrompKernel& k, const py::object& mean, const py::object& chol, const py::object& eps,
+              bool with_velocity) {
+             auto [ma, ca, ea] = checked_sample_args(mean, chol, eps, k.n_weights());
+             return run_sample(k, ma, ca, ea, with_velocity);
+           },
+           py::arg("mean"), py::arg("chol"), py::arg("eps"), py::arg("with_velocity") = true,
+           "w = mean + L eps for eps (S, D*K) (L lower-triangular (D*K, D*K), only its lower triangle read) and "
+           "their trajectories: (w (S, D*K), pos (S, N, D) rad, vel (S, N, D) rad/s or None).");
+
   m.def("promp_mean",
         [](const py::object& w, long n_dof, long n_steps, double duration, double sigma, bool with_velocity) {
           const Arr wa = checked(w, "weights", {-1});
           check_promp_args(n_dof, n_steps, duration, sigma, wa.size());
-          const int k = static_cast<int>(wa.size() / n_dof);
-          const auto b = cached_basis(k, static_cast<int>(n_steps), sigma);
-          Arr pos({py::ssize_t(n_steps), py::ssize_t(n_dof)});
-          if (!with_velocity) {
-            jaco::promp_eval(*b, wa.data(), static_cast<int>(n_dof), duration, pos.mutable_data(), nullptr);
-            return py::make_tuple(time_grid(n_steps, duration), pos, py::none());
-          }
-          Arr vel({py::ssize_t(n_steps), py::ssize_t(n_dof)});
-          jaco::promp_eval(*b, wa.data(), static_cast<int>(n_dof), duration, pos.mutable_data(), vel.mutable_data());
-          return py::make_tuple(time_grid(n_steps, duration), pos, vel);
+          const PrompKernel k(static_cast<int>(n_dof), static_cast<int>(wa.size() / n_dof), static_cast<int>(n_steps),
+                              duration, sigma);
+          const py::tuple pv = run_mean(k, wa, with_velocity);
+          return py::make_tuple(time_grid(k.t()), pv[0], pv[1]);
         },
         py::arg("weights"), py::arg("n_dof"), py::arg("n_steps"), py::arg("duration"), py::arg("sigma"),
         py::arg("with_velocity") = true,
         "Mean trajectory of joint-major weights (D*K,): (t (N,) s, pos (N, D) rad, vel (N, D) rad/s or None "
-        "when with_velocity is False).");
+        "when with_velocity is False). For repeated calls at one size, Promp is faster.");
 
   m.def("promp_sample",
         [](const py::object& mean, const py::object& chol, const py::object& eps, long n_dof, long n_steps,
            double duration, double sigma, bool with_velocity) {
-          const Arr ma = checked(mean, "mean", {-1});
-          const py::ssize_t dk = ma.size();
-          const Arr ca = checked_shape(chol, "chol", {dk, dk});
-          check_lower_finite(ca, "chol");
-          const Arr ea = checked(eps, "eps", {-1, dk});
+          const Arr ma0 = checked(mean, "mean", {-1});
+          const py::ssize_t dk = ma0.size();
+          auto [ma, ca, ea] = checked_sample_args(ma0, chol, eps, dk);
           check_promp_args(n_dof, n_steps, duration, sigma, dk);
-          const int k = static_cast<int>(dk / n_dof);
-          const py::ssize_t s = ea.shape(0);
-          const auto b = cached_basis(k, static_cast<int>(n_steps), sigma);
-          Arr w({s, dk});
-          Arr pos({s, py::ssize_t(n_steps), py::ssize_t(n_dof)});
-          Arr vel = with_velocity ? Arr({s, py::ssize_t(n_steps), py::ssize_t(n_dof)}) : Arr();
-          double* velp = with_velocity ? vel.mutable_data() : nullptr;
-          {
-            py::gil_scoped_release release;
-            // w_s = mean + L eps_s with only L's lower triangle read: row r of L against eps_s is one
-            // contiguous dot product (a triangular Eigen product is several times slower here).
-            const double* c = ca.data();
-            const double* e = ea.data();
-            const double* mu = ma.data();
-            double* wm = w.mutable_data();
-            for (py::ssize_t si = 0; si < s; ++si) {
-              const double* es = e + si * dk;
-              double* ws = wm + si * dk;
-              for (py::ssize_t r = 0; r < dk; ++r) {
-                // Eigen's dot keeps several partial sums (a plain loop is one serial FMA chain).
-                ws[r] = mu[r] + Eigen::Map<const Eigen::VectorXd>(c + r * dk, r + 1)
-                                    .dot(Eigen::Map<const Eigen::VectorXd>(es, r + 1));
-              }
-            }
-            for (py::ssize_t i = 0; i < s; ++i) {
-              jaco::promp_eval(*b, w.data() + i * dk, static_cast<int>(n_dof), duration,
-                               pos.mutable_data() + i * n_steps * n_dof, velp ? velp + i * n_steps * n_dof : nullptr);
-            }
-          }
-          if (!with_velocity) return py::make_tuple(w, pos, py::none());
-          return py::make_tuple(w, pos, vel);
+          const PrompKernel k(static_cast<int>(n_dof), static_cast<int>(dk / n_dof), static_cast<int>(n_steps),
+                              duration, sigma);
+          return run_sample(k, ma, ca, ea, with_velocity);
         },
         py::arg("mean"), py::arg("chol"), py::arg("eps"), py::arg("n_dof"), py::arg("n_steps"), py::arg("duration"),
         py::arg("sigma"), py::arg("with_velocity") = true,
@@ -429,4 +306,17 @@ PYBIND11_MODULE(kinova_kdl_ext, m) {
         },
         py::arg("t"), py::arg("pos"), py::arg("n_basis"), py::arg("sigma"), py::arg("ridge"),
         "Ridge fit of joint-major weights (D*K,) to a recording: t (M,) s strictly increasing, pos (M, D) rad.");
+}
+
+}  // namespace
+
+PYBIND11_MODULE(kinova_kdl_ext, m) {
+  m.doc() = "Jaco2 kinematics and dynamics (KDL + Eigen) and ProMP kernels for jaco_teach.";
+  bind_arm(m);
+  m.def("simd_level", &jaco::simd_level,
+        "Kernel path in use: 0 portable C++, 1 AVX2+FMA, 2 AVX-512F (ProMP evaluation; batch FK uses AVX2 at 1 "
+        "and above).");
+  m.def("_set_simd_level", &jaco::set_simd_level, py::arg("level"),
+        "Testing aid: cap the kernel path (0, 1 or 2); the CPU's best path below the cap is used.");
+  bind_promp(m);
 }

@@ -1,11 +1,11 @@
 #include "promp.hpp"
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#endif
+#include "simd.hpp"
 
 #include <algorithm>
-#include <atomic>
+#include <map>
+#include <mutex>
+#include <tuple>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -138,12 +138,12 @@ void eval_generic(const Basis& b, const double* wt, int dp, int n_dof, double in
   }
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
+#if JACO_X86
 // Same arithmetic with 4-wide FMA; compiled for AVX2 only in these functions and chosen at run time,
 // so the module still loads on a CPU without AVX2. CHUNKS (4 joints each) is a template argument so
 // that the accumulators stay in registers.
 template <int CHUNKS, bool V>
-__attribute__((target("avx2,fma"))) void eval_avx2(const Basis& b, const double* wt, int n_dof, double inv_dur,
+JACO_AVX2 void eval_avx2(const Basis& b, const double* wt, int n_dof, double inv_dur,
                                                    double* pos, double* vel) {
   constexpr int dp = 4 * CHUNKS;
   const int n = static_cast<int>(b.band_start.size()), len = b.band_len;
@@ -203,7 +203,7 @@ __attribute__((target("avx2,fma"))) void eval_avx2(const Basis& b, const double*
 
 // n_dof <= 8: one 8-wide register holds a whole row of positions (and one its velocities).
 template <bool V>
-__attribute__((target("avx512f"))) void eval_avx512(const Basis& b, const double* wt, int n_dof, double inv_dur,
+JACO_AVX512 void eval_avx512(const Basis& b, const double* wt, int n_dof, double inv_dur,
                                                     double* pos, double* vel) {
   constexpr int dp = 8;
   const int n = static_cast<int>(b.band_start.size()), len = b.band_len;
@@ -236,23 +236,9 @@ __attribute__((target("avx512f"))) void eval_avx512(const Basis& b, const double
     }
   }
 }
-
-int best_level() {
-  static const int level = __builtin_cpu_supports("avx512f")                                  ? 2
-                           : (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) ? 1
-                                                                                                 : 0;
-  return level;
-}
-#else
-int best_level() { return 0; }
 #endif
 
-std::atomic<int> g_simd_cap{2};
-
 }  // namespace
-
-void set_simd_level(int level) { g_simd_cap = level; }
-int simd_level() { return std::min(g_simd_cap.load(), best_level()); }
 
 void promp_eval(const Basis& b, const double* w, int n_dof, double duration, double* pos, double* vel) {
   const int k = static_cast<int>(b.phi.cols());
@@ -273,7 +259,7 @@ void promp_eval(const Basis& b, const double* w, int n_dof, double duration, dou
     for (int kk = 0; kk < k; ++kk) wt[static_cast<size_t>(kk) * dp + d] = w[static_cast<size_t>(d) * k + kk];
   }
   const double inv_dur = 1.0 / duration;
-#if defined(__x86_64__) && defined(__GNUC__)
+#if JACO_X86
   if (wide) {
     if (vel) eval_avx512<true>(b, wt, n_dof, inv_dur, pos, vel);
     else eval_avx512<false>(b, wt, n_dof, inv_dur, pos, vel);
@@ -310,6 +296,115 @@ Eigen::VectorXd promp_fit(const Eigen::VectorXd& t, const RowMat& pos, int n_bas
   Eigen::VectorXd w(n_dof * n_basis);
   for (int d = 0; d < n_dof; ++d) w.segment(d * n_basis, n_basis) = wt.col(d);
   return w;
+}
+
+std::shared_ptr<const Basis> cached_basis(int n_basis, int n_steps, double sigma) {
+  static std::mutex mu;
+  static std::map<std::tuple<int, int, double>, std::shared_ptr<const Basis>> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  const auto key = std::make_tuple(n_basis, n_steps, sigma);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  if (cache.size() >= 32) cache.clear();
+  auto b = std::make_shared<const Basis>(make_basis(phase_grid(n_steps), n_basis, sigma));
+  cache[key] = b;
+  return b;
+}
+
+namespace {
+
+void sample_weights_portable(const double* mean, const double* chol, const double* eps, long n_samples, int dk,
+                             double* w) {
+  for (long si = 0; si < n_samples; ++si) {
+    const double* es = eps + si * dk;
+    double* ws = w + si * dk;
+    for (int r = 0; r < dk; ++r) {
+      // Eigen's dot keeps several partial sums (a plain loop is one serial FMA chain).
+      ws[r] = mean[r] + Eigen::Map<const Eigen::VectorXd>(chol + static_cast<size_t>(r) * dk, r + 1)
+                            .dot(Eigen::Map<const Eigen::VectorXd>(es, r + 1));
+    }
+  }
+}
+
+#if JACO_X86
+JACO_AVX2_INLINE double hsum(__m256d v) {
+  const __m128d s = _mm_add_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd(v, 1));
+  return _mm_cvtsd_f64(_mm_add_sd(s, _mm_unpackhi_pd(s, s)));
+}
+
+// Row r of L against up to two samples at once, so each row is read once per pair (the learner's
+// draws come in pairs). Two accumulators per sample halve the FMA latency chain.
+JACO_AVX2 void sample_weights_avx2(const double* mean, const double* chol, const double* eps, long n_samples, int dk,
+                                   double* w) {
+  for (long si = 0; si < n_samples; si += 2) {
+    const bool two = si + 1 < n_samples;
+    const double* e0 = eps + si * dk;
+    const double* e1 = two ? e0 + dk : e0;
+    double* w0 = w + si * dk;
+    double* w1 = two ? w0 + dk : nullptr;
+    for (int r = 0; r < dk; ++r) {
+      const double* l = chol + static_cast<size_t>(r) * dk;
+      const int len = r + 1;
+      __m256d a0 = _mm256_setzero_pd(), b0 = _mm256_setzero_pd(), a1 = _mm256_setzero_pd(), b1 = _mm256_setzero_pd();
+      int j = 0;
+      for (; j + 8 <= len; j += 8) {
+        const __m256d la = _mm256_loadu_pd(l + j), lb = _mm256_loadu_pd(l + j + 4);
+        a0 = _mm256_fmadd_pd(la, _mm256_loadu_pd(e0 + j), a0);
+        b0 = _mm256_fmadd_pd(lb, _mm256_loadu_pd(e0 + j + 4), b0);
+        a1 = _mm256_fmadd_pd(la, _mm256_loadu_pd(e1 + j), a1);
+        b1 = _mm256_fmadd_pd(lb, _mm256_loadu_pd(e1 + j + 4), b1);
+      }
+      if (j + 4 <= len) {
+        const __m256d la = _mm256_loadu_pd(l + j);
+        a0 = _mm256_fmadd_pd(la, _mm256_loadu_pd(e0 + j), a0);
+        a1 = _mm256_fmadd_pd(la, _mm256_loadu_pd(e1 + j), a1);
+        j += 4;
+      }
+      double s0 = hsum(_mm256_add_pd(a0, b0)), s1 = hsum(_mm256_add_pd(a1, b1));
+      for (; j < len; ++j) {
+        s0 += l[j] * e0[j];
+        s1 += l[j] * e1[j];
+      }
+      w0[r] = mean[r] + s0;
+      if (two) w1[r] = mean[r] + s1;
+    }
+  }
+}
+#endif
+
+}  // namespace
+
+void sample_weights(const double* mean, const double* chol, const double* eps, long n_samples, int dk, double* w) {
+#if JACO_X86
+  if (simd_level() >= 1) {
+    sample_weights_avx2(mean, chol, eps, n_samples, dk, w);
+    return;
+  }
+#endif
+  sample_weights_portable(mean, chol, eps, n_samples, dk, w);
+}
+
+PrompKernel::PrompKernel(int n_dof, int n_basis, int n_steps, double duration, double sigma)
+    : n_dof_(n_dof), n_basis_(n_basis), n_steps_(n_steps), duration_(duration), sigma_(sigma), t_(n_steps) {
+  if (n_dof < 1 || n_basis < 1 || n_steps < 2 || !(duration > 0.0) || !(sigma > 0.0)) {
+    throw std::invalid_argument("PrompKernel: needs n_dof >= 1, n_basis >= 1, n_steps >= 2, duration > 0, sigma > 0");
+  }
+  for (int i = 0; i < n_steps; ++i) t_(i) = duration * static_cast<double>(i) / (n_steps - 1);
+  basis_ = cached_basis(n_basis, n_steps, sigma);
+}
+
+void PrompKernel::mean(const double* w, double* pos, double* vel) const {
+  promp_eval(*basis_, w, n_dof_, duration_, pos, vel);
+}
+
+void PrompKernel::sample(const double* mean, const double* chol, const double* eps, long n_samples, double* w,
+                         double* pos, double* vel) const {
+  const int dk = n_weights();
+  const size_t traj = static_cast<size_t>(n_steps_) * n_dof_;
+  sample_weights(mean, chol, eps, n_samples, dk, w);
+  for (long i = 0; i < n_samples; ++i) {
+    promp_eval(*basis_, w + i * dk, n_dof_, duration_, pos + i * traj, vel ? vel + i * traj : nullptr);
+  }
 }
 
 }  // namespace jaco

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 
+#include <memory>
 #include <vector>
 
 namespace jaco {
@@ -26,13 +27,43 @@ Basis make_basis(const Eigen::VectorXd& z, int n_basis, double sigma);
 // Evenly spaced phase 0..1 over n_steps (one step gives phase 0).
 Eigen::VectorXd phase_grid(int n_steps);
 
-// pos = phi W^T, vel = dphi W^T / duration with W = w reshaped (D x K).
+// pos = phi W^T, vel = dphi W^T / duration with W = w reshaped (D x K). The path (portable, AVX2,
+// AVX-512) follows simd_level() (simd.hpp).
 void promp_eval(const Basis& b, const double* w, int n_dof, double duration, double* pos, double* vel);
 
-// Evaluation path: 0 portable C++, 1 AVX2+FMA, 2 AVX-512F, the best the CPU has up to a cap that tests
-// lower to hold every path to the same reference.
-void set_simd_level(int level);
-int simd_level();
+// The basis of (n_basis, n_steps, sigma) on the phase grid, made once and shared (a small cache).
+std::shared_ptr<const Basis> cached_basis(int n_basis, int n_steps, double sigma);
+
+// Weights of S samples, w_s = mean + L eps_s: eps (S x dk), w (S x dk) row-major; only the lower
+// triangle of L (dk x dk, row-major) is read.
+void sample_weights(const double* mean, const double* chol, const double* eps, long n_samples, int dk, double* w);
+
+// A ProMP of fixed size, evaluated many times (the learner's use): the basis and the time grid are
+// made once, so a call is the arithmetic alone. Arguments are not checked here (the bindings do).
+class PrompKernel {
+ public:
+  PrompKernel(int n_dof, int n_basis, int n_steps, double duration, double sigma);
+  int n_dof() const { return n_dof_; }
+  int n_basis() const { return n_basis_; }
+  int n_steps() const { return n_steps_; }
+  int n_weights() const { return n_dof_ * n_basis_; }
+  double duration() const { return duration_; }
+  double sigma() const { return sigma_; }
+  // t_i = duration * i / (n_steps - 1), s.
+  const Eigen::VectorXd& t() const { return t_; }
+  const Basis& basis() const { return *basis_; }
+  // Mean trajectory of w (D*K): pos (N x D) rad, vel (N x D) rad/s (skipped when null).
+  void mean(const double* w, double* pos, double* vel) const;
+  // w = mean + L eps for eps (S x D*K), and each sample's trajectory: pos, vel (S x N x D).
+  void sample(const double* mean, const double* chol, const double* eps, long n_samples, double* w, double* pos,
+              double* vel) const;
+
+ private:
+  int n_dof_, n_basis_, n_steps_;
+  double duration_, sigma_;
+  Eigen::VectorXd t_;
+  std::shared_ptr<const Basis> basis_;
+};
 
 // Ridge regression of weights on a recording; times are normalised to phase 0..1 inside.
 Eigen::VectorXd promp_fit(const Eigen::VectorXd& t, const RowMat& pos, int n_basis, double sigma, double ridge);
