@@ -35,6 +35,9 @@ GOOD_Q = np.radians([180, 180, 180, 180, 0, 90])
     (lambda a: a.ik(np.eye(4), GOOD_Q, -1.0), "tol"),
     (lambda a: a.ik(np.eye(4), GOOD_Q, 1e-5, 0.0), "timeout"),
     (lambda a: a.ik(np.full((4, 4), np.nan), GOOD_Q), "target"),
+    (lambda a: a.ik(np.eye(4), GOOD_Q, 1e-5, 0.01, 0, 0), "max_iterations"),
+    (lambda a: a.fk_batch(np.full((9, 6), np.nan)), "q"),
+    (lambda a: a.point_batch(np.zeros((3, 6)), [0, 0, np.inf]), "point"),
 ])
 def test_arm_model_rejects_bad_input(arm, call, arg):
     with pytest.raises(ValueError, match=rf"^{arg}: "):
@@ -42,6 +45,7 @@ def test_arm_model_rejects_bad_input(arm, call, arg):
 
 
 W = np.zeros(60)
+KERNEL = ext.Promp(6, 10, 151, 3.0, 0.06)
 
 
 @pytest.mark.parametrize("call,arg", [
@@ -62,6 +66,20 @@ W = np.zeros(60)
     (lambda: ext.promp_fit(np.arange(5.0), np.zeros((5, 6)), 3, 0.1, -1.0), "ridge"),
     (lambda: ext.promp_fit(np.arange(5.0), np.zeros((5, 6)), 8, 0.1, 0.0), "pos"),
     (lambda: ext.basis(np.linspace(0, 1, 5), 0, 0.1), "n_basis"),
+    (lambda: ext.Promp(0, 10, 151, 3.0, 0.06), "n_dof"),
+    (lambda: ext.Promp(6, 0, 151, 3.0, 0.06), "n_basis"),
+    (lambda: ext.Promp(6, 10, 1, 3.0, 0.06), "n_steps"),
+    (lambda: ext.Promp(6, 10, 151, math.inf, 0.06), "duration"),
+    (lambda: ext.Promp(6, 10, 151, 3.0, -0.06), "sigma"),
+    (lambda: KERNEL.mean(np.zeros(59)), "weights"),
+    (lambda: KERNEL.mean(np.zeros((6, 10))), "weights"),
+    (lambda: KERNEL.mean(np.r_[W[:-1], np.nan]), "weights"),
+    (lambda: KERNEL.mean("sixty weights"), "weights"),
+    (lambda: KERNEL.sample(W, np.eye(60), np.zeros(60)), "eps"),
+    (lambda: KERNEL.sample(W, np.eye(60), np.zeros((2, 61))), "eps"),
+    (lambda: KERNEL.sample(W[:50], np.eye(60), np.zeros((2, 60))), "mean"),
+    (lambda: KERNEL.sample(W, np.eye(50), np.zeros((2, 60))), "chol"),
+    (lambda: KERNEL.sample(W, np.tril(np.full((60, 60), np.nan)), np.zeros((2, 60))), "chol"),
 ])
 def test_promp_kernels_reject_bad_input(call, arg):
     with pytest.raises(ValueError, match=rf"^{arg}: "):

@@ -4,8 +4,10 @@ import math
 import numpy as np
 import pytest
 
+from jaco_teach import kinova_kdl_ext as ext
 from jaco_teach.kinova.model import ArmModel, load_urdf_spec
-from reference_kernels import PyKdlArm, kinova_dh_fk, random_configs
+from reference_kernels import (EXACT_STEPS, PyKdlArm, fk_batch_numpy, fk_numpy, kinova_dh_fk, pose_error,
+                               random_configs, steps_from_spec)
 
 
 @pytest.fixture(scope="module")
@@ -98,20 +100,107 @@ def test_named_link_poses(model, pykdl_arm):
         model.fk(q, link="no_such_link")
 
 
-def test_ik_round_trip_with_limits(model):
-    Q = random_configs(model, 300, seed=7)
-    seed = np.array([0.0, math.pi, math.pi, 0.0, 0.0, 0.0])
-    solved = 0
+@pytest.fixture(params=[1, 0], ids=["avx2", "portable"])
+def simd_mode(request):
+    # Paths the CPU lacks fall back to the next one down; each available one is held to the reference.
+    ext._set_simd_level(request.param)
+    yield ext.simd_level()
+    ext._set_simd_level(2)
+
+
+def test_urdf_angles_are_written_to_double_precision():
+    # Every origin angle and limit that is a whole number of degrees is that number to the last bit:
+    # ten-digit multiples of pi moved the end effector by about 1e-9 m.
+    spec = load_urdf_spec()
+    values = [v for s in spec.segments for v in s.rpy]
+    values += [v for s in spec.movable if s.limited for v in (s.lower, s.upper)]
+    values += [s.velocity for s in spec.movable]
+    whole = 0
+    for v in values:
+        deg = math.degrees(v)
+        if abs(deg - round(deg)) < 1e-6:
+            whole += 1
+            assert v == math.radians(round(deg)) or v == -math.radians(-round(deg)), v
+    assert whole >= 20
+
+
+def test_fk_matches_a_model_built_from_exact_constants(model):
+    # An independent numpy chain with exact multiples of math.pi (not read from the URDF).
+    for q in random_configs(model, 300, seed=21):
+        np.testing.assert_allclose(model.fk(q), fk_numpy(q, EXACT_STEPS), rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("n", [1, 3, 4, 5, 64, 65, 1000])
+def test_batch_fk_matches_the_numpy_reference(model, simd_mode, n):
+    Q = random_configs(model, n, seed=22 + n)
+    pos, rot = model.fk_batch(Q)
+    pos_r, rot_r = fk_batch_numpy(Q, steps_from_spec(model.spec))
+    np.testing.assert_allclose(pos, pos_r, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(rot, rot_r, rtol=0, atol=1e-13)
+    p = np.array([0.02, -0.01, 0.25])
+    np.testing.assert_allclose(model.point_batch(Q, p), pos_r + rot_r @ p, rtol=0, atol=1e-13)
+
+
+def test_batch_fk_of_large_angles(model, simd_mode):
+    # Beyond the vector sincos's range (1e6 rad) the batch takes the C library's path; both stay right.
+    rng = np.random.default_rng(23)
+    for scale in (50.0, 1e5, 3e6):
+        Q = random_configs(model, 40, seed=24)
+        Q[:, [0, 3, 4, 5]] += rng.uniform(-scale, scale, (40, 4))
+        pos, rot = model.fk_batch(Q)
+        for i in range(0, 40, 7):
+            T = fk_numpy(Q[i], steps_from_spec(model.spec))
+            np.testing.assert_allclose(pos[i], T[:3, 3], rtol=0, atol=1e-9)
+            np.testing.assert_allclose(rot[i], T[:3, :3], rtol=0, atol=1e-9)
+
+
+def test_batch_fk_of_a_chain_with_tilted_axes_and_dense_origins(simd_mode):
+    # The Jaco has z axes and origins by multiples of 90 degrees (mostly); the general paths of the
+    # batch kernel are held to KDL on a chain that has neither.
+    spec = load_urdf_spec()
+    segs = [s.as_ext_dict() for s in spec.segments]
+    segs[2]["axis"] = [0.0, 1.0, 0.0]
+    segs[3]["axis"] = [0.6, 0.0, 0.8]
+    segs[4]["rpy"] = [0.3, -0.2, 1.1]
+    arm = ext.ArmModel(segs)
+    Q = np.random.default_rng(25).uniform(-3, 3, (37, 6))
+    pos, rot = arm.fk_batch(Q)
+    pts = arm.point_batch(Q, [0.1, 0.0, -0.05])
     for i, q in enumerate(Q):
-        T = model.fk(q)
-        qs, ok = model.ik(T, seed, tol=1e-5, timeout=0.005, seed_rng=i)
-        if ok:
-            solved += 1
-            T2 = model.fk(qs)
-            assert np.abs(T2[:3, 3] - T[:3, 3]).max() <= 1e-5
-            assert np.abs(T2[:3, :3] - T[:3, :3]).max() <= 2e-5
-            assert model.within_limits(qs)
-    assert solved >= 299  # the published protocol asks >= 99.9 %
+        T = arm.fk_kdl(q)
+        np.testing.assert_allclose(pos[i], T[:3, 3], rtol=0, atol=1e-13)
+        np.testing.assert_allclose(rot[i], T[:3, :3], rtol=0, atol=1e-13)
+        np.testing.assert_allclose(pts[i], T[:3, :3] @ [0.1, 0.0, -0.05] + T[:3, 3], rtol=0, atol=1e-13)
+        np.testing.assert_allclose(arm.jacobian(q), arm.jacobian_kdl(q), rtol=0, atol=1e-12)
+
+
+def _far_seed(model, q, rng):
+    # A seed at least 3 rad (joint-space distance, turns of continuous joints folded) from q.
+    lo = np.where(model.limited, model.lower, -np.pi)
+    hi = np.where(model.limited, model.upper, np.pi)
+    while True:
+        s = rng.uniform(lo, hi)
+        d = np.where(model.limited, s - q, np.remainder(s - q + np.pi, 2 * np.pi) - np.pi)
+        if np.linalg.norm(d) >= 3.0:
+            return s
+
+
+@pytest.mark.parametrize("far", [False, True], ids=["mid_seed", "far_seed"])
+def test_ik_round_trip_with_limits(model, far):
+    # A budget of restarts, not of time: the verdict does not depend on how busy the machine is. Each
+    # answer is checked with the exact-constant reference FK, component by component.
+    Q = random_configs(model, 300, seed=7)
+    mid = np.array([0.0, math.pi, math.pi, 0.0, 0.0, 0.0])
+    rng = np.random.default_rng(8)
+    for i, q in enumerate(Q):
+        T = fk_numpy(q, EXACT_STEPS)
+        seed = _far_seed(model, q, rng) if far else mid
+        r = model.ext.ik(T, seed, 1e-5, 10.0, i, 60, 300)
+        assert r.ok, i
+        dp, dr = pose_error(fk_numpy(np.asarray(r.q), EXACT_STEPS), T)
+        assert dp <= 1e-5 and dr <= 1e-5
+        assert model.within_limits(r.q)
+        assert np.all(np.abs(np.asarray(r.q) - seed)[~model.limited] <= math.pi + 1e-12)
 
 
 def test_ik_is_deterministic_for_a_seed(model):
@@ -130,3 +219,6 @@ def test_ik_reports_failure_for_unreachable_pose(model):
     q, ok = model.ik(T, np.array([0, math.pi, math.pi, 0, 0, 0]), timeout=0.002)
     assert not ok
     assert q.shape == (6,) and np.all(np.isfinite(q))
+    r = model.ext.ik(T, np.array([0, math.pi, math.pi, 0, 0, 0]), 1e-5, 10.0, 0, 60, 4)
+    assert not r.ok and r.restarts == 4
+    assert r.pos_error > 1.0  # the best it found, still about 2 m short

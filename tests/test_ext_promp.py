@@ -118,3 +118,55 @@ def test_positions_only_evaluation_matches_the_full_one(simd_mode):
     assert none is None
     np.testing.assert_array_equal(ws, ws2)
     np.testing.assert_allclose(ps2, ps, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize("d,k,n", [(6, 10, 151), (6, 10, 2), (6, 10, 3), (6, 10, 5), (1, 4, 7), (2, 5, 9),
+                                   (3, 8, 13), (4, 6, 11), (5, 10, 151), (7, 10, 151), (6, 70, 40), (6, 20, 1000)])
+def test_kernel_of_fixed_size_matches_reference(simd_mode, d, k, n):
+    # The learner's size, short trajectories (partial blocks), odd and even joint counts, more than six
+    # joints, a basis too wide for the paired kernel and a banded one: every path against numpy.
+    rng = np.random.default_rng(d * 1000 + k * 10 + n)
+    kernel = ext.Promp(d, k, n, 2.3, 0.6 / k)
+    w = rng.normal(size=d * k)
+    t_r, pos_r, vel_r = ref.promp_mean(w, d, n, 2.3, 0.6 / k)
+    pos, vel = kernel.mean(w)
+    np.testing.assert_allclose(kernel.t, t_r, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(pos, pos_r, rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(vel, vel_r, rtol=1e-10, atol=1e-10)
+    pos2, none = kernel.mean(w, with_velocity=False)
+    assert none is None
+    np.testing.assert_array_equal(pos2, pos)
+
+
+@pytest.mark.parametrize("d,k,s", [(6, 10, 1), (6, 10, 2), (6, 10, 3), (5, 3, 5), (1, 1, 2), (7, 9, 4)])
+def test_kernel_samples_match_reference_and_read_only_the_lower_triangle(simd_mode, d, k, s):
+    # Sample counts odd and even (draws go in pairs) and weight counts that are not a multiple of four.
+    rng = np.random.default_rng(d * 100 + k * 10 + s)
+    dk = d * k
+    a = rng.normal(size=(dk, dk))
+    L = np.linalg.cholesky(a @ a.T + dk * np.eye(dk))
+    junk = L + np.triu(rng.normal(size=(dk, dk)) * 1e3, 1)
+    mean = rng.normal(size=dk)
+    eps = rng.normal(size=(s, dk))
+    kernel = ext.Promp(d, k, 60, 1.5, 0.1)
+    w, pos, vel = kernel.sample(mean, junk, eps)
+    w_r, pos_r, vel_r = ref.promp_sample(mean, L, eps, d, 60, 1.5, 0.1)
+    np.testing.assert_allclose(w, w_r, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(pos, pos_r, rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(vel, vel_r, rtol=1e-10, atol=1e-10)
+    w2, pos2, none = kernel.sample(mean, junk, eps, with_velocity=False)
+    assert none is None
+    np.testing.assert_array_equal(w2, w)
+    np.testing.assert_array_equal(pos2, pos)
+
+
+def test_kernel_and_functions_agree():
+    w = np.random.default_rng(31).normal(size=60)
+    kernel = ext.Promp(6, 10, 151, 3.0, 0.06)
+    t, pos, vel = ext.promp_mean(w, 6, 151, 3.0, 0.06)
+    np.testing.assert_array_equal(kernel.t, t)
+    p2, v2 = kernel.mean(w)
+    np.testing.assert_array_equal(p2, pos)
+    np.testing.assert_array_equal(v2, vel)
+    assert (kernel.n_dof, kernel.n_basis, kernel.n_steps, kernel.n_weights) == (6, 10, 151, 60)
+    assert kernel.duration == 3.0 and kernel.sigma == 0.06

@@ -49,6 +49,11 @@ ArmModel::ArmModel(const std::vector<SegmentSpec>& segments, double payload_kg, 
     step.pos = o.translation();
     step.axis = s.axis.normalized();
     step.z_axis = (step.axis - Vec3::UnitZ()).norm() < 1e-15;
+    step.perm = signed_permutation(step.rot, step.perm_sign);
+    if (step.perm >= 0) {
+      step.rot.setZero();
+      for (int i = 0; i < 3; ++i) step.rot(i, kPerms[step.perm][i]) = step.perm_sign[i];
+    }
     if (s.movable) {
       // As kdl_parser does: the joint sits at the origin with its axis expressed in the parent frame,
       // so that the segment's pose is origin * Rot(axis, q) and its tip frame is the child link frame.
@@ -115,7 +120,7 @@ void ArmModel::fk_raw(const double* q, int upto, Mat3& r, Vec3& p) const {
   for (int i = 0; i < upto; ++i) {
     const Step& s = steps_[i];
     p += r * s.pos;
-    r = r * s.rot;
+    r = times_origin(r, s);
     if (s.q_index >= 0) rotate_by(r, s.axis, s.z_axis, q[s.q_index]);
   }
 }
@@ -144,7 +149,7 @@ void ArmModel::fk_jacobian(const Vec& q, Mat4& pose, Eigen::Matrix<double, 6, Ei
   Eigen::Matrix<double, 3, Eigen::Dynamic> axes(3, dof_), origins(3, dof_);
   for (const Step& s : steps_) {
     p += r * s.pos;
-    r = r * s.rot;
+    r = times_origin(r, s);
     if (s.q_index >= 0) {
       axes.col(s.q_index) = r * s.axis;
       origins.col(s.q_index) = p;
@@ -158,6 +163,29 @@ void ArmModel::fk_jacobian(const Vec& q, Mat4& pose, Eigen::Matrix<double, 6, Ei
     jac.block<3, 1>(0, i) = a.cross(p - origins.col(i));
     jac.block<3, 1>(3, i) = a;
   }
+}
+
+int ArmModel::signed_permutation(const Mat3& rot, double sign[3]) {
+  constexpr double kSnap = 1e-15;
+  int col[3];
+  for (int r = 0; r < 3; ++r) {
+    col[r] = -1;
+    for (int c = 0; c < 3; ++c) {
+      const double a = std::fabs(rot(r, c));
+      if (std::fabs(a - 1.0) < kSnap) {
+        if (col[r] >= 0) return -1;
+        col[r] = c;
+        sign[r] = rot(r, c) < 0 ? -1.0 : 1.0;
+      } else if (a >= kSnap) {
+        return -1;
+      }
+    }
+    if (col[r] < 0) return -1;
+  }
+  for (int p = 0; p < 6; ++p) {
+    if (kPerms[p][0] == col[0] && kPerms[p][1] == col[1] && kPerms[p][2] == col[2]) return p;
+  }
+  return -1;  // two rows pick the same column: not a rotation
 }
 
 Mat4 ArmModel::fk_kdl(const Vec& q) const {

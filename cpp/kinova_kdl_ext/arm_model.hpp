@@ -87,13 +87,28 @@ class ArmModel {
   IkResult ik(const Mat4& target, const Vec& seed, double tol, double timeout_s, unsigned long long rng_seed,
               int max_iterations_per_try, long max_restarts = -1) const;
 
-  struct Step {            // the fast paths' view of one segment: T = origin * Rot(axis, q)
-    Mat3 rot;              // origin rotation
+  // The fast paths' view of one segment: T = origin * Rot(axis, q). An origin rotation by multiples
+  // of 90 degrees is a signed permutation, whose other entries are the rounding of sin(k pi / 2)
+  // (1.2e-16 for k = 2) and zero in the exact model: the fast paths then take it as exact
+  // (R * rot moves and negates columns, no products), which changes a pose by under 1e-15 from KDL's.
+  struct Step {
+    Mat3 rot;              // origin rotation (exactly the signed permutation when perm >= 0)
     Vec3 pos;              // origin translation
     Vec3 axis;
     bool z_axis = false;   // axis == +z: rotate two columns instead of a full matrix product
     int q_index = -1;      // -1 for fixed segments
+    int perm = -1;         // row i of rot is perm_sign[i] at column kPerms[perm][i]; -1: dense
+    double perm_sign[3] = {1.0, 1.0, 1.0};
   };
+  // The six permutations of (0, 1, 2), as Step::perm numbers them.
+  static constexpr int kPerms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  // R * rot for a step's origin rotation (the permutation when there is one).
+  static Mat3 times_origin(const Mat3& r, const Step& s) {
+    if (s.perm < 0) return r * s.rot;
+    Mat3 out;
+    for (int i = 0; i < 3; ++i) out.col(kPerms[s.perm][i]) = s.perm_sign[i] * r.col(i);
+    return out;
+  }
   const std::vector<Step>& steps() const { return steps_; }
   // A segment as the batch kernels read it (fk_batch.cpp): x <- origin.R (Rot(axis, q) x) + origin.p,
   // with Rot(a, q) = a0 + cos(q) ac + sin(q) as (a0 = a a^T, ac = I - a a^T, as = [a]x) unless the
@@ -113,6 +128,8 @@ class ArmModel {
   // Pose of the frame after the first `upto` segments.
   void fk_raw(const double* q, int upto, Mat3& r, Vec3& p) const;
   static std::vector<BatchOp> make_batch_ops(const std::vector<Step>& steps);
+  // Step::perm and perm_sign of an origin rotation whose entries are all within 1e-15 of 0 or +-1.
+  static int signed_permutation(const Mat3& rot, double sign[3]);
 
   KDL::Chain chain_;
   std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk_solver_;

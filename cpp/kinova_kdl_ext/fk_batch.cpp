@@ -40,8 +40,7 @@ struct Chunk {
   V x[kChunk][NV][3];  // x[.][NV - 1] is the position (affine); the others are directions
 };
 
-// The six permutations in the order make_batch_ops numbers them.
-constexpr int kPerms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+constexpr auto& kPerms = ArmModel::kPerms;
 
 // x <- origin.R (Rot(axis, q) x) + origin.p (the last vector only) over a chunk. JOINT: 0 fixed,
 // 1 z axis, 2 any axis. PERM: -1 a dense origin.R, else the signed permutation kPerms[PERM].
@@ -232,34 +231,6 @@ JACO_AVX2 bool in_range_avx2(const double* q, long count) {
 }
 #endif
 
-// A rotation whose entries are all within kSnap of 0 or +-1 is a signed permutation: a URDF origin
-// by multiples of 90 degrees, whose other entries are the rounding of sin(k pi / 2) at double
-// precision (1.2e-16 for k = 2) and zero in the exact model. The batch kernels then permute and
-// negate instead of multiplying, which moves the result by less than 1e-15 m from fk().
-constexpr double kSnap = 1e-15;
-
-int signed_permutation(const Mat3& rot, double sign[3]) {
-  int col[3];
-  for (int r = 0; r < 3; ++r) {
-    col[r] = -1;
-    for (int c = 0; c < 3; ++c) {
-      const double a = std::fabs(rot(r, c));
-      if (std::fabs(a - 1.0) < kSnap) {
-        if (col[r] >= 0) return -1;
-        col[r] = c;
-        sign[r] = rot(r, c) < 0 ? -0.0 : 0.0;
-      } else if (a >= kSnap) {
-        return -1;
-      }
-    }
-    if (col[r] < 0) return -1;
-  }
-  for (int p = 0; p < 6; ++p) {
-    if (kPerms[p][0] == col[0] && kPerms[p][1] == col[1] && kPerms[p][2] == col[2]) return p;
-  }
-  return -1;  // two rows pick the same column: not a rotation
-}
-
 // True when every angle is within the vector sincos's range (a NaN is not).
 bool in_sincos_range(const double* q, long count) {
 #if JACO_X86
@@ -290,7 +261,9 @@ std::vector<ArmModel::BatchOp> ArmModel::make_batch_ops(const std::vector<Step>&
         op.as[r * 3 + c] = ax(r, c);
       }
     }
-    op.perm = signed_permutation(s.rot, op.sign);
+    // XOR masks for the permuted rows (Step: an origin by multiples of 90 degrees taken as exact).
+    op.perm = s.perm;
+    for (int r = 0; r < 3; ++r) op.sign[r] = s.perm_sign[r] < 0 ? -0.0 : 0.0;
     op.q_index = s.q_index;
     op.z_axis = s.z_axis;
     ops.push_back(op);

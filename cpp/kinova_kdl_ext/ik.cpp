@@ -4,49 +4,51 @@
 // reached. Plain Newton with clamping (KDL's NR_JL) stalls on a limit; the adaptive damping and the
 // restarts are what make it converge.
 //
-// The solver works on fixed-size Eigen objects (no allocation per iteration) for chains of up to
-// kFixedDof joints, and on heap-sized ones beyond; a pose and its Jacobian come from one pass over the
-// chain with every joint's sin and cos taken first.
+// The solver is compiled for 6 and 7 joints with fixed-size Eigen objects (unrolled, no allocation)
+// and for any other count with heap-sized ones; a pose and its Jacobian come from one pass over the
+// chain with every joint's sin and cos taken first, four at a time (vec_math.hpp).
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
 
 #include "arm_model.hpp"
+#include "vec_math.hpp"
 
 namespace jaco {
 namespace {
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
-constexpr int kFixedDof = 8;
+constexpr int kStackDof = 16;  // sin/cos scratch on the stack up to this many joints
+constexpr int kStallWindow = 5;
 
-template <int MaxN>
+template <int N>
 struct Types {
-  using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxN, 1>;
-  using JacN = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, MaxN>;
-  using MatN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxN, MaxN>;
+  using VecN = Eigen::Matrix<double, N, 1>;
+  using JacN = Eigen::Matrix<double, 6, N>;
+  using MatN = Eigen::Matrix<double, N, N>;
 };
 
 // Tip pose (r, p) and geometric Jacobian (rows vx vy vz wx wy wz) at q, as ArmModel::fk_jacobian.
 template <typename VecN, typename JacN>
 void pose_jacobian(const std::vector<ArmModel::Step>& steps, const VecN& q, Mat3& r, Vec3& p, JacN& jac) {
   const int n = static_cast<int>(q.size());
-  double s[kFixedDof], c[kFixedDof];
+  double s[kStackDof], c[kStackDof];
   std::vector<double> heap;
   double* sp = s;
   double* cp = c;
-  if (n > kFixedDof) {
+  if (n > kStackDof) {
     heap.resize(2 * static_cast<size_t>(n));
     sp = heap.data();
     cp = sp + n;
   }
-  for (int i = 0; i < n; ++i) sincos(q(i), &sp[i], &cp[i]);
-  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, JacN::MaxColsAtCompileTime> axes(3, n), origins(3, n);
+  sincos_n(q.data(), n, sp, cp);
+  Eigen::Matrix<double, 3, JacN::ColsAtCompileTime> axes(3, n), origins(3, n);
   r.setIdentity();
   p.setZero();
   for (const auto& st : steps) {
     p += r * st.pos;
-    r = r * st.rot;
+    r = ArmModel::times_origin(r, st);
     if (st.q_index < 0) continue;
     const int j = st.q_index;
     axes.col(j) = r * st.axis;
@@ -76,8 +78,11 @@ Vec6 pose_error(const Mat3& rt, const Vec3& pt, const Mat3& r, const Vec3& p) {
   const double cos_a = 0.5 * (re.trace() - 1.0);
   if (cos_a > -0.99) {
     const double sin2 = v.norm();  // 2 sin(a)
-    const double a = std::atan2(0.5 * sin2, cos_a);
-    e.tail<3>() = sin2 > 1e-300 ? Vec3(v * (a / sin2)) : Vec3(0.5 * v);
+    const double sa = 0.5 * sin2;
+    // Small angles (most iterations near a solution): a / sin(a) by its series, exact to 1e-19 here.
+    const double ratio = sa < 1e-3 && cos_a > 0.0 ? 1.0 + sa * sa * (1.0 / 6.0 + sa * sa * (3.0 / 40.0))
+                                                  : std::atan2(sa, cos_a) / (sa > 1e-300 ? sa : 1.0);
+    e.tail<3>() = 0.5 * ratio * v;
   } else {
     // Near a half turn the skew part vanishes; the angle-axis form keeps the axis.
     const Eigen::AngleAxisd aa(re);
@@ -86,16 +91,49 @@ Vec6 pose_error(const Mat3& rt, const Vec3& pt, const Mat3& r, const Vec3& p) {
   return e;
 }
 
+// Solves a x = b in place (b <- x) for symmetric positive definite a (only its lower triangle is
+// read and it is overwritten by the Cholesky factor). Plain loops: at 6 x 6 the compiler unrolls them,
+// where Eigen's LLT takes its general blocked path. False when a is not positive definite.
+template <typename MatN, typename VecN>
+bool cholesky_solve(MatN& a, VecN& b) {
+  constexpr int kN = VecN::SizeAtCompileTime;
+  const int n = kN > 0 ? kN : static_cast<int>(b.size());
+  for (int j = 0; j < n; ++j) {
+    double d = a(j, j);
+    for (int k = 0; k < j; ++k) d -= a(j, k) * a(j, k);
+    if (!(d > 0.0)) return false;
+    d = std::sqrt(d);
+    a(j, j) = d;
+    const double inv = 1.0 / d;
+    for (int i = j + 1; i < n; ++i) {
+      double v = a(i, j);
+      for (int k = 0; k < j; ++k) v -= a(i, k) * a(j, k);
+      a(i, j) = v * inv;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    double v = b(i);
+    for (int k = 0; k < i; ++k) v -= a(i, k) * b(k);
+    b(i) = v / a(i, i);
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    double v = b(i);
+    for (int k = i + 1; k < n; ++k) v -= a(k, i) * b(k);
+    b(i) = v / a(i, i);
+  }
+  return true;
+}
+
 bool within(const Vec6& e, double tol) {
   return e.head<3>().cwiseAbs().maxCoeff() <= tol && e.tail<3>().cwiseAbs().maxCoeff() <= tol;
 }
 
-template <int MaxN>
+template <int N>
 IkResult solve(const ArmModel& model, const Mat4& target, const Vec& seed_in, double tol, double timeout_s,
                unsigned long long rng_seed, int max_iterations_per_try, long max_restarts) {
-  using VecN = typename Types<MaxN>::VecN;
-  using JacN = typename Types<MaxN>::JacN;
-  using MatN = typename Types<MaxN>::MatN;
+  using VecN = typename Types<N>::VecN;
+  using JacN = typename Types<N>::JacN;
+  using MatN = typename Types<N>::MatN;
   using clock = std::chrono::steady_clock;
   const auto deadline =
       clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(timeout_s));
@@ -114,7 +152,8 @@ IkResult solve(const ArmModel& model, const Mat4& target, const Vec& seed_in, do
         q(i) = std::min(std::max(q(i), lower(i)), upper(i));
       } else {
         // Continuous joints: any turn is the same pose; stay within pi of the seed.
-        q(i) = seed(i) + std::remainder(q(i) - seed(i), 2.0 * M_PI);
+        const double d = q(i) - seed(i);
+        if (d > M_PI || d < -M_PI) q(i) = seed(i) + std::remainder(d, 2.0 * M_PI);
       }
     }
   };
@@ -140,8 +179,14 @@ IkResult solve(const ArmModel& model, const Mat4& target, const Vec& seed_in, do
     Vec6 e = pose_error(rt, pt, r, p);
     double norm = e.squaredNorm();
     double lambda = 1e-3;
+    // A try that has not halved its squared error over the last kStallWindow iterations is in a
+    // local minimum or creeping along a limit: a restart is cheaper than following it (tuned on
+    // poses the bench does not use: halves the 99.9th percentile of iterations from far seeds).
+    double recent[kStallWindow];
     for (int it = 0; it < max_iterations_per_try; ++it) {
       ++total_iterations;
+      if (it >= kStallWindow && norm > 0.5 * recent[it % kStallWindow]) break;
+      recent[it % kStallWindow] = norm;
       if (within(e, tol)) {
         best.ok = true;
         best.iterations = total_iterations;
@@ -149,10 +194,15 @@ IkResult solve(const ArmModel& model, const Mat4& target, const Vec& seed_in, do
         finish(best, q, e);
         return best;
       }
-      const MatN jtj = jac.transpose() * jac;
-      MatN a = jtj;
-      a.diagonal().array() += lambda * (1.0 + jtj.diagonal().array());
-      VecN trial = q + a.llt().solve(jac.transpose() * e);
+      MatN a = jac.transpose() * jac;
+      a.diagonal().array() += lambda * (1.0 + a.diagonal().array());
+      VecN step = jac.transpose() * e;
+      if (!cholesky_solve(a, step)) {
+        lambda *= 8.0;  // damping makes the system positive definite again
+        if (lambda > 1e8) break;
+        continue;
+      }
+      VecN trial = q + step;
       project(trial);
       pose_jacobian(steps, trial, r_trial, p_trial, jac_trial);
       const Vec6 trial_e = pose_error(rt, pt, r_trial, p_trial);
@@ -188,10 +238,12 @@ IkResult solve(const ArmModel& model, const Mat4& target, const Vec& seed_in, do
 
 IkResult ArmModel::ik(const Mat4& target, const Vec& seed, double tol, double timeout_s, unsigned long long rng_seed,
                       int max_iterations_per_try, long max_restarts) const {
-  if (dof_ <= kFixedDof) {
-    return solve<kFixedDof>(*this, target, seed, tol, timeout_s, rng_seed, max_iterations_per_try, max_restarts);
+  switch (dof_) {
+    case 6: return solve<6>(*this, target, seed, tol, timeout_s, rng_seed, max_iterations_per_try, max_restarts);
+    case 7: return solve<7>(*this, target, seed, tol, timeout_s, rng_seed, max_iterations_per_try, max_restarts);
+    default:
+      return solve<Eigen::Dynamic>(*this, target, seed, tol, timeout_s, rng_seed, max_iterations_per_try, max_restarts);
   }
-  return solve<Eigen::Dynamic>(*this, target, seed, tol, timeout_s, rng_seed, max_iterations_per_try, max_restarts);
 }
 
 }  // namespace jaco

@@ -38,7 +38,7 @@ void check_promp_args(long n_dof, long n_steps, double duration, double sigma, p
 }
 
 Arr time_grid(const Eigen::VectorXd& t) {
-  Arr out(t.size());
+  Arr out = new_array({static_cast<py::ssize_t>(t.size())});
   std::copy(t.data(), t.data() + t.size(), out.mutable_data());
   return out;
 }
@@ -56,10 +56,10 @@ std::tuple<Arr, Arr, Arr> checked_sample_args(const py::object& mean, const py::
 // Samples and their trajectories from a kernel; returns (w, pos, vel or None).
 py::tuple run_sample(const PrompKernel& k, const Arr& ma, const Arr& ca, const Arr& ea, bool with_velocity) {
   const py::ssize_t s = ea.shape(0), dk = k.n_weights(), n = k.n_steps(), d = k.n_dof();
-  Arr w({s, dk});
-  Arr pos({s, n, d});
+  Arr w = new_array({s, dk});
+  Arr pos = new_array({s, n, d});
   std::optional<Arr> vel;
-  if (with_velocity) vel.emplace(std::vector<py::ssize_t>{s, n, d});
+  if (with_velocity) vel.emplace(new_array({s, n, d}));
   double* velp = vel ? vel->mutable_data() : nullptr;
   {
     std::optional<py::gil_scoped_release> release;
@@ -72,12 +72,12 @@ py::tuple run_sample(const PrompKernel& k, const Arr& ma, const Arr& ca, const A
 
 py::tuple run_mean(const PrompKernel& k, const Arr& wa, bool with_velocity) {
   const py::ssize_t n = k.n_steps(), d = k.n_dof();
-  Arr pos({n, d});
+  Arr pos = new_array({n, d});
   if (!with_velocity) {
     k.mean(wa.data(), pos.mutable_data(), nullptr);
     return py::make_tuple(pos, py::none());
   }
-  Arr vel({n, d});
+  Arr vel = new_array({n, d});
   k.mean(wa.data(), pos.mutable_data(), vel.mutable_data());
   return py::make_tuple(pos, vel);
 }
@@ -132,8 +132,8 @@ void bind_arm(py::module_& m) {
            [](const ArmModel& a, const py::object& qs) {
              const Arr q = checked(qs, "q", {-1, a.dof()});
              const py::ssize_t n = q.shape(0);
-             Arr pos({n, py::ssize_t(3)});
-             Arr rot({n, py::ssize_t(3), py::ssize_t(3)});
+             Arr pos = new_array({n, 3});
+             Arr rot = new_array({n, 3, 3});
              const double* qp = q.data();
              double* pp = pos.mutable_data();
              double* rp = rot.mutable_data();
@@ -151,7 +151,7 @@ void bind_arm(py::module_& m) {
              const Arr pt = checked(point, "point", {3});
              const jaco::Vec3 p(pt.data()[0], pt.data()[1], pt.data()[2]);
              const py::ssize_t n = q.shape(0);
-             Arr out({n, py::ssize_t(3)});
+             Arr out = new_array({n, 3});
              const double* qp = q.data();
              double* op = out.mutable_data();
              {

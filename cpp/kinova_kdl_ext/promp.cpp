@@ -201,6 +201,162 @@ JACO_AVX2 void eval_avx2(const Basis& b, const double* wt, int n_dof, double inv
   }
 }
 
+// The basis without a band (every row uses all K functions, as at the learner's size): R rows at a
+// time share each load of W^T, so the kernel is bound by its FMAs rather than by loads, and the R x
+// CHUNKS accumulators are independent chains.
+template <int CHUNKS, bool V>
+JACO_AVX2 void eval_avx2_rows(const Basis& b, const double* wt, int n_dof, double inv_dur, double* pos, double* vel) {
+  constexpr int dp = 4 * CHUNKS;
+  constexpr int R = V ? 2 : 4;
+  const int n = static_cast<int>(b.phi.rows()), k = static_cast<int>(b.phi.cols());
+  const double* phi = b.phi.data();
+  const double* dphi = b.dphi.data();
+  const __m256d scale = _mm256_set1_pd(inv_dur);
+  const int full = n_dof / 4, rem = n_dof % 4;
+  const __m256i mask = _mm256_setr_epi64x(rem > 0 ? -1 : 0, rem > 1 ? -1 : 0, rem > 2 ? -1 : 0, 0);
+  auto store = [&](double* row, __m256d v[CHUNKS]) JACO_AVX2_LAMBDA {
+    for (int c = 0; c < CHUNKS; ++c) {
+      if (c < full) {
+        _mm256_storeu_pd(row + 4 * c, v[c]);
+      } else if (c == full && rem) {
+        _mm256_maskstore_pd(row + 4 * c, mask, v[c]);
+      }
+    }
+  };
+  int i = 0;
+  for (; i + R <= n; i += R) {
+    __m256d ap[R][CHUNKS], av[R][CHUNKS];
+    for (int r = 0; r < R; ++r) {
+      for (int c = 0; c < CHUNKS; ++c) ap[r][c] = av[r][c] = _mm256_setzero_pd();
+    }
+    const double* ph = phi + static_cast<size_t>(i) * k;
+    const double* dph = dphi + static_cast<size_t>(i) * k;
+    for (int j = 0; j < k; ++j) {
+      __m256d w[CHUNKS];
+      for (int c = 0; c < CHUNKS; ++c) w[c] = _mm256_loadu_pd(wt + static_cast<size_t>(j) * dp + 4 * c);
+      for (int r = 0; r < R; ++r) {
+        const __m256d bp = _mm256_broadcast_sd(ph + r * k + j);
+        for (int c = 0; c < CHUNKS; ++c) ap[r][c] = _mm256_fmadd_pd(bp, w[c], ap[r][c]);
+        if constexpr (V) {
+          const __m256d bv = _mm256_broadcast_sd(dph + r * k + j);
+          for (int c = 0; c < CHUNKS; ++c) av[r][c] = _mm256_fmadd_pd(bv, w[c], av[r][c]);
+        }
+      }
+    }
+    for (int r = 0; r < R; ++r) {
+      store(pos + static_cast<size_t>(i + r) * n_dof, ap[r]);
+      if constexpr (V) {
+        for (int c = 0; c < CHUNKS; ++c) av[r][c] = _mm256_mul_pd(av[r][c], scale);
+        store(vel + static_cast<size_t>(i + r) * n_dof, av[r]);
+      }
+    }
+  }
+  for (; i < n; ++i) {
+    __m256d ap[CHUNKS], av[CHUNKS];
+    for (int c = 0; c < CHUNKS; ++c) ap[c] = av[c] = _mm256_setzero_pd();
+    for (int j = 0; j < k; ++j) {
+      const __m256d bp = _mm256_broadcast_sd(phi + static_cast<size_t>(i) * k + j);
+      const __m256d bv = _mm256_broadcast_sd(dphi + static_cast<size_t>(i) * k + j);
+      for (int c = 0; c < CHUNKS; ++c) {
+        const __m256d wv = _mm256_loadu_pd(wt + static_cast<size_t>(j) * dp + 4 * c);
+        ap[c] = _mm256_fmadd_pd(bp, wv, ap[c]);
+        if constexpr (V) av[c] = _mm256_fmadd_pd(bv, wv, av[c]);
+      }
+    }
+    store(pos + static_cast<size_t>(i) * n_dof, ap);
+    if constexpr (V) {
+      for (int c = 0; c < CHUNKS; ++c) av[c] = _mm256_mul_pd(av[c], scale);
+      store(vel + static_cast<size_t>(i) * n_dof, av);
+    }
+  }
+}
+
+// Up to six joints without a band (the learner's size). A register holds two samples of two joints,
+// lanes (t, d), (t, d+1), (t+1, d), (t+1, d+1): the basis is stored with each value twice
+// (phi_dup row j: phi(0, j), phi(0, j), phi(1, j), phi(1, j), ...) and W as joint pairs
+// (wp row j: W(0, j), W(1, j), W(2, j), ...), broadcast as (a, b, a, b). So no lane is idle (six
+// joints padded to eight waste a quarter), one basis load feeds all joint pairs, the W pairs are
+// loaded once per basis function for B sample pairs, and the low and high halves of a register are
+// two rows' values of two adjacent joints, stored with no transpose.
+// Accumulators of B sample pairs x P joint pairs (positions, and velocities when V), over the K
+// basis functions of one block.
+template <int P, int B, bool V>
+JACO_AVX2_INLINE void accumulate_pairs(const double* pj, const double* dj, int n_dup, int k, const double* wp,
+                                       __m256d ap[B][P], __m256d av[B][P]) {
+  __m256d a[B][P], v[B][P];
+  for (int b = 0; b < B; ++b) {
+    for (int p = 0; p < P; ++p) a[b][p] = v[b][p] = _mm256_setzero_pd();
+  }
+  for (int j = 0; j < k; ++j, pj += n_dup, dj += n_dup) {
+    __m256d wv[P];
+    for (int p = 0; p < P; ++p) wv[p] = _mm256_broadcast_pd(reinterpret_cast<const __m128d*>(wp + (j * P + p) * 2));
+    for (int b = 0; b < B; ++b) {
+      const __m256d ph = _mm256_loadu_pd(pj + 4 * b);
+      for (int p = 0; p < P; ++p) a[b][p] = _mm256_fmadd_pd(wv[p], ph, a[b][p]);
+      if constexpr (V) {
+        const __m256d dh = _mm256_loadu_pd(dj + 4 * b);
+        for (int p = 0; p < P; ++p) v[b][p] = _mm256_fmadd_pd(wv[p], dh, v[b][p]);
+      }
+    }
+  }
+  for (int b = 0; b < B; ++b) {
+    for (int p = 0; p < P; ++p) {
+      ap[b][p] = a[b][p];
+      if constexpr (V) av[b][p] = v[b][p];
+    }
+  }
+}
+
+template <int P, int B, bool V>
+JACO_AVX2 void eval_pairs_avx2(const double* phi_dup, const double* dphi_dup, int n, int n_dup, int k,
+                               const double* wp, int n_dof, double* pos, double* vel) {
+  for (int t0 = 0; t0 < n; t0 += 2 * B) {
+    __m256d ap[B][P], av[B][P];
+    accumulate_pairs<P, B, V>(phi_dup + 2 * t0, dphi_dup + 2 * t0, n_dup, k, wp, ap, av);
+    if (t0 + 2 * B <= n && n_dof == 2 * P) {
+      // Whole block, even joint count: every half register is stored as it is.
+      for (int b = 0; b < B; ++b) {
+        double* o = pos + static_cast<size_t>(t0 + 2 * b) * (2 * P);
+        for (int p = 0; p < P; ++p) {
+          _mm_storeu_pd(o + 2 * p, _mm256_castpd256_pd128(ap[b][p]));
+          _mm_storeu_pd(o + 2 * P + 2 * p, _mm256_extractf128_pd(ap[b][p], 1));
+        }
+        if constexpr (V) {
+          double* v = vel + static_cast<size_t>(t0 + 2 * b) * (2 * P);
+          for (int p = 0; p < P; ++p) {
+            _mm_storeu_pd(v + 2 * p, _mm256_castpd256_pd128(av[b][p]));
+            _mm_storeu_pd(v + 2 * P + 2 * p, _mm256_extractf128_pd(av[b][p], 1));
+          }
+        }
+      }
+      continue;
+    }
+    // The last block or an odd joint count, value by value.
+    for (int b = 0; b < B; ++b) {
+      alignas(32) double bp[P][4], bv[P][4];
+      for (int p = 0; p < P; ++p) {
+        _mm256_store_pd(bp[p], ap[b][p]);
+        if constexpr (V) _mm256_store_pd(bv[p], av[b][p]);
+      }
+      for (int h = 0; h < 2; ++h) {
+        const int t = t0 + 2 * b + h;
+        if (t >= n) break;
+        for (int d = 0; d < n_dof; ++d) {
+          pos[static_cast<size_t>(t) * n_dof + d] = bp[d / 2][2 * h + d % 2];
+          if constexpr (V) vel[static_cast<size_t>(t) * n_dof + d] = bv[d / 2][2 * h + d % 2];
+        }
+      }
+    }
+  }
+}
+
+template <int P>
+void eval_pairs(const double* phi_dup, const double* dphi_dup, int n, int n_dup, int k, const double* wp, int n_dof,
+                double* pos, double* vel) {
+  if (vel) eval_pairs_avx2<P, 2, true>(phi_dup, dphi_dup, n, n_dup, k, wp, n_dof, pos, vel);
+  else eval_pairs_avx2<P, 3, false>(phi_dup, dphi_dup, n, n_dup, k, wp, n_dof, pos, vel);
+}
+
 // n_dof <= 8: one 8-wide register holds a whole row of positions (and one its velocities).
 template <bool V>
 JACO_AVX512 void eval_avx512(const Basis& b, const double* wt, int n_dof, double inv_dur,
@@ -265,6 +421,16 @@ void promp_eval(const Basis& b, const double* w, int n_dof, double duration, dou
     else eval_avx512<false>(b, wt, n_dof, inv_dur, pos, vel);
     return;
   }
+  if (level >= 1 && b.band_len == k && dp <= 8) {
+    if (dp == 4) {
+      if (vel) eval_avx2_rows<1, true>(b, wt, n_dof, inv_dur, pos, vel);
+      else eval_avx2_rows<1, false>(b, wt, n_dof, inv_dur, pos, vel);
+    } else {
+      if (vel) eval_avx2_rows<2, true>(b, wt, n_dof, inv_dur, pos, vel);
+      else eval_avx2_rows<2, false>(b, wt, n_dof, inv_dur, pos, vel);
+    }
+    return;
+  }
   if (dp <= 16 && level >= 1) {
     if (vel) {
       switch (dp / 4) {
@@ -327,46 +493,55 @@ void sample_weights_portable(const double* mean, const double* chol, const doubl
 }
 
 #if JACO_X86
-JACO_AVX2_INLINE double hsum(__m256d v) {
-  const __m128d s = _mm_add_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd(v, 1));
-  return _mm_cvtsd_f64(_mm_add_sd(s, _mm_unpackhi_pd(s, s)));
+// Four sums of four accumulators each: (sum a0, sum a1, sum a2, sum a3).
+JACO_AVX2_INLINE __m256d hsum4(__m256d a0, __m256d a1, __m256d a2, __m256d a3) {
+  const __m256d t0 = _mm256_hadd_pd(a0, a1), t1 = _mm256_hadd_pd(a2, a3);
+  return _mm256_add_pd(_mm256_permute2f128_pd(t0, t1, 0x20), _mm256_permute2f128_pd(t0, t1, 0x31));
 }
 
-// Row r of L against up to two samples at once, so each row is read once per pair (the learner's
-// draws come in pairs). Two accumulators per sample halve the FMA latency chain.
+// Four rows of L at a time against up to two samples (the learner's draws come in pairs): each load
+// of eps feeds four rows and each load of L two samples. Columns left of the four rows' diagonal block
+// go four at a time; the block's lower triangle (and, for the last rows, what is left) term by term,
+// so the upper triangle is never read.
 JACO_AVX2 void sample_weights_avx2(const double* mean, const double* chol, const double* eps, long n_samples, int dk,
                                    double* w) {
   for (long si = 0; si < n_samples; si += 2) {
     const bool two = si + 1 < n_samples;
-    const double* e0 = eps + si * dk;
-    const double* e1 = two ? e0 + dk : e0;
-    double* w0 = w + si * dk;
-    double* w1 = two ? w0 + dk : nullptr;
-    for (int r = 0; r < dk; ++r) {
+    const double* e[2] = {eps + si * dk, two ? eps + (si + 1) * dk : eps + si * dk};
+    double* out[2] = {w + si * dk, two ? w + (si + 1) * dk : nullptr};
+    int r0 = 0;
+    for (; r0 + 4 <= dk; r0 += 4) {
+      const double* l[4];
+      for (int r = 0; r < 4; ++r) l[r] = chol + static_cast<size_t>(r0 + r) * dk;
+      __m256d acc[2][4];
+      for (int q = 0; q < 2; ++q) {
+        for (int r = 0; r < 4; ++r) acc[q][r] = _mm256_setzero_pd();
+      }
+      for (int j = 0; j < r0; j += 4) {
+        const __m256d e0 = _mm256_loadu_pd(e[0] + j), e1 = _mm256_loadu_pd(e[1] + j);
+        for (int r = 0; r < 4; ++r) {
+          const __m256d lv = _mm256_loadu_pd(l[r] + j);
+          acc[0][r] = _mm256_fmadd_pd(lv, e0, acc[0][r]);
+          acc[1][r] = _mm256_fmadd_pd(lv, e1, acc[1][r]);
+        }
+      }
+      for (int q = 0; q < (two ? 2 : 1); ++q) {
+        alignas(32) double sum[4];
+        _mm256_store_pd(sum, hsum4(acc[q][0], acc[q][1], acc[q][2], acc[q][3]));
+        for (int r = 0; r < 4; ++r) {
+          double v = sum[r];
+          for (int j = r0; j <= r0 + r; ++j) v += l[r][j] * e[q][j];
+          out[q][r0 + r] = mean[r0 + r] + v;
+        }
+      }
+    }
+    for (int r = r0; r < dk; ++r) {
       const double* l = chol + static_cast<size_t>(r) * dk;
-      const int len = r + 1;
-      __m256d a0 = _mm256_setzero_pd(), b0 = _mm256_setzero_pd(), a1 = _mm256_setzero_pd(), b1 = _mm256_setzero_pd();
-      int j = 0;
-      for (; j + 8 <= len; j += 8) {
-        const __m256d la = _mm256_loadu_pd(l + j), lb = _mm256_loadu_pd(l + j + 4);
-        a0 = _mm256_fmadd_pd(la, _mm256_loadu_pd(e0 + j), a0);
-        b0 = _mm256_fmadd_pd(lb, _mm256_loadu_pd(e0 + j + 4), b0);
-        a1 = _mm256_fmadd_pd(la, _mm256_loadu_pd(e1 + j), a1);
-        b1 = _mm256_fmadd_pd(lb, _mm256_loadu_pd(e1 + j + 4), b1);
+      for (int q = 0; q < (two ? 2 : 1); ++q) {
+        double v = 0.0;
+        for (int j = 0; j <= r; ++j) v += l[j] * e[q][j];
+        out[q][r] = mean[r] + v;
       }
-      if (j + 4 <= len) {
-        const __m256d la = _mm256_loadu_pd(l + j);
-        a0 = _mm256_fmadd_pd(la, _mm256_loadu_pd(e0 + j), a0);
-        a1 = _mm256_fmadd_pd(la, _mm256_loadu_pd(e1 + j), a1);
-        j += 4;
-      }
-      double s0 = hsum(_mm256_add_pd(a0, b0)), s1 = hsum(_mm256_add_pd(a1, b1));
-      for (; j < len; ++j) {
-        s0 += l[j] * e0[j];
-        s1 += l[j] * e1[j];
-      }
-      w0[r] = mean[r] + s0;
-      if (two) w1[r] = mean[r] + s1;
     }
   }
 }
@@ -391,11 +566,50 @@ PrompKernel::PrompKernel(int n_dof, int n_basis, int n_steps, double duration, d
   }
   for (int i = 0; i < n_steps; ++i) t_(i) = duration * static_cast<double>(i) / (n_steps - 1);
   basis_ = cached_basis(n_basis, n_steps, sigma);
+  // Each basis value twice, samples padded to whole blocks with zeros, for the paired kernel (dphi
+  // already divided by the duration).
+  n_dup_ = 2 * ((n_steps + 11) / 12 * 12);  // blocks of 4 and 6 samples
+  phi_dup_.assign(static_cast<size_t>(n_basis) * n_dup_, 0.0);
+  dphi_dup_.assign(static_cast<size_t>(n_basis) * n_dup_, 0.0);
+  for (int j = 0; j < n_basis; ++j) {
+    for (int i = 0; i < n_steps; ++i) {
+      const size_t at = static_cast<size_t>(j) * n_dup_ + 2 * i;
+      phi_dup_[at] = phi_dup_[at + 1] = basis_->phi(i, j);
+      dphi_dup_[at] = dphi_dup_[at + 1] = basis_->dphi(i, j) / duration;
+    }
+  }
 }
 
-void PrompKernel::mean(const double* w, double* pos, double* vel) const {
+bool PrompKernel::paired() const {
+#if JACO_X86
+  return n_dof_ <= 6 && basis_->band_len == n_basis_ && n_basis_ <= kPairedMaxBasis && simd_level() >= 1;
+#else
+  return false;
+#endif
+}
+
+void PrompKernel::eval(const double* w, double* pos, double* vel) const {
+#if JACO_X86
+  if (paired()) {
+    // W as joint pairs per basis function, an odd joint count padded with a zero joint.
+    const int k = n_basis_, pairs = (n_dof_ + 1) / 2;
+    alignas(16) double wp[kPairedMaxBasis * 6];
+    for (int j = 0; j < k; ++j) {
+      for (int d = 0; d < 2 * pairs; ++d) wp[j * 2 * pairs + d] = d < n_dof_ ? w[d * k + j] : 0.0;
+    }
+    const double* pd = phi_dup_.data();
+    const double* dd = dphi_dup_.data();
+    switch (pairs) {
+      case 1: eval_pairs<1>(pd, dd, n_steps_, n_dup_, k, wp, n_dof_, pos, vel); return;
+      case 2: eval_pairs<2>(pd, dd, n_steps_, n_dup_, k, wp, n_dof_, pos, vel); return;
+      default: eval_pairs<3>(pd, dd, n_steps_, n_dup_, k, wp, n_dof_, pos, vel); return;
+    }
+  }
+#endif
   promp_eval(*basis_, w, n_dof_, duration_, pos, vel);
 }
+
+void PrompKernel::mean(const double* w, double* pos, double* vel) const { eval(w, pos, vel); }
 
 void PrompKernel::sample(const double* mean, const double* chol, const double* eps, long n_samples, double* w,
                          double* pos, double* vel) const {
@@ -403,7 +617,7 @@ void PrompKernel::sample(const double* mean, const double* chol, const double* e
   const size_t traj = static_cast<size_t>(n_steps_) * n_dof_;
   sample_weights(mean, chol, eps, n_samples, dk, w);
   for (long i = 0; i < n_samples; ++i) {
-    promp_eval(*basis_, w + i * dk, n_dof_, duration_, pos + i * traj, vel ? vel + i * traj : nullptr);
+    eval(w + i * dk, pos + i * traj, vel ? vel + i * traj : nullptr);
   }
 }
 

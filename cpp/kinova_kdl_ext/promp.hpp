@@ -59,10 +59,17 @@ class PrompKernel {
               double* vel) const;
 
  private:
+  static constexpr int kPairedMaxBasis = 64;
+  // The paired kernel applies: up to six joints and kPairedMaxBasis functions, no band, AVX2.
+  bool paired() const;
+  void eval(const double* w, double* pos, double* vel) const;
+
   int n_dof_, n_basis_, n_steps_;
   double duration_, sigma_;
   Eigen::VectorXd t_;
   std::shared_ptr<const Basis> basis_;
+  int n_dup_ = 0;                           // 2 x n_steps rounded up to whole blocks
+  std::vector<double> phi_dup_, dphi_dup_;  // K x n_dup: each value of phi and dphi / duration twice
 };
 
 // Ridge regression of weights on a recording; times are normalised to phase 0..1 inside.

@@ -43,13 +43,28 @@ void check_finite(const Arr& a, const char* name) {
   }
 }
 
+Arr as_array(const py::handle& obj) {
+  // A C-contiguous float64 array (the common case) is taken as it is: numpy's general conversion
+  // costs about as much as a small kernel.
+  if (Arr::check_(obj)) return py::reinterpret_borrow<Arr>(obj);
+  return Arr::ensure(obj);
+}
+
+Arr new_array(std::initializer_list<py::ssize_t> shape) {
+  const auto& api = py::detail::npy_api::get();
+  // One float64 descriptor for the module's life; each array takes a reference to it.
+  static PyObject* const descr = api.PyArray_DescrFromType_(py::detail::npy_api::NPY_DOUBLE_);
+  Py_intptr_t dims[8];
+  int nd = 0;
+  for (auto s : shape) dims[nd++] = s;
+  Py_INCREF(descr);
+  PyObject* out = api.PyArray_NewFromDescr_(api.PyArray_Type_, descr, nd, dims, nullptr, nullptr, 0, nullptr);
+  if (!out) throw py::error_already_set();
+  return py::reinterpret_steal<Arr>(out);
+}
+
 Arr checked_shape(const py::handle& obj, const char* name, std::initializer_list<py::ssize_t> shape) {
-  Arr a;
-  try {
-    a = Arr::ensure(obj);
-  } catch (...) {
-    a = Arr();
-  }
+  Arr a = as_array(obj);
   if (!a) fail(std::string(name) + ": expected an array of numbers");
   const py::ssize_t nd = static_cast<py::ssize_t>(shape.size());
   bool ok = a.ndim() == nd;

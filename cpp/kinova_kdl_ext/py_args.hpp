@@ -22,6 +22,11 @@ using Arr = py::array_t<double, py::array::c_style | py::array::forcecast>;
 std::string shape_str(const Arr& a);
 // Raises when a holds a NaN or infinity, naming the first flat index.
 void check_finite(const Arr& a, const char* name);
+// obj as a C-contiguous float64 array (no copy when it is one); a null array when it cannot be.
+Arr as_array(const py::handle& obj);
+// A new uninitialised C-order float64 array of the given shape (at most 8 axes), made through numpy's
+// C API directly: several times cheaper than pybind11's general constructor for small outputs.
+Arr new_array(std::initializer_list<py::ssize_t> shape);
 // An array of exactly the given shape (-1 = any length along that axis), values not inspected.
 Arr checked_shape(const py::handle& obj, const char* name, std::initializer_list<py::ssize_t> shape);
 // A finite array of exactly the given shape.

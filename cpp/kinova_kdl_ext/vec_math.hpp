@@ -60,3 +60,11 @@ JACO_AVX2_INLINE void sincos4(__m256d x, __m256d* sin_out, __m256d* cos_out) {
 
 }  // namespace jaco::avx2
 #endif
+
+namespace jaco {
+
+// s[i] = sin(q[i]), c[i] = cos(q[i]) for i < n: four at a time with AVX2 when simd_level() >= 1 and
+// every |q[i]| < kSincosRange, else the C library's sincos.
+void sincos_n(const double* q, int n, double* s, double* c);
+
+}  // namespace jaco

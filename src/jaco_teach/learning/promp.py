@@ -213,20 +213,23 @@ class MovementModel:
         self.n_basis = int(cfg.n_basis)
         self.n_weights = self.n_dof * self.n_basis
         self.t = np.linspace(0.0, cfg.duration, cfg.n_steps)
+        # The compiled kernel of this size: its basis is made once, so a call is the arithmetic alone.
+        self._kernel = ext.Promp(self.n_dof, self.n_basis, cfg.n_steps, cfg.duration, cfg.basis_width)
+        self._kernel_t = self._kernel.t
+        self._kernel_t.setflags(write=False)
 
     def trajectory(self, w: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Mean trajectory of weights ``w`` (D*K,) at speed 1.0: t (N,) s, q (N, D) rad, qd (N, D) rad/s."""
-        t, q, qd = ext.promp_mean(np.ascontiguousarray(w, dtype=float), self.n_dof, self.cfg.n_steps,
-                                  self.cfg.duration, self.cfg.basis_width)
-        return np.asarray(t), np.asarray(q), np.asarray(qd)
+        """Mean trajectory of weights ``w`` (D*K,) at speed 1.0: t (N,) s, q (N, D) rad, qd (N, D) rad/s.
+
+        ``t`` is shared between calls and read-only."""
+        q, qd = self._kernel.mean(w)
+        return self._kernel_t, q, qd
 
     def sample(self, mean: np.ndarray, chol: np.ndarray,
                eps: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Weights ``mean + chol @ eps`` for eps (S, D*K) and their trajectories at speed 1.0:
-        (w (S, D*K), q (S, N, D) rad, qd (S, N, D) rad/s)."""
-        w, q, qd = ext.promp_sample(mean, chol, np.atleast_2d(eps), self.n_dof, self.cfg.n_steps,
-                                    self.cfg.duration, self.cfg.basis_width)
-        return np.asarray(w), np.asarray(q), np.asarray(qd)
+        (w (S, D*K), q (S, N, D) rad, qd (S, N, D) rad/s). Only the lower triangle of ``chol`` is read."""
+        return self._kernel.sample(mean, chol, np.atleast_2d(eps))
 
     def fit(self, t: np.ndarray, q: np.ndarray) -> np.ndarray:
         """Ridge fit of weights (D*K,) to a recording t (M,) s strictly increasing, q (M, D) rad.
