@@ -9,6 +9,7 @@ setup(**generate_distutils_setup(
         "jaco_teach.kinova",
         "jaco_teach.task",
         "jaco_teach.study",
+        "jaco_teach.analysis",
         "jaco_teach.gui",
         "jaco_teach.nodes",
     ],

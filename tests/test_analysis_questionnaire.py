@@ -87,7 +87,7 @@ def test_file_errors(tmp_path):
     p = tmp_path / "s.csv"
     p.write_bytes(b"participant,group,satisfaction\nP\xfc1,1,3\n")
     with pytest.raises(Q.QuestionnaireError) as ei:
-        Q.read_satisfaction(p)
-    assert ei.value.line == 2 and "not UTF-8" in str(ei.value) and str(p) in str(ei.value)
+        Q.read_satisfaction(p, encoding="utf-8")          # told it is UTF-8: it is not
+    assert ei.value.line == 2 and "not utf-8" in str(ei.value) and str(p) in str(ei.value)
     with pytest.raises(Q.QuestionnaireError, match="cannot read"):
         Q.read_sus(tmp_path / "missing.csv")

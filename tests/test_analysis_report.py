@@ -50,12 +50,19 @@ def _table(md, *first_cols):
     raise AssertionError(f"no table starting with {first_cols}")
 
 
-def test_every_figure_is_a_real_png(report):
+FIGURES = ["hits_per_trial", "learning_progress", "decision_time", "session_length", "ranking_distribution",
+           "reason_categories", "modality_usage", "sus_per_modality"]
+
+
+def test_every_figure_is_a_real_png_pdf_and_svg(report):
     out, md = report
     links = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md)
-    assert sorted(Path(l).name for l in links) == sorted(
-        ["hits_per_trial.png", "ranking_distribution.png", "reason_categories.png", "modality_usage.png",
-         "sus_per_modality.png"])
+    assert sorted(Path(l).name for l in links) == sorted(f"{n}.png" for n in FIGURES)
+    for n in FIGURES:
+        assert (out / "figures" / f"{n}.pdf").read_bytes()[:5] == b"%PDF-"
+        svg = (out / "figures" / f"{n}.svg").read_text(encoding="utf-8")
+        assert svg.lstrip().startswith("<?xml") and "<svg" in svg and "n = " in svg   # n in a legend, tick or title
+        assert f"(figures/{n}.pdf)" in md and f"(figures/{n}.svg)" in md
     import matplotlib.image as mpimg
     for l in links:
         p = out / l
@@ -143,7 +150,7 @@ def test_satisfaction(report):
 def test_sus(report):
     _, md = report
     _, rows = _table(md, "modality", "n", "mean", "SD", "median")
-    got = {r[0]: r[1:] for r in rows}
+    got = {r[0]: r[1:5] for r in rows}
     # each answer sheet is (odd a, even b) repeated: score = 12.5 (a - b + 4)
     assert got["guidance"] == ("3", "87.50", "12.50", "87.50")       # 87.5 75 100
     assert got["exploration"] == ("3", "50.00", "12.50", "50.00")    # 50 37.5 62.5
@@ -157,8 +164,10 @@ def test_sus(report):
     _, pairs = _table(md, "a", "b", "n", "non-zero")
     pg = {(r[0], r[1]): r for r in pairs}
     # guidance - exploration = 37.5 37.5 37.5: R+ = 6 of flips {0, 2, 2, 2, 4, 4, 4, 6} -> p = 2/8
-    assert pg[("guidance", "exploration")][4:] == ("0.0", "37.50", "0.2500", "1.0000")
+    assert pg[("guidance", "exploration")][4:8] == ("0.0", "37.50", "0.2500", "1.0000")
     assert len(pairs) == 10 and all(r[7] == "1.0000" for r in pairs)   # Holm: 10 x 0.25 > 1
+    # every difference positive: matched-pairs rank-biserial r = 1, and every resample says the same
+    assert pg[("guidance", "exploration")][8:] == ("1.000", "[1.000, 1.000] (percentile)")
 
 
 def test_ranking(report):
@@ -181,7 +190,7 @@ def test_usage(report):
     assert got["correction"] == ("66.67", f"{300 / 14:.2f}", "3")
     assert got["speed"] == ("100.00", f"{300 / 14:.2f}", "3")
     assert got["demonstration"] == ("33.33", f"{100 / 14:.2f}", "1")
-    assert got["fallback_load"] == ("33.33", f"{100 / 14:.2f}", "1")
+    assert got["fallback (load)"] == ("33.33", f"{100 / 14:.2f}", "1")     # readable names, not fallback_load
     assert sum(int(r[3]) for r in rows) == 14
 
 

@@ -6,6 +6,7 @@ import re
 import numpy as np
 import pytest
 
+from jaco_teach.analysis import labels as L
 from jaco_teach.study import analysis as A
 from jaco_teach.study.journal import Journal, JournalError, read_events
 from jaco_teach.study.report import load_study, write_report
@@ -85,17 +86,18 @@ def test_analysis_of_the_journals_matches_the_simulation(study, tmp_path):
     assert sum(total.values()) > 0 and total["speed"] > 0     # the tiny study did use meta-modalities
 
     report = write_report(data, tmp_path / "report", n_resamples=1000).read_text()
-    usage_rows = dict(re.findall(r"^\| (\w+) \| [\d.]+ \| [\d.na/]+ \| (\d+) \|$", report, re.M))
+    usage_rows = dict(re.findall(r"^\| ([\w ()]+) \| [\d.]+ \| [\d.na/]+ \| (\d+) \|$", report, re.M))
     g2 = {m: 0 for m in MODALITY}
     for r in recs:
         if r["group"] == 2:
             for k in MODALITY:
                 g2[k] += sum(t["uses"][k] for t in r["trials"])
-    assert {m: int(usage_rows[MODALITY[m]]) for m in MODALITY} == g2
+    label = {m: L.modality(MODALITY[m]) for m in MODALITY}      # the report's readable names
+    assert {m: int(usage_rows[label[m]]) for m in MODALITY} == g2
     spearman = report[report.index("Modality use and hits per trial"):]
     assert "per-trial uses not recorded" not in spearman
-    for m in MODALITY.values():
-        assert re.search(rf"^\| {m} \| {2 * N_TRIALS} \|", spearman, re.M), m
+    for m in label.values():
+        assert re.search(rf"^\| {re.escape(m)} \| {2 * N_TRIALS} \|", spearman, re.M), m
 
 
 def test_journal_dir_of_a_rerun_replaces_simulated_journals_only(tmp_path):
