@@ -61,7 +61,9 @@ def test_every_figure_is_a_real_png_pdf_and_svg(report):
     for n in FIGURES:
         assert (out / "figures" / f"{n}.pdf").read_bytes()[:5] == b"%PDF-"
         svg = (out / "figures" / f"{n}.svg").read_text(encoding="utf-8")
-        assert svg.lstrip().startswith("<?xml") and "<svg" in svg and "n = " in svg   # n in a legend, tick or title
+        assert svg.lstrip().startswith("<?xml") and "<svg" in svg
+        # n in a legend, tick or title; this fixture's hand marks give no distances to draw
+        assert ("no ball-to-hole distances recorded" if n == "learning_progress" else "n = ") in svg
         assert f"(figures/{n}.pdf)" in md and f"(figures/{n}.svg)" in md
     import matplotlib.image as mpimg
     for l in links:
@@ -231,3 +233,35 @@ def test_malformed_input_exits_2_and_names_the_place(tmp_path, capsys):
     assert main([str(jdir), "-o", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
     assert "G1A.jsonl, line 32, column" in err and "trial 9" in err
+
+
+def test_known_study_report(tmp_path):
+    """The "known" fixture (see test_analysis_tables) through the command line: the cross-check, the
+    encoding note, effect sizes worked out by hand, and the learning-progress figure with its n."""
+    k = FIX / "known"
+    out = tmp_path / "r"
+    assert main([str(k / "journals"), "--satisfaction", str(k / "satisfaction.csv"), "--sus", str(k / "sus.csv"),
+                 "--ranking", str(k / "ranking.csv"), "-o", str(out), "--formats", "png,svg", "--lang", "de",
+                 "--bootstrap-resamples", "999", "--no-progress"]) == 0
+    md = (out / "report.md").read_text(encoding="utf-8")
+    assert "'K2-A' has no journal (did you mean K2A?); not counted" in md
+    assert "no row for 1 participant(s) with a journal: K2B" in md
+    assert "read as Windows-1252" in md
+    _, rows = _table(md, "measure", "n1 / n2", "U")
+    got = {r[0]: r for r in rows}
+    # hits 1 0 | 2 0: pairs (1,2) < (1,0) > (0,2) < (0,0) = -> delta = (1 - 2) / 4 = -0.25 = 2U/4 - 1, U = 1.5
+    assert got["hits (movements)"][2] == "1.5" and got["hits (movements)"][9] == "-0.250"
+    # first hit per movement 3 5 | 2 5: (3,2) > (3,5) < (5,2) > (5,5) = -> +0.25
+    assert got["first hit (movement)"][9] == "0.250"
+    # decision time medians 2.5 4 | 5 0 -> delta 0; session length 31/60, 118.5/60 | 25/60, 12/60 -> +1
+    assert got["decision time (s, participant median)"][9] == "0.000"
+    assert got["session length (min)"][9] == "1.000"
+    _, prog = _table(md, "trial", "G1 n", "G1 median (m)")
+    # best distances: G1 trial 1: 0.4 0.6, trial 2: 0.0 0.2; G2 trial 1: 0.0 0.5, trial 2: 0.0 0.35
+    assert prog == [("1", "2", "0.500", "0.450-0.550", "2", "0.250", "0.125-0.375"),
+                    ("2", "2", "0.100", "0.050-0.150", "2", "0.175", "0.087-0.262")]   # 0.0875, 0.2625 in binary
+    svg = (out / "figures" / "learning_progress.svg").read_text(encoding="utf-8")
+    assert "Gruppe 1 (n = 2)" in svg and "Gruppe 2 (n = 2)" in svg and "Durchgang" in svg
+    assert not (out / "figures" / "learning_progress.pdf").exists()
+    for name in ("executions", "trials", "participants"):
+        assert (out / "data" / f"{name}.csv").is_file() and (out / "data" / f"{name}.parquet").is_file()

@@ -85,7 +85,8 @@ def test_analysis_of_the_journals_matches_the_simulation(study, tmp_path):
         assert u["demonstration"] + u["demonstration_refused"] == sum(t["uses"]["demonstration"] for t in r["trials"])
     assert sum(total.values()) > 0 and total["speed"] > 0     # the tiny study did use meta-modalities
 
-    report = write_report(data, tmp_path / "report", n_resamples=1000).read_text()
+    report = write_report(data, tmp_path / "report", n_resamples=1000, bootstrap_resamples=999,
+                          formats=("png",)).read_text()
     usage_rows = dict(re.findall(r"^\| ([\w ()]+) \| [\d.]+ \| [\d.na/]+ \| (\d+) \|$", report, re.M))
     g2 = {m: 0 for m in MODALITY}
     for r in recs:

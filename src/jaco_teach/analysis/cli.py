@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Optional, Sequence
 
 from .effects import DEFAULT_RESAMPLES
+from .figures import FORMATS
 from .journals import JournalError
 from .labels import LANGUAGES
 from .questionnaire import META_MODALITIES, QuestionnaireError
@@ -40,6 +41,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                          "an error instead of a remark in the report")
     ap.add_argument("-o", "--out", type=Path, default=Path("study_report"), help="output folder (default study_report)")
     ap.add_argument("--lang", choices=LANGUAGES, default="en", help="language of the figures' labels (default en)")
+    ap.add_argument("--formats", default="png,pdf,svg", help="figure formats, comma-separated (default png,pdf,svg)")
     ap.add_argument("--seed", type=int, default=0, help="seed of Monte Carlo permutation tests and bootstraps")
     ap.add_argument("--resamples", type=int, default=100_000, help="Monte Carlo resamples when not exact")
     ap.add_argument("--bootstrap-resamples", type=int, default=DEFAULT_RESAMPLES,
@@ -53,6 +55,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     if a.resamples < 1 or a.exact_limit < 1 or a.bootstrap_resamples < 2:
         ap.error("--resamples and --exact-limit must be positive, --bootstrap-resamples at least 2")
     excl = tuple(m.strip() for m in a.sus_exclude.split(",") if m.strip())
+    formats = tuple(x.strip().lower() for x in a.formats.split(",") if x.strip())
+    if not formats or any(x not in FORMATS for x in formats):
+        ap.error(f"--formats: expected some of {list(FORMATS)}, got {a.formats!r}")
     bad = [m for m in excl if m not in META_MODALITIES]
     if bad:
         ap.error(f"--sus-exclude: unknown modality {bad}; expected some of {list(META_MODALITIES)}")
@@ -65,7 +70,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                   + "\n  ".join(problems), file=sys.stderr)
             return 2
         path = write_report(data, a.out, seed=a.seed, n_resamples=a.resamples, exact_limit=a.exact_limit,
-                            sus_exclude=excl, bootstrap_resamples=a.bootstrap_resamples, lang=a.lang,
+                            sus_exclude=excl, bootstrap_resamples=a.bootstrap_resamples, lang=a.lang, formats=formats,
                             progress=not a.no_progress)
     except (JournalError, QuestionnaireError) as exc:
         print(f"analyze_study: {exc}", file=sys.stderr)

@@ -40,7 +40,7 @@ EXECUTION_COLUMNS: Schema = {
     "held_back_s": ("float64", "s", "lengthening by late control cycles (a busy host), 0 when none"),
     "hit": ("boolean", "", "counted rows: the hit as counted (last hit mark, or the outcome without marks); "
                            "other rows: the execution's own outcome; NA = unknown"),
-    "hit_source": ("string", "", "experimenter | sim | outcome | unmarked (counted rows), outcome | empty (others)"),
+    "hit_source": ("string", "", "experimenter | sim | outcome | unmarked (counted rows); outcome or NA (others)"),
     "distance_m": ("float64", "m", "closest distance of the ball to the hole (NaN when not recorded)"),
     "rest_x_m": ("float64", "m", "where the ball stopped, base frame x (simulation only)"),
     "rest_y_m": ("float64", "m", "where the ball stopped, base frame y (simulation only)"),

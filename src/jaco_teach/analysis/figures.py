@@ -43,14 +43,18 @@ _METADATA = {"png": {"Software": None}, "pdf": {"CreationDate": None, "Producer"
              "svg": {"Date": None, "Creator": None}}
 
 
-def save(fig, stem: os.PathLike | str) -> List[Path]:
-    """Write ``fig`` as ``stem.png`` (150 dpi), ``stem.pdf`` and ``stem.svg``; close it; return the paths."""
+def save(fig, stem: os.PathLike | str, formats: Sequence[str] = FORMATS) -> List[Path]:
+    """Write ``fig`` as ``stem.png`` (150 dpi), ``stem.pdf`` and ``stem.svg`` (or the ``formats``
+    given); close it; return the paths."""
+    bad = [x for x in formats if x not in FORMATS]
+    if bad or not formats:
+        raise ValueError(f"figure formats must be some of {list(FORMATS)}, got {list(formats)}")
     s = Path(stem)
     s.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
     out = []
     with plt.rc_context(_RC):
-        for fmt in FORMATS:
+        for fmt in formats:
             p = s.with_name(s.name + "." + fmt)
             fig.savefig(p, dpi=_DPI, format=fmt, metadata=_METADATA[fmt])
             out.append(p)
@@ -64,7 +68,7 @@ def _figure(w: float, h: float):
 
 
 def hits_per_trial(percent: Mapping[int, Sequence[float]], n: Mapping[int, int], stem: os.PathLike | str,
-                   lang: str = "en") -> List[Path]:
+                   lang: str = "en", formats: Sequence[str] = FORMATS) -> List[Path]:
     """Percentage of participants hitting in each trial, one line per group.
 
     ``percent``: group (1|2) -> (T,) percentages for trials 1..T; ``n``: group -> participants.
@@ -81,11 +85,11 @@ def hits_per_trial(percent: Mapping[int, Sequence[float]], n: Mapping[int, int],
     ax.set_title(L.text("hits_title", lang))
     ax.grid(alpha=0.3)
     ax.legend(loc="best")
-    return save(fig, stem)
+    return save(fig, stem, formats)
 
 
 def learning_progress(distances: Mapping[int, np.ndarray], stem: os.PathLike | str,
-                      lang: str = "en") -> List[Path]:
+                      lang: str = "en", formats: Sequence[str] = FORMATS) -> List[Path]:
     """Median (line) and interquartile range (band) per trial of the ball-to-hole distance, per group.
 
     ``distances``: group -> (n_participants, T) metres, NaN where unknown (a trial not reached, a
@@ -116,7 +120,7 @@ def learning_progress(distances: Mapping[int, np.ndarray], stem: os.PathLike | s
     ax.grid(alpha=0.3)
     if drawn:
         ax.legend(loc="best")
-    return save(fig, stem)
+    return save(fig, stem, formats)
 
 
 def _ordered_colours(k: int):
@@ -125,7 +129,7 @@ def _ordered_colours(k: int):
 
 
 def ranking_distribution(dist: Mapping[str, Sequence[float]], n: Mapping[str, int], stem: os.PathLike | str,
-                         lang: str = "en") -> List[Path]:
+                         lang: str = "en", formats: Sequence[str] = FORMATS) -> List[Path]:
     """Stacked bars: for each modality the percentage of its rankings at position 1, 2, ...
 
     ``dist``: modality -> (positions,) percentages (each row sums to 100); ``n``: times ranked.
@@ -145,11 +149,11 @@ def ranking_distribution(dist: Mapping[str, Sequence[float]], n: Mapping[str, in
     ax.set_ylim(0, 100)
     ax.set_title(L.text("ranking_title", lang))
     ax.legend(bbox_to_anchor=(1.01, 1), loc="upper left", fontsize="small")
-    return save(fig, stem)
+    return save(fig, stem, formats)
 
 
 def reason_categories(counts: Mapping[str, Sequence[int]], stem: os.PathLike | str,
-                      lang: str = "en") -> List[Path]:
+                      lang: str = "en", formats: Sequence[str] = FORMATS) -> List[Path]:
     """Horizontal stacked bars: how often each reason category was given, split by the rank it
     justified (colours as :func:`ranking_distribution`). ``counts``: category -> (positions,)."""
     cats = list(counts)[::-1]              # largest first from the top
@@ -167,11 +171,11 @@ def reason_categories(counts: Mapping[str, Sequence[int]], stem: os.PathLike | s
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_title(L.text("reasons_title", lang))
     ax.legend(bbox_to_anchor=(1.01, 1), loc="upper left", fontsize="small")
-    return save(fig, stem)
+    return save(fig, stem, formats)
 
 
 def modality_usage(participants_pct: Mapping[str, float], interactions_pct: Mapping[str, float],
-                   uses: Mapping[str, int], n: int, stem: os.PathLike | str, lang: str = "en") -> List[Path]:
+                   uses: Mapping[str, int], n: int, stem: os.PathLike | str, lang: str = "en", formats: Sequence[str] = FORMATS) -> List[Path]:
     """Grouped bars per modality: % of the ``n`` participants who used it at least once (plain), %
     of all uses (hatched); ``uses``: counts, in the tick labels."""
     mods = list(participants_pct)
@@ -189,7 +193,7 @@ def modality_usage(participants_pct: Mapping[str, float], interactions_pct: Mapp
     ax.set_ylabel("%")
     ax.set_title(L.text("usage_title", lang, n=n))
     ax.legend(fontsize="small", loc="upper center", ncol=2)
-    return save(fig, stem)
+    return save(fig, stem, formats)
 
 
 def _boxes(ax, data: Sequence[np.ndarray], colours: Sequence[str]) -> None:
@@ -201,7 +205,7 @@ def _boxes(ax, data: Sequence[np.ndarray], colours: Sequence[str]) -> None:
 
 
 def sus_per_modality(scores: Mapping[str, Sequence[float]], stem: os.PathLike | str,
-                     lang: str = "en") -> List[Path]:
+                     lang: str = "en", formats: Sequence[str] = FORMATS) -> List[Path]:
     """Box plots of SUS scores (0..100) per modality, participants as dots, the mean as a diamond."""
     mods = [m for m in scores if len(scores[m])]
     fig, ax = _figure(8.5, 4.0)
@@ -215,11 +219,11 @@ def sus_per_modality(scores: Mapping[str, Sequence[float]], stem: os.PathLike | 
     ax.set_ylabel(L.text("sus_y", lang))
     ax.set_title(L.text("sus_title", lang))
     ax.grid(axis="y", alpha=0.3)
-    return save(fig, stem)
+    return save(fig, stem, formats)
 
 
 def per_group(values: Mapping[int, Sequence[float]], ylabel_key: str, title_key: str, stem: os.PathLike | str,
-              lang: str = "en") -> List[Path]:
+              lang: str = "en", formats: Sequence[str] = FORMATS) -> List[Path]:
     """Box plot and dots of one value per participant, one box per group (NaNs left out and not
     counted in n); for decision time and session length."""
     groups = sorted(values)
@@ -239,4 +243,4 @@ def per_group(values: Mapping[int, Sequence[float]], ylabel_key: str, title_key:
     ax.set_ylim(bottom=0)
     ax.set_title(L.text(title_key, lang), fontsize="medium")
     ax.grid(axis="y", alpha=0.3)
-    return save(fig, stem)
+    return save(fig, stem, formats)

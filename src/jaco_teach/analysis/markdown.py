@@ -41,6 +41,7 @@ def table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> List[str]:
 def figure_links(title: str, paths: Sequence, base) -> List[str]:
     """An image link to the PNG of ``paths`` (relative to ``base``) and plain links to the others."""
     rel = [str(x.relative_to(base)) for x in paths]
-    png = next(r for r in rel if r.endswith(".png"))
+    png = [r for r in rel if r.endswith(".png")]
     others = ", ".join(f"[{r.rsplit('.', 1)[1].upper()}]({r})" for r in rel if not r.endswith(".png"))
-    return [f"![{title}]({png})", "", f"Also as {others}.", ""]
+    out = [f"![{title}]({png[0]})", ""] if png else []
+    return out + ([f"{'Also as' if png else title.capitalize() + ':'} {others}.", ""] if others else [])

@@ -301,6 +301,12 @@ def decode(raw: bytes, path: str, encoding: Optional[str] = None) -> Tuple[str, 
     names the guess and shows the non-ASCII characters as read. With ``encoding`` (any Python codec
     name): that one, and a decoding error names the line.
     """
+    nul = raw.find(b"\x00")
+    if nul >= 0 and (encoding or "").lower().replace("-", "").replace("_", "")[:6] not in ("utf16", "utf32"):
+        what = "a ZIP file such as an Excel workbook (.xlsx)" if raw.startswith(b"PK\x03\x04") else "binary data"
+        raise QuestionnaireError(path, raw[:nul].count(b"\n") + 1, 0,
+                                 f"contains NUL bytes, so it is {what}, not a CSV text file; save it as CSV "
+                                 f"(or give --encoding utf-16 for a UTF-16 export)")
     if encoding is not None:
         try:
             codecs.lookup(encoding)

@@ -27,7 +27,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .journals import MAX_TRIALS, JournalError, Line, parse_lines
+from .journals import MAX_TRIALS, JournalError, Line, _short, parse_lines
 
 __all__ = ["USAGE_MODALITIES", "Participant", "JournalRecord", "read_journal", "participant_from_journal",
            "first_hit_movement", "first_hit_trial", "total_hits", "trials_with_hit",
@@ -160,7 +160,7 @@ def read_journal(text: str, path: str = "<journal>", *, initial_exploration: int
         if before_first and k == 0:
             k = 1
         if not 1 <= k <= trials:
-            raise ln.fail("trial", f"{ln.type} event in trial {k}; the session has trials 1..{trials}")
+            raise ln.fail("trial", f"{ln.type} event in trial {_short(k)}; the session has trials 1..{trials}")
         return k - 1
 
     def row(k: int) -> dict:
@@ -328,7 +328,7 @@ def _execution_rows(p: Participant, execs: List[dict], counted: Dict[Tuple[int, 
             if not p.marked[k, m]:
                 src = "unmarked"
         else:
-            hit, src, dist = o.get("hit"), ("outcome" if o else ""), o.get("distance", _NAN)
+            hit, src, dist = o.get("hit"), ("outcome" if o else None), o.get("distance", _NAN)
         row.update(hit=hit, hit_source=src, distance_m=dist, rest_x_m=o.get("rest_x", _NAN),
                    rest_y_m=o.get("rest_y", _NAN), contact=o.get("contact"),
                    exploration_level=tr.get("exploration"), preference=tr.get("preference"),

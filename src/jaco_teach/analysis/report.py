@@ -53,6 +53,7 @@ class _Ctx:
     boot: int
     lang: str
     by_group: Dict[int, List[R.Participant]]
+    formats: Sequence[str] = F.FORMATS
 
     def fig(self, name: str) -> Path:
         return self.fig_dir / name
@@ -162,7 +163,7 @@ def _hits(ctx: _Ctx, ps: List[R.Participant], T: int) -> List[str]:
 def _hits_per_trial(ctx: _Ctx, T: int) -> List[str]:
     bg = ctx.by_group
     pct = {g: R.percent_hitting_per_trial(bg[g]) for g in (1, 2) if bg[g]}
-    figs = F.hits_per_trial(pct, {g: len(bg[g]) for g in pct}, ctx.fig("hits_per_trial"), ctx.lang)
+    figs = F.hits_per_trial(pct, {g: len(bg[g]) for g in pct}, ctx.fig("hits_per_trial"), ctx.lang, ctx.formats)
     md = ["### Participants hitting in each trial (%)", ""] + ctx.links("hits per trial", figs)
     md += table(["trial"] + [f"Group {g} (%)" for g in pct],
                 [[k + 1] + [f(pct[g][k], 1) for g in pct] for k in range(T)])
@@ -181,7 +182,7 @@ def _progress(ctx: _Ctx, T: int) -> List[str]:
             m[index[pid], int(k) - 1] = d
         if ids:
             dist[g] = m
-    figs = F.learning_progress(dist, ctx.fig("learning_progress"), ctx.lang)
+    figs = F.learning_progress(dist, ctx.fig("learning_progress"), ctx.lang, ctx.formats)
     md = ["## Learning progress", "",
           "Per trial, the better of its two movements: the closest distance of the ball to the hole (m, 0 "
           "for a hit; the simulation's judge or the experimenter's hit mark records it, a hand mark without "
@@ -222,9 +223,9 @@ def _timing(ctx: _Ctx) -> List[str]:
     else:
         md += ["No group comparison: a group without values, or every value equal.", ""]
     figs = F.per_group(vals["decision_time_median_s"], "decision_y", "decision_title", ctx.fig("decision_time"),
-                       ctx.lang)
+                       ctx.lang, ctx.formats)
     md += ctx.links("decision time", figs)
-    figs = F.per_group(vals["session_length_min"], "length_y", "length_title", ctx.fig("session_length"), ctx.lang)
+    figs = F.per_group(vals["session_length_min"], "length_y", "length_title", ctx.fig("session_length"), ctx.lang, ctx.formats)
     md += ctx.links("session length", figs)
     return md
 
@@ -272,7 +273,7 @@ def _sus(ctx: _Ctx, ps: List[R.Participant], sus_exclude: Sequence[str]) -> List
                          ci(E.mean_ci(per_mod[m], n_resamples=ctx.boot, seed=ctx.seed)),
                          ci(E.median_ci(per_mod[m], n_resamples=ctx.boot, seed=ctx.seed))])
     md += table(["modality", "n", "mean", "SD", "median", "mean 95 % CI", "median 95 % CI"], rows)
-    figs = F.sus_per_modality({m: v for m, v in per_mod.items() if v}, ctx.fig("sus_per_modality"), ctx.lang)
+    figs = F.sus_per_modality({m: v for m, v in per_mod.items() if v}, ctx.fig("sus_per_modality"), ctx.lang, ctx.formats)
     md += ctx.links("SUS per modality", figs)
     mods = [m for m in META_MODALITIES if per_mod[m] and m not in sus_exclude]
     try:
@@ -312,7 +313,7 @@ def _ranking(ctx: _Ctx) -> List[str]:
     md += table(["modality", "n"] + [f"rank {i + 1}" for i in range(positions)],
                 [[L.modality(m), len(ranks[m])] + [f(v, 1) for v in dist[m]] for m in dist])
     figs = F.ranking_distribution(dist, {m: len(v) for m, v in ranks.items()}, ctx.fig("ranking_distribution"),
-                                  ctx.lang)
+                                  ctx.lang, ctx.formats)
     md += ctx.links("ranking distribution", figs)
     cats: Dict[str, List[int]] = {}
     for r in st.ranking:
@@ -323,7 +324,7 @@ def _ranking(ctx: _Ctx) -> List[str]:
         md += ["Reason categories by the rank they justified (counts), largest first.", ""]
         md += table(["category", "total"] + [f"rank {i + 1}" for i in range(positions)],
                     [[c, sum(v)] + v for c, v in ordered.items()])
-        figs = F.reason_categories(ordered, ctx.fig("reason_categories"), ctx.lang)
+        figs = F.reason_categories(ordered, ctx.fig("reason_categories"), ctx.lang, ctx.formats)
         md += ctx.links("reason categories", figs)
     return md
 
@@ -341,7 +342,7 @@ def _usage(ctx: _Ctx) -> List[str]:
                 [[L.modality(m), f(u.participants_pct[m], 2), f(u.interactions_pct[m], 2), u.uses[m]]
                  for m in R.USAGE_MODALITIES])
     figs = F.modality_usage(u.participants_pct, u.interactions_pct, u.uses, u.n_participants,
-                            ctx.fig("modality_usage"), ctx.lang)
+                            ctx.fig("modality_usage"), ctx.lang, ctx.formats)
     md += ctx.links("modality usage", figs)
     md += ["### Modality use and hits per trial (Spearman)", "",
            "All completed trials of Group 2 pooled; per trial, the uses of each modality (and the speed "
@@ -355,21 +356,24 @@ def _usage(ctx: _Ctx) -> List[str]:
 def write_report(data: Study, out_dir: Path, *, seed: int = 0, n_resamples: int = 100_000,
                  exact_limit: int = 200_000, sus_exclude: Sequence[str] = SUS_EXCLUDED_DEFAULT,
                  bootstrap_resamples: int = E.DEFAULT_RESAMPLES, lang: str = "en",
-                 progress: bool = False) -> Path:
+                 formats: Sequence[str] = F.FORMATS, progress: bool = False) -> Path:
     """Compute every measure, write the tables into ``out_dir/data``, draw the figures into
     ``out_dir/figures`` and write ``out_dir/report.md``; return the report's path.
 
     ``seed``: of every Monte Carlo permutation test and bootstrap; ``n_resamples``: Monte Carlo
     permutations when not exact (``exact_limit``); ``bootstrap_resamples``: per interval; ``lang``:
-    en | de, the figures' labels; ``progress``: a bar on stderr.
+    en | de, the figures' labels; ``formats``: of the figures (png, pdf, svg); ``progress``: a bar on
+    stderr.
     """
-    L.text("trial", lang)                      # an unknown language fails before any work
+    L.text("trial", lang)                      # an unknown language or format fails before any work
+    if not formats or any(x not in F.FORMATS for x in formats):
+        raise ValueError(f"figure formats must be some of {list(F.FORMATS)}, got {list(formats)}")
     out_dir = Path(out_dir)
     fig_dir = out_dir / "figures"
     fig_dir.mkdir(parents=True, exist_ok=True)
     ps = sorted(data.participants, key=lambda q: (q.group, q.participant))
     ctx = _Ctx(data, out_dir, fig_dir, seed, n_resamples, exact_limit, bootstrap_resamples, lang,
-               {g: [q for q in ps if q.group == g] for g in (1, 2)})
+               {g: [q for q in ps if q.group == g] for g in (1, 2)}, tuple(formats))
     T = ps[0].trials
     bar = None
     if progress:
