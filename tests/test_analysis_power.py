@@ -96,3 +96,15 @@ def test_outputs(tmp_path):
     md = (tmp_path / "power.md").read_text()
     assert "| 2 | 3 |" in md and "| 3 | 3 |" in md and "seeds 5..7" in md
     assert "more hits in Group 2" in (tmp_path / "power.svg").read_text()
+
+
+def test_a_stopped_run_resumes_from_its_checkpoint(tmp_path):
+    ck = tmp_path / "ck.jsonl"
+    full = P.run_power(TINY, jobs=1, progress=False, checkpoint=ck)
+    lines = ck.read_text().split("\n")
+    assert len(lines) == 1 + 3 + 1                      # settings, three studies, the final newline
+    ck.write_text("\n".join(lines[:3]) + '\n{"seed": 7, "ro')   # two studies kept, then a torn line
+    again = P.run_power(TINY, jobs=1, progress=False, checkpoint=ck)
+    assert again.rows == full.rows and "2 studies from the checkpoint" in again.where
+    with pytest.raises(P.PowerError, match="other settings"):
+        P.run_power(P.PowerConfig(ns=(2,), studies=1, n_trials=3), jobs=1, progress=False, checkpoint=ck)

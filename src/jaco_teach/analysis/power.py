@@ -24,6 +24,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import contextlib
 import hashlib
+import json
 import multiprocessing as mp
 import os
 import sys
@@ -190,11 +191,49 @@ def _bar(total: int, progress: bool):
     return tqdm(total=total, desc="studies", unit="study", file=sys.stderr)
 
 
-def _collect(futures, completed: Callable, bar) -> List[dict]:
+class _Checkpoint:
+    """Every finished study's rows appended to a JSON-lines file as it arrives, so that a run stopped
+    part-way (a shared machine, a lost cluster) resumes where it was: the first line records the
+    settings, each further line one study; a torn last line is ignored."""
+
+    def __init__(self, path: Optional[Path], cfg: PowerConfig) -> None:
+        self.path = path
+        self.done: Dict[int, List[dict]] = {}
+        if path is None:
+            return
+        head = json.dumps({"power_checkpoint": 1, "config": config_record(cfg)}, sort_keys=True)
+        if path.exists():
+            lines = path.read_text(encoding="utf-8").split("\n")
+            if lines[0] != head:
+                raise PowerError(f"{path} holds studies of other settings; delete it (or give another output "
+                                 f"folder) to start afresh")
+            for raw in lines[1:]:
+                try:
+                    rec = json.loads(raw)
+                except ValueError:
+                    continue            # the torn last line of an interrupted run
+                if isinstance(rec, dict) and isinstance(rec.get("rows"), list):
+                    self.done[int(rec["seed"])] = rec["rows"]
+            text = "\n".join([head] + [json.dumps({"seed": k, "rows": v}) for k, v in sorted(self.done.items())])
+            path.write_text(text + "\n", encoding="utf-8")       # drops a torn tail before appending
+        else:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(head + "\n", encoding="utf-8")
+
+    def add(self, rows: List[dict]) -> None:
+        if self.path is not None and rows:
+            with open(self.path, "a", encoding="utf-8") as fh:
+                fh.write(json.dumps({"seed": rows[0]["seed"], "rows": rows}) + "\n")
+                fh.flush()
+
+
+def _collect(futures, completed: Callable, bar, ckpt: "_Checkpoint") -> List[dict]:
     rows: List[dict] = []
     try:
         for fut in completed(futures):
-            rows += fut.result()
+            got = fut.result()
+            ckpt.add(got)
+            rows += got
             if bar is not None:
                 bar.update(1)
     finally:
@@ -221,17 +260,22 @@ def _check_workers(client, cfg: PowerConfig) -> Dict[str, Dict[str, str]]:
 
 
 def run_power(cfg: PowerConfig, *, jobs: Optional[int] = None, scheduler: Any = None,
-              progress: bool = True, connect_timeout: float = 30.0) -> PowerRun:
+              progress: bool = True, connect_timeout: float = 30.0,
+              checkpoint: Optional[os.PathLike] = None) -> PowerRun:
     """Run ``cfg.studies`` studies and summarise them (see the module docstring).
 
     ``jobs``: local processes (None = all cores, 1 = in this process); ``scheduler``: a Dask scheduler
     address (``tcp://HOST:8786``), ``local:N`` (a :func:`local_cluster` of N workers, to try the
     Dask path on one machine) or a ``distributed.Client``; it overrides ``jobs``;
-    ``connect_timeout``: seconds to wait for the scheduler.
+    ``connect_timeout``: seconds to wait for the scheduler; ``checkpoint``: a JSON-lines file that
+    keeps every finished study, and whose studies are not run again (same settings only).
     """
     cfg.check()
-    seeds = list(range(cfg.seed, cfg.seed + cfg.studies))
-    bar = _bar(len(seeds), progress)
+    ckpt = _Checkpoint(Path(checkpoint) if checkpoint is not None else None, cfg)
+    seeds = [s for s in range(cfg.seed, cfg.seed + cfg.studies) if s not in ckpt.done]
+    bar = _bar(cfg.studies, progress)
+    if bar is not None and ckpt.done:
+        bar.update(len(ckpt.done))
     workers: Dict[str, Dict[str, str]] = {}
     cluster = None
     if isinstance(scheduler, str) and scheduler.startswith("local:"):
@@ -255,7 +299,7 @@ def run_power(cfg: PowerConfig, *, jobs: Optional[int] = None, scheduler: Any = 
             workers = _check_workers(client, cfg)
             where = f"Dask scheduler {client.scheduler.address} ({len(workers)} workers)"
             futures = client.map(study_rows, seeds, cfg=cfg, pure=False)
-            rows = _collect(futures, as_completed, bar)
+            rows = _collect(futures, as_completed, bar, ckpt)
         finally:
             if own:
                 client.close()
@@ -264,7 +308,9 @@ def run_power(cfg: PowerConfig, *, jobs: Optional[int] = None, scheduler: Any = 
     elif jobs == 1:
         rows = []
         for s in seeds:
-            rows += study_rows(s, cfg)
+            got = study_rows(s, cfg)
+            ckpt.add(got)
+            rows += got
             if bar is not None:
                 bar.update(1)
         if bar is not None:
@@ -273,8 +319,11 @@ def run_power(cfg: PowerConfig, *, jobs: Optional[int] = None, scheduler: Any = 
     else:
         jobs = max(1, jobs or os.cpu_count() or 1)
         with cf.ProcessPoolExecutor(jobs, mp_context=mp.get_context("fork")) as pool:
-            rows = _collect([pool.submit(study_rows, s, cfg) for s in seeds], cf.as_completed, bar)
+            rows = _collect([pool.submit(study_rows, s, cfg) for s in seeds], cf.as_completed, bar, ckpt)
         where = f"{jobs} local processes"
+    if ckpt.done:
+        where += f" ({len(ckpt.done)} studies from the checkpoint {checkpoint})"
+    rows += [r for got in ckpt.done.values() for r in got]
     rows.sort(key=lambda r: (r["n"], r["seed"]))
     return PowerRun(cfg, rows, summarise(rows, cfg.alpha), where, workers)
 

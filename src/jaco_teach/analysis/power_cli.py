@@ -146,6 +146,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("-o", "--out", type=Path, default=Path("results/power"), help="output folder")
     ap.add_argument("--lang", choices=L.LANGUAGES, default="en", help="language of the figure")
     ap.add_argument("--formats", default="png,pdf,svg", help="figure formats (default png,pdf,svg)")
+    ap.add_argument("--fresh", action="store_true",
+                    help="start afresh instead of resuming from OUT/power_checkpoint.jsonl")
     ap.add_argument("--no-progress", action="store_true")
     a = ap.parse_args(argv)
     try:
@@ -166,9 +168,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             return 2
         name = str(a.learner_config)
     cfg = PowerConfig(ns, a.studies, a.seed, a.trials, text, name, a.alpha, a.resamples, a.exact_limit)
+    ckpt = a.out / "power_checkpoint.jsonl"
+    if a.fresh and ckpt.exists():
+        ckpt.unlink()
     t0 = time.monotonic()
     try:
-        run = run_power(cfg, jobs=a.jobs or None, scheduler=a.scheduler, progress=not a.no_progress)
+        run = run_power(cfg, jobs=a.jobs or None, scheduler=a.scheduler, progress=not a.no_progress,
+                        checkpoint=ckpt)
     except PowerError as exc:
         print(f"power_analysis: {exc}", file=sys.stderr)
         return 2
