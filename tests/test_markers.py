@@ -105,3 +105,17 @@ def test_the_node_converts_specs_to_visualization_msgs(parts):
     assert gone.action == vm.Marker.DELETE
     text = node.to_msg(M.trial_text(1, 40, "idle", 0, parts.task), stamp=None)
     assert text.type == vm.Marker.TEXT_VIEW_FACING and text.text == "Durchgang 1 von 40" and text.pose.orientation.w == 1
+
+
+def test_the_stick_figure_arm(parts):
+    q = np.asarray(parts.task.swing_joints[0], float)
+    pts = M.arm_points(q, parts.arm, parts.task.club_head)
+    assert pts.shape == (len(M.ARM_LINKS) + 1, 3)
+    assert np.allclose(pts[0], 0.0)                                   # the base frame's origin
+    assert np.allclose(pts[-2], parts.arm.fk(q)[:3, 3])               # the end effector
+    # the club head is the club_head point of config/task.yaml, 0.30 m from the end effector
+    assert np.linalg.norm(pts[-1] - pts[-2]) == pytest.approx(np.linalg.norm(parts.task.club_head))
+    specs = M.arm_markers(q, parts.arm, parts.task.club_head)
+    assert [s.kind for s in specs[:2]] == ["line_strip", "line_strip"] and len(specs) == 2 + len(M.ARM_LINKS)
+    with pytest.raises(ValueError, match="6 finite"):
+        M.arm_points([0.0] * 5, parts.arm, parts.task.club_head)

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Convert an X window dump (``xwd -root``, 24/32-bit TrueColor ZPixmap) to PNG, optionally cropped.
+"""Convert an X window dump (``xwd -root``, TrueColor ZPixmap of 24 or 32 bits per pixel) to PNG,
+optionally cropped.
 
 Debian's Pillow has no XWD reader and ImageMagick is a large dependency for one screenshot, so this
 reads the format itself: a header of 25 big-endian CARD32 fields, the window name, the colour map
@@ -20,17 +21,19 @@ def read_xwd(path: str) -> np.ndarray:
     (header_size, version, fmt, depth, width, height, _xoff, byte_order, _unit, _bit_order, _pad,
      bits_per_pixel, bytes_per_line, visual_class, red_mask, green_mask, blue_mask, _bits_rgb, _cmap_entries,
      ncolors, *_rest) = struct.unpack(">25I", data[:100])
-    # Xvfb at depth 24 reports 24 bits per pixel but stores 4 bytes each: trust bytes_per_line
-    if version != 7 or fmt != 2 or bits_per_pixel not in (24, 32) or bytes_per_line < 4 * width \
+    bpp = bits_per_pixel // 8            # xwd packs depth-24 dumps in 3 bytes per pixel, rows padded
+    if version != 7 or fmt != 2 or bits_per_pixel not in (24, 32) or bytes_per_line < bpp * width \
             or visual_class not in (4, 5):
         raise ValueError(f"unsupported XWD layout: version {version}, format {fmt}, {bits_per_pixel} bpp, "
                          f"visual class {visual_class}")
     start = header_size + 12 * ncolors
     rows = np.frombuffer(data[start:start + bytes_per_line * height], dtype=np.uint8).reshape(height, bytes_per_line)
-    px = rows[:, :4 * width].reshape(height, width, 4)
-    word = px.astype(np.uint32)
-    value = (word[..., 0] | word[..., 1] << 8 | word[..., 2] << 16 | word[..., 3] << 24) if byte_order == 0 else \
-        (word[..., 3] | word[..., 2] << 8 | word[..., 1] << 16 | word[..., 0] << 24)
+    px = rows[:, :bpp * width].reshape(height, width, bpp).astype(np.uint32)
+    if byte_order == 1:                 # MSBFirst
+        px = px[..., ::-1]
+    value = np.zeros((height, width), np.uint32)
+    for k in range(bpp):
+        value |= px[..., k] << (8 * k)
 
     def channel(mask: int) -> np.ndarray:
         shift = (mask & -mask).bit_length() - 1

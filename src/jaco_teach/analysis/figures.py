@@ -175,7 +175,8 @@ def reason_categories(counts: Mapping[str, Sequence[int]], stem: os.PathLike | s
 
 
 def modality_usage(participants_pct: Mapping[str, float], interactions_pct: Mapping[str, float],
-                   uses: Mapping[str, int], n: int, stem: os.PathLike | str, lang: str = "en", formats: Sequence[str] = FORMATS) -> List[Path]:
+                   uses: Mapping[str, int], n: int, stem: os.PathLike | str, lang: str = "en",
+                   formats: Sequence[str] = FORMATS) -> List[Path]:
     """Grouped bars per modality: % of the ``n`` participants who used it at least once (plain), %
     of all uses (hatched); ``uses``: counts, in the tick labels."""
     mods = list(participants_pct)

@@ -290,7 +290,7 @@ def run_power(cfg: PowerConfig, *, jobs: Optional[int] = None, scheduler: Any = 
         from distributed import Client, as_completed
         own = not isinstance(scheduler, Client) or cluster is not None
         try:
-            client = Client(scheduler, timeout=f"{connect_timeout}s") if not isinstance(scheduler, Client) else scheduler
+            client = scheduler if isinstance(scheduler, Client) else Client(scheduler, timeout=f"{connect_timeout}s")
         except (OSError, TimeoutError) as exc:
             if bar is not None:
                 bar.close()

@@ -218,7 +218,8 @@ def _rows(text: str, path: str, columns: Sequence[str], errors: _Errors) -> List
             ok = True
             for i, (name, f) in enumerate(zip(header, fields), 1):
                 if not name and f.strip():
-                    errors.add(QuestionnaireError(path, line, i, f"value {f.strip()[:40]!r} in a column without a name"))
+                    errors.add(QuestionnaireError(path, line, i,
+                                                  f"value {f.strip()[:40]!r} in a column without a name"))
                     ok = False
             if ok:
                 out.append((line, {name: _Cell(path, line, i, name, f)

@@ -8,7 +8,6 @@ satisfaction, SUS, ranking, modality usage. The prose is English; ``lang`` sets 
 """
 from __future__ import annotations
 
-import math
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -195,8 +194,8 @@ def _progress(ctx: _Ctx, T: int) -> List[str]:
         for g in (1, 2):
             col = dist.get(g, np.full((0, T), np.nan))[:, k]
             col = col[np.isfinite(col)]
-            row += [col.size, f(float(np.median(col)), 3) if col.size else "n/a",
-                    f"{f(float(np.percentile(col, 25)), 3)}-{f(float(np.percentile(col, 75)), 3)}" if col.size else "n/a"]
+            q25, q50, q75 = np.percentile(col, (25, 50, 75)) if col.size else (np.nan,) * 3
+            row += [col.size, f(float(q50), 3), f"{f(float(q25), 3)}-{f(float(q75), 3)}" if col.size else "n/a"]
         rows.append(row)
     md += table(["trial", "G1 n", "G1 median (m)", "G1 IQR (m)", "G2 n", "G2 median (m)", "G2 IQR (m)"], rows)
     return md
@@ -225,7 +224,8 @@ def _timing(ctx: _Ctx) -> List[str]:
     figs = F.per_group(vals["decision_time_median_s"], "decision_y", "decision_title", ctx.fig("decision_time"),
                        ctx.lang, ctx.formats)
     md += ctx.links("decision time", figs)
-    figs = F.per_group(vals["session_length_min"], "length_y", "length_title", ctx.fig("session_length"), ctx.lang, ctx.formats)
+    figs = F.per_group(vals["session_length_min"], "length_y", "length_title", ctx.fig("session_length"),
+                       ctx.lang, ctx.formats)
     md += ctx.links("session length", figs)
     return md
 
@@ -273,7 +273,8 @@ def _sus(ctx: _Ctx, ps: List[R.Participant], sus_exclude: Sequence[str]) -> List
                          ci(E.mean_ci(per_mod[m], n_resamples=ctx.boot, seed=ctx.seed)),
                          ci(E.median_ci(per_mod[m], n_resamples=ctx.boot, seed=ctx.seed))])
     md += table(["modality", "n", "mean", "SD", "median", "mean 95 % CI", "median 95 % CI"], rows)
-    figs = F.sus_per_modality({m: v for m, v in per_mod.items() if v}, ctx.fig("sus_per_modality"), ctx.lang, ctx.formats)
+    figs = F.sus_per_modality({m: v for m, v in per_mod.items() if v}, ctx.fig("sus_per_modality"), ctx.lang,
+                              ctx.formats)
     md += ctx.links("SUS per modality", figs)
     mods = [m for m in META_MODALITIES if per_mod[m] and m not in sus_exclude]
     try:

@@ -1,16 +1,18 @@
 """The RViz marker node: what the robot is about to do, and what the ball did.
 
-Subscribes to the teach node's latched state (``<teach_ns>/state``, jaco_teach/SessionState) and its
-outcomes (``<teach_ns>/outcome``, jaco_teach/MovementOutcome); publishes
+Subscribes to the teach node's latched state (``<teach_ns>/state``, jaco_teach/SessionState), its
+outcomes (``<teach_ns>/outcome``, jaco_teach/MovementOutcome) and ``/joint_states``; publishes
 ``visualization_msgs/MarkerArray`` on ``~markers`` (latched): the table, hole and ball, the two
-proposed club-head paths, the ball's path after each execution and the trial as text. Every marker is
+proposed club-head paths, the ball's path after each execution, the trial as text, and the arm as a
+stick figure (the URDF has no visual geometry for RViz's RobotModel to draw). Every marker is
 built by the ROS-free ``study.markers``; this node only converts and publishes. The pair's weights
 come from the session's journal (``SessionState.journal_path``), read as it grows, so RViz must run
 where the journal can be read (the lab machine).
 
 Parameters (private): ~teach_ns (default /teach), ~lang (de | en; empty = the session's),
 ~learner_config (learner YAML, empty = config/learner.yaml: must be the teach node's, whose ProMP
-settings turn weights into movements), ~max_points (points per path, default 200).
+settings turn weights into movements), ~max_points (points per path, default 200), ~arm_rate (Hz of
+the stick-figure arm, default 15; 0 = none).
 """
 from __future__ import annotations
 
@@ -43,8 +45,13 @@ class MarkersNode:
             self.parts = default_parts()
         self.lang_param = str(rospy.get_param("~lang", "") or "")
         self.max_points = int(rospy.get_param("~max_points", 200))
+        rate = float(rospy.get_param("~arm_rate", 15.0))
+        self.arm_period = 1.0 / rate if rate > 0 else None
+        self.last_arm = 0.0
+        self.joint_names = list(self.parts.arm.joint_names)
         ns = str(rospy.get_param("~teach_ns", "/teach")).rstrip("/")
-        self.lock = threading.Lock()
+        self.lock = threading.RLock()
+        self.current: dict = {}
         self.tail: Optional[M.JournalTail] = None
         self.pair_id = -1
         self.trial = -1
@@ -55,6 +62,9 @@ class MarkersNode:
         self.publish(M.scene_markers(self.parts.task))
         rospy.Subscriber(f"{ns}/state", SessionState, self.on_state, queue_size=5)
         rospy.Subscriber(f"{ns}/outcome", MovementOutcome, self.on_outcome, queue_size=20)
+        if self.arm_period is not None:
+            from sensor_msgs.msg import JointState
+            rospy.Subscriber("/joint_states", JointState, self.on_joints, queue_size=1)
 
     def lang(self) -> str:
         lang = self.lang_param or (self.state.lang if self.state is not None else "de")
@@ -81,15 +91,27 @@ class MarkersNode:
         return m
 
     def publish(self, specs) -> None:
-        stamp = rospy.Time.now()
-        self.pub.publish(self.MarkerArray(markers=[self.to_msg(s, stamp) for s in specs]))
+        # The topic is latched and a latch keeps only the last message, so every message carries the
+        # whole picture (a RViz started later sees everything), plus this update's deletions.
+        with self.lock:
+            deletes = []
+            for s in specs:
+                if s.kind == "delete":
+                    if self.current.pop((s.ns, s.id), None) is not None:
+                        deletes.append(s)
+                else:
+                    self.current[(s.ns, s.id)] = s
+            stamp = rospy.Time.now()
+            msgs = [self.to_msg(s, stamp) for s in deletes + list(self.current.values())]
+        self.pub.publish(self.MarkerArray(markers=msgs))
 
     # ---------------------------------------------------------------- callbacks
     def on_state(self, st) -> None:
         M = self.M
         with self.lock:
             self.state = st
-            specs = [M.trial_text(int(st.trial), int(st.n_trials), st.phase, int(st.playing), self.parts.task, self.lang())]
+            specs = [M.trial_text(int(st.trial), int(st.n_trials), st.phase, int(st.playing), self.parts.task,
+                                  self.lang())]
             if st.journal_path and (self.tail is None or self.tail.path != st.journal_path):
                 self.tail = M.JournalTail(st.journal_path)
             if int(st.trial) != self.trial:
@@ -108,6 +130,21 @@ class MarkersNode:
                 elif st.pair_id < 0:
                     self.pair_id = -1
             specs += M.pair_markers(self.paths, int(st.playing), self.lang())
+        self.publish(specs)
+
+    def on_joints(self, js) -> None:
+        now = rospy.get_time()
+        if now - self.last_arm < self.arm_period:
+            return
+        index = {n: i for i, n in enumerate(js.name)}
+        if not all(n in index for n in self.joint_names):
+            return
+        self.last_arm = now
+        q = [js.position[index[n]] for n in self.joint_names]
+        try:
+            specs = self.M.arm_markers(q, self.parts.arm, self.parts.task.club_head)
+        except ValueError:
+            return
         self.publish(specs)
 
     def on_outcome(self, o) -> None:

@@ -24,8 +24,9 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-__all__ = ["FRAME", "MOVEMENT_COLOURS", "MarkerSpec", "club_head_path", "scene_markers", "pair_markers",
-           "ball_path_markers", "trial_text", "clear_ball_paths", "JournalTail"]
+__all__ = ["FRAME", "MOVEMENT_COLOURS", "ARM_LINKS", "MarkerSpec", "club_head_path", "arm_points",
+           "arm_markers", "scene_markers", "pair_markers", "ball_path_markers", "trial_text", "clear_ball_paths",
+           "JournalTail"]
 
 FRAME = "j2n6s300_link_base"
 
@@ -58,6 +59,11 @@ class MarkerSpec:
     frame: str = FRAME
 
 
+ARM_LINKS = ("j2n6s300_link_base", "j2n6s300_link_1", "j2n6s300_link_2", "j2n6s300_link_3", "j2n6s300_link_4",
+             "j2n6s300_link_5", "j2n6s300_link_6", "j2n6s300_end_effector")
+"""The frames the stick-figure arm joins, base to end effector (urdf/j2n6s300.urdf)."""
+
+
 def _words(lang: str) -> Dict[str, str]:
     return _WORDS.get(lang, _WORDS["en"])
 
@@ -75,6 +81,33 @@ def club_head_path(weights: np.ndarray, model, arm, club_head: Sequence[float], 
         idx = np.unique(np.round(np.linspace(0, head.shape[0] - 1, max_points)).astype(int))
         head = head[idx]
     return head
+
+
+def arm_points(q: Sequence[float], arm, club_head: Sequence[float]) -> np.ndarray:
+    """(len(ARM_LINKS) + 1, 3) m: the origins of :data:`ARM_LINKS` for joints ``q`` (6,) rad, then the
+    club head (3,) m in the end-effector frame, all in the base frame."""
+    q = np.asarray(q, float)
+    if q.shape != (6,) or not np.isfinite(q).all():
+        raise ValueError(f"joints must be 6 finite angles, got shape {q.shape}")
+    # the base link is the kinematic chain's root: its origin is the frame's
+    pts = [np.zeros(3)] + [np.asarray(arm.fk(q, link))[:3, 3] for link in ARM_LINKS[1:]]
+    pts.append(np.asarray(arm.point_batch(q[None, :], np.asarray(club_head, float)))[0])
+    return np.vstack(pts)
+
+
+def arm_markers(q: Sequence[float], arm, club_head: Sequence[float]) -> List[MarkerSpec]:
+    """A stick figure of the arm at ``q``: a grey line through the joint frames, a sphere at each, and
+    the putter from the end effector to the club head (the shipped URDF has no visual geometry, so
+    RViz's RobotModel alone draws nothing)."""
+    pts = arm_points(q, arm, club_head)
+    out = [MarkerSpec("arm", 0, "line_strip", points=pts[:-1], scale=(0.045, 0.0, 0.0), colour=(0.62, 0.64, 0.68, 1.0)),
+           MarkerSpec("arm", 1, "line_strip", points=pts[-2:], scale=(0.015, 0.0, 0.0), colour=(0.85, 0.85, 0.88, 1.0))]
+    out += [MarkerSpec("arm_joint", i, "sphere", position=tuple(float(v) for v in p), scale=(0.06, 0.06, 0.06),
+                       colour=(0.3, 0.32, 0.36, 1.0)) for i, p in enumerate(pts[1:-1])]
+    head = pts[-1]
+    out.append(MarkerSpec("arm_joint", len(pts), "sphere", position=tuple(float(v) for v in head),
+                          scale=(0.035, 0.035, 0.035), colour=(0.85, 0.85, 0.88, 1.0)))
+    return out
 
 
 def scene_markers(task) -> List[MarkerSpec]:
@@ -146,9 +179,8 @@ def trial_text(trial: int, n_trials: int, phase: str, playing: int, task, lang: 
         if playing in (1, 2):
             what = w["playing"].format(m=playing)
         line = w["trial"].format(k=trial, n=n_trials) + (f" · {what}" if what else "")
-    xmin, xmax, ymin, ymax = task.table_extent
-    return MarkerSpec("trial", 0, "text", position=((task.ball[0] + task.hole[0]) / 2, (task.ball[1] + task.hole[1]) / 2,
-                                                    float(task.table_z) + 0.75),
+    mid = ((task.ball[0] + task.hole[0]) / 2, (task.ball[1] + task.hole[1]) / 2, float(task.table_z) + 0.75)
+    return MarkerSpec("trial", 0, "text", position=mid,
                       scale=(0.0, 0.0, 0.08), colour=(1.0, 1.0, 1.0, 1.0), text=line)
 
 
