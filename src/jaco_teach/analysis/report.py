@@ -117,8 +117,8 @@ def _quality(ctx: _Ctx, ps: List[R.Participant]) -> List[str]:
         md += ["No questionnaire file given.", ""]
     for chk in st.checks:
         found = chk.lines()
-        md += [f"- **{chk.kind}** (`{chk.path}`): " + ("every expected participant has a row and every row a "
-                                                      "journal" if not found else "")]
+        md += [f"- **{chk.kind}** (`{chk.path}`):" + (" every expected participant has a row and every row a "
+                                                     "journal" if not found else "")]
         md += [f"  - {line}" for line in found]
     md += ["", "Expected: a satisfaction row for every journal, SUS rows and a ranking for every Group 2 "
            "journal. Rows of ids without a journal are not counted (their group cannot be checked); "
