@@ -38,7 +38,8 @@ class Study:
     group, id); ``satisfaction``, ``sus``, ``ranking``: questionnaire rows of participants with a
     journal (rows of unknown ids are listed in ``checks`` and left out); ``sources``: input paths;
     ``executions``, ``trials``, ``per_participant``: the tidy tables; ``checks``: questionnaire vs
-    journal findings per file; ``notes``: data-quality remarks about the inputs (encoding guesses).
+    journal findings per file; ``notes``: data-quality remarks about the inputs (encoding guesses);
+    ``session_s``: participant -> (session length, time paused), seconds.
     """
     participants: List[R.Participant]
     satisfaction: List[SatisfactionRow] = field(default_factory=list)
