@@ -39,7 +39,8 @@ pybind11_add_module(kinova_kdl_ext
   cpp/kinova_kdl_ext/module.cpp
   cpp/kinova_kdl_ext/arm_model.cpp
   cpp/kinova_kdl_ext/ik.cpp
-  cpp/kinova_kdl_ext/promp.cpp)
+  cpp/kinova_kdl_ext/promp.cpp
+  cpp/kinova_kdl_ext/timing.cpp)
 target_include_directories(kinova_kdl_ext PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 target_link_libraries(kinova_kdl_ext PRIVATE ${orocos_kdl_LIBRARIES})
 target_compile_options(kinova_kdl_ext PRIVATE -Wall -Wextra -O2)

@@ -52,6 +52,91 @@ def promp_fit(t, pos, n_basis, sigma, ridge):
 
 
 # ----------------------------------------------------------------------------- Kinova DH model
+# ----------------------------------------------------------------------------- timing kernel
+def _first_crossing(coeffs, lo, g, a):
+    # Smallest root >= lo (1 - 1e-9) of the quadratic after which |g| passes a, clamped to lo; else inf.
+    c = np.asarray(coeffs, float)
+    if c[0] == 0.0:
+        roots = [] if c[1] == 0.0 else [-c[2] / c[1]]
+    else:
+        disc = c[1] ** 2 - 4.0 * c[0] * c[2]
+        if disc < 0.0:
+            roots = []
+        else:
+            q = -0.5 * (c[1] + math.copysign(math.sqrt(disc), c[1]))
+            roots = [q / c[0], c[2] / q] if q != 0.0 else [0.0]
+    for r in sorted(roots):
+        if r >= lo * (1.0 - 1e-9) and abs(g(max(r, lo) * (1.0 + 1e-7))) > a:
+            return max(r, lo)
+    return math.inf
+
+
+def rate_ceiling(t, q, qd, vmax, vseg, amax, s_max):
+    """Reference of ``kinova_kdl_ext.rate_ceiling``: (rate (N-1,), cause (N-1,), joint (N-1,))."""
+    t, q, qd = (np.asarray(x, float) for x in (t, q, qd))
+    n, nj = q.shape
+    d = np.diff(t)
+    p = np.diff(q, axis=0) / d[:, None]
+    shade = 1.0 - 1e-9
+    with np.errstate(divide="ignore"):
+        lim = np.where(np.abs(qd) > 0, vmax * shade / np.abs(qd), np.inf)
+        seg = np.where(np.abs(p) > 0, vseg * shade / np.abs(p), np.inf)
+    per_joint = np.minimum(np.minimum(lim[:-1], lim[1:]), seg)
+    vel = per_joint.min(axis=1)
+    rate = np.where(vel < s_max, vel, s_max)
+    cause = np.where(vel < s_max, 1, 0)
+    joint = np.where(vel < s_max, per_joint.argmin(axis=1), -1)
+    if amax is None or n < 3:
+        return rate, cause, joint
+    A = np.asarray(amax, float) * shade
+    for i in range(1, n - 1):
+        dp = np.abs(p[i] - p[i - 1])
+        with np.errstate(divide="ignore"):
+            kc2 = np.where(dp > 0, A * 0.5 * (d[i] + d[i - 1]) / dp, np.inf)
+        kc = math.sqrt(kc2.min())
+        if rate[i - 1] > kc and rate[i] > kc:
+            s = i - 1 if rate[i - 1] < rate[i] else i
+            rate[s], cause[s], joint[s] = kc, 2, int(kc2.argmin())
+
+    def bound(i, fixed, forward):
+        # Largest value of the other rate of pair (i-1, i) that keeps every joint within A.
+        best, bj = math.inf, -1
+        Dp, Dn = d[i - 1], d[i]
+        for j in range(nj):
+            Pn, Pp = p[i, j], p[i - 1, j]
+            for sg in (1.0, -1.0):
+                if forward:
+                    x = fixed
+                    g = lambda s: 2 * x * s * (Pn * s - Pp * x) / (Dp * s + Dn * x)  # noqa: E731
+                    co = (2 * x * Pn, -(2 * x * x * Pp + sg * A[j] * Dp), -sg * A[j] * Dn * x)
+                else:
+                    y = fixed
+                    g = lambda s: 2 * s * y * (Pn * y - Pp * s) / (Dp * y + Dn * s)  # noqa: E731
+                    co = (-2 * y * Pp, 2 * y * y * Pn - sg * A[j] * Dn, -sg * A[j] * Dp * y)
+                r = _first_crossing(co, fixed, g, A[j])
+                if r < best:
+                    best, bj = r, j
+        return best, bj
+
+    for _ in range(100):
+        changed = False
+        for i in range(1, n - 1):
+            if rate[i] > rate[i - 1]:
+                b, j = bound(i, rate[i - 1], True)
+                if rate[i] > b:
+                    rate[i], cause[i], joint[i], changed = b, 2, j, True
+        for i in range(n - 2, 0, -1):
+            if rate[i - 1] > rate[i]:
+                b, j = bound(i, rate[i], False)
+                if rate[i - 1] > b:
+                    rate[i - 1], cause[i - 1], joint[i - 1], changed = b, 2, j, True
+        if not changed:
+            break
+    else:
+        rate[:] = rate.min()
+    return rate, cause, joint
+
+
 def kinova_dh_fk(q: np.ndarray) -> np.ndarray:
     """End-effector pose of Kinova's own DH model of the j2n6s300 (kinova_arm_kinematics.cpp)."""
     D1, D2, D3, D4, D5, D6, e2 = 0.2755, 0.41, 0.2073, 0.0741, 0.0741, 0.160, 0.0098

@@ -110,8 +110,11 @@ def test_local_retiming_slows_only_at_the_peak_and_keeps_every_limit():
     assert np.all(np.abs(tr.qd) <= vmax)                            # samples
     seg = np.abs(np.diff(tr.q, axis=0)) / np.diff(tr.t)[:, None]
     assert np.all(seg <= vmax * (1 + 1e-9))                         # straight lines between samples
-    # Away from the peak the asked factor holds exactly; at the peak the limiting joint runs at its limit.
-    free = np.abs(qd[:, 0]) * 2.0 < 2.0
+    # Away from the peak the asked factor holds exactly (a sample runs at the slower of its two
+    # segments, so the peak's stretch reaches one sample further); at the peak the joint is at its limit.
+    under = np.abs(qd[:, 0]) * 2.0 < 2.0 * 0.99
+    free = under.copy()
+    free[1:-1] = under[:-2] & under[1:-1] & under[2:]
     assert free.mean() > 0.5
     np.testing.assert_allclose(tr.qd[free], qd[free] * 2.0, rtol=1e-12)
     assert np.abs(tr.qd[:, 0]).max() == pytest.approx(2.0, rel=1e-6)
@@ -182,8 +185,12 @@ def test_a_version_1_state_resumes_as_it_drew(parts):
     p = lr.propose_pair()
     lr.give_feedback(p.pair_id, Feedback(Preference.SECOND))
     d = json.loads(lr.to_json())
-    assert d["version"] == 3
+    assert d["version"] == 4
     d["version"] = 1
+    del d["spread_scale"]
+    for sec, key in (("exploration", "spread"), ("exploration", "heading_sd_deg"), ("exploration", "speed_sd"),
+                     ("pibb", "history"), ("pibb", "history_size"), ("pibb", "history_min_share")):
+        del d["config"][sec][key]
     del d["config"]["proposal"]["mirrored"]
     for sec, key in (("pibb", "spare_latest_guidance"), ("proposal", "redraw"), ("exploration", "shape_floor"),
                      ("exploration", "shape_rate"), ("exploration", "path_rate")):
@@ -194,7 +201,7 @@ def test_a_version_1_state_resumes_as_it_drew(parts):
     assert old.cfg.proposal.mirrored is False and old.cfg.speed.limit_policy == "clamp"
     assert old.cfg.exploration.shape_rate == 0.0 and old.cfg.pibb.spare_latest_guidance is True
     np.testing.assert_array_equal(old.mean, lr.mean)
-    # A version-3 state reads back exactly, the new settings included.
+    # A version-4 state reads back exactly, the new settings included.
     again = Learner.from_json(lr.to_json(), parts.model, parts.checker)
     assert again.to_json() == lr.to_json() and again.cfg.proposal.mirrored is True
 
@@ -207,6 +214,10 @@ def test_a_version_2_state_resumes_as_it_drew(parts):
     lr.give_feedback(p.pair_id, Feedback(Preference.FIRST, guidance=(True, False)))
     d = json.loads(lr.to_json())
     d["version"] = 2
+    del d["spread_scale"]
+    for sec, key in (("exploration", "spread"), ("exploration", "heading_sd_deg"), ("exploration", "speed_sd"),
+                     ("pibb", "history"), ("pibb", "history_size"), ("pibb", "history_min_share")):
+        del d["config"][sec][key]
     del d["config"]["pibb"]["spare_latest_guidance"], d["config"]["proposal"]["redraw"]
     del d["config"]["exploration"]["shape_floor"]
     old = Learner.from_json(json.dumps(d), parts.model, parts.checker)
@@ -215,7 +226,7 @@ def test_a_version_2_state_resumes_as_it_drew(parts):
     assert old.cfg.proposal.mirrored is True and old.cfg.exploration.shape_rate == lr.cfg.exploration.shape_rate
     np.testing.assert_array_equal(old.mean, lr.mean)
     np.testing.assert_array_equal(old.shape, lr.shape)
-    # Written again, it is a version-3 state that says what it does.
+    # Written again, it is a version-4 state that says what it does.
     assert json.loads(old.to_json())["config"]["pibb"]["spare_latest_guidance"] is True
 
 
@@ -274,7 +285,8 @@ def test_checker_refuses_an_acceleration_beyond_the_limit_and_the_clamp_says_whi
 
 
 def test_the_time_optimal_rate_runs_flat_out_on_a_straight_path_and_brakes_before_a_slow_stretch():
-    from jaco_teach.learning.promp import _time_optimal_rate
+    # The version-3 local policy (kept for resumed version-3 states) is built on it.
+    from jaco_teach.learning.timing_v3 import _time_optimal_rate
     t = np.linspace(0.0, 3.0, 151)
     qd = np.zeros((151, 6))
     qd[:, 0] = 0.2                                            # constant speed: nothing accelerates

@@ -17,6 +17,7 @@
 
 #include "arm_model.hpp"
 #include "promp.hpp"
+#include "timing.hpp"
 
 namespace py = pybind11;
 using jaco::ArmModel;
@@ -429,4 +430,47 @@ PYBIND11_MODULE(kinova_kdl_ext, m) {
         },
         py::arg("t"), py::arg("pos"), py::arg("n_basis"), py::arg("sigma"), py::arg("ridge"),
         "Ridge fit of joint-major weights (D*K,) to a recording: t (M,) s strictly increasing, pos (M, D) rad.");
+
+  m.def("rate_ceiling",
+        [](const py::object& t, const py::object& q, const py::object& qd, const py::object& vmax,
+           const py::object& vseg, const py::object& amax, double s_max) {
+          const Arr ta = checked(t, "t", {-1});
+          const py::ssize_t n = ta.size();
+          if (n < 2) fail("t: a path needs at least 2 samples");
+          const double* tp = ta.data();
+          for (py::ssize_t i = 1; i < n; ++i) {
+            if (!(tp[i] > tp[i - 1])) fail("t: times must be strictly increasing (index " + std::to_string(i) + ")");
+          }
+          const Arr qa = checked(q, "q", {n, -1});
+          const py::ssize_t nj = qa.shape(1);
+          const Arr qda = checked(qd, "qd", {n, nj});
+          const Arr va = checked(vmax, "vmax", {nj});
+          const Arr sa = checked(vseg, "vseg", {nj});
+          Eigen::VectorXd av;
+          if (!amax.is_none()) {
+            const Arr aa = checked(amax, "amax", {nj});
+            av = as_vec(aa);
+            for (py::ssize_t j = 0; j < nj; ++j) check_positive(av(j), "amax");
+          }
+          for (py::ssize_t j = 0; j < nj; ++j) {
+            check_positive(va.data()[j], "vmax");
+            check_positive(sa.data()[j], "vseg");
+          }
+          check_positive(s_max, "s_max");
+          const Eigen::VectorXd tv = as_vec(ta);
+          const RowMat qm = Eigen::Map<const RowMat>(qa.data(), n, nj);
+          const RowMat qdm = Eigen::Map<const RowMat>(qda.data(), n, nj);
+          jaco::RateCeiling r;
+          {
+            py::gil_scoped_release release;
+            r = jaco::rate_ceiling(tv, qm, qdm, as_vec(va), as_vec(sa), av, s_max);
+          }
+          return py::make_tuple(r.rate, r.cause, r.joint, r.sweeps, r.converged);
+        },
+        py::arg("t"), py::arg("q"), py::arg("qd"), py::arg("vmax"), py::arg("vseg"), py::arg("amax"), py::arg("s_max"),
+        "Fastest phase rate per segment of the path q (N, D) rad at times t (N,) s (velocity qd (N, D) rad/s at "
+        "rate 1) such that min(factor, rate) keeps the sample velocity limits vmax (D,), the segment limits vseg "
+        "(D,) and the streamed accelerations within amax (D,) rad/s^2 (None: no acceleration limit) for every "
+        "factor up to s_max: (rate (N-1,), cause (N-1,) 0 cap / 1 velocity / 2 acceleration, joint (N-1,) "
+        "0-based or -1, sweeps, converged).");
 }

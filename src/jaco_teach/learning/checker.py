@@ -15,7 +15,7 @@ from typing import Tuple
 
 import numpy as np
 
-from .promp import Trajectory, streamed_accelerations
+from .timing import Trajectory, streamed_accelerations
 from .settings import CheckerConfig
 
 

@@ -18,7 +18,7 @@ import functools
 import json
 import math
 import numbers
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, List, Optional, Tuple
 
 import numpy as np
@@ -27,11 +27,14 @@ from . import pibb, shape
 from .checker import CheckResult, TrajectoryChecker
 from .errors import FeedbackError, ProposalError, StateError
 from .feedback import CheckedFeedback, Feedback, Kind, pair_rewards, validate_feedback
-from .promp import MovementModel, Trajectory, retime, retime_within_limits
+from .promp import MovementModel
 from .settings import LearnerConfig
+from .spread import ContactSpread, size_spread
+from .timing import Trajectory, retime, retime_within_limits
+from .timing_v3 import retime_within_limits_v3
 
 STATE_FORMAT = "jaco_teach.learner"
-STATE_VERSION = 3
+STATE_VERSION = 4
 
 
 @dataclass(frozen=True)
@@ -110,7 +113,19 @@ class Learner:
         if mean.shape != (model.n_weights,) or not np.all(np.isfinite(mean)):
             raise ValueError(f"initial_mean must be {model.n_weights} finite weights, got shape {mean.shape}")
         self.mean = mean.copy()
-        self.chol0 = model.base_chol(config.promp.initial_std)
+        shape_chol = model.base_chol(config.promp.initial_std)
+        # The base spread's size: the paper's fixed sigma, or sized once from the initial movement's
+        # club-head velocity at the ball (learning/spread.py); stored in the state, never recomputed.
+        self.spread: Optional[ContactSpread] = None
+        self.spread_scale = 1.0
+        ex = config.exploration
+        if ex.spread == "task":
+            level = ex.levels[ex.default_level]
+            self.spread = size_spread(model, checker.arm, mean, shape_chol * math.sqrt(level), checker.club_head,
+                                      (checker.ball[0], checker.ball[1], checker.table_z), ex.heading_sd_deg,
+                                      ex.speed_sd)
+            self.spread_scale = self.spread.scale
+        self.chol0 = shape_chol * self.spread_scale
         self.cov_scale = 1.0
         self._reset_shape()
         n = model.n_weights
@@ -186,14 +201,21 @@ class Learner:
         # policy: lower this movement's whole factor to its joints' limits and say so. Refuse policy:
         # keep the asked factor; the checker rejects it and the sample is redrawn.
         # Both respect the joints' acceleration limit as well (a faster swing accelerates harder).
-        if self.cfg.speed.limit_policy == "local":
-            return retime_within_limits(self.model.t, q, qd, speed, self.checker.vmax, self.checker.amax)
+        # The local policy times each segment at min(speed, R) with R the same for every asked factor
+        # (timing.rate_ceiling up to speed.max), so a higher factor is never slower anywhere.
+        pol = self.cfg.speed.limit_policy
+        if pol == "local":
+            return retime_within_limits(self.model.t, q, qd, speed, self.checker.vmax, self.checker.amax,
+                                        s_max=self.cfg.speed.max, vmax_segment=self.checker.vmax_segment)
+        if pol == "local_v3":
+            return retime_within_limits_v3(self.model.t, q, qd, speed, self.checker.vmax, self.checker.amax)
         sv, jv = self.checker.max_speed(qd)
         sa, ja = self.checker.max_speed_for_acceleration(self.model.t, q)
         smax, j, what = (sv, jv, "velocity") if sv <= sa else (sa, ja, "acceleration")
-        if speed > smax and self.cfg.speed.limit_policy == "clamp":
+        if speed > smax and pol == "clamp":
             note = f"speed {speed:.2f} limited to {smax:.2f}: joint {j + 1} {what} limit"
-            return retime(self.model.t, q, qd, smax, requested=speed, note=note)
+            return replace(retime(self.model.t, q, qd, smax, requested=speed, note=note),
+                           limit=f"joint {j + 1} {what} limit")
         return retime(self.model.t, q, qd, speed)
 
     def _candidate(self, q: np.ndarray, qd: np.ndarray) -> Tuple[Optional[Trajectory], CheckResult]:
@@ -211,8 +233,10 @@ class Learner:
         res = self.checker.check_timing(traj) if path_checked else self.checker.check(traj)
         slowest = traj.speed if traj.slowest is None else traj.slowest
         if res.ok and slowest < self.cfg.speed.min:
+            # Name what binds there (the local policy knows; the v3 policy said "velocity" always).
+            why = f"the {traj.limit}" if traj.limit else "the velocity limits"
             return CheckResult(False, f"would need a speed factor of {slowest:.2f}, below the minimum "
-                                      f"{self.cfg.speed.min:.2f}, to stay within the velocity limits")
+                                      f"{self.cfg.speed.min:.2f}, to stay within {why}")
         return res
 
     def _pair_from_pending(self) -> ProposedPair:
@@ -352,7 +376,7 @@ class Learner:
         R = np.concatenate([past, rew])
         K = np.concatenate([self.kinds, kinds])
         W = np.vstack([self.samples, p.weights])
-        weights, mean = pibb.update(W, R, K, self.cfg.pibb)
+        W, R, K, weights, mean = pibb.bounded_update(W, R, K, self.cfg.pibb)
         if not (np.all(np.isfinite(mean)) and np.all(np.isfinite(weights))):
             raise FeedbackError("the update produced non-finite values; nothing was changed")
         ex = self.cfg.exploration
@@ -463,7 +487,7 @@ class Learner:
             "format": STATE_FORMAT, "version": STATE_VERSION,
             "config": self.cfg.to_dict(),
             "n_dof": self.model.n_dof, "n_basis": self.model.n_basis,
-            "mean": self.mean.tolist(), "cov_scale": self.cov_scale,
+            "mean": self.mean.tolist(), "cov_scale": self.cov_scale, "spread_scale": self.spread_scale,
             "shape": None if self.shape is None else self.shape.tolist(), "path": self.path.tolist(),
             "samples": self.samples.tolist(), "rewards": self.rewards.tolist(),
             "kinds": [int(k) for k in self.kinds],

@@ -69,3 +69,26 @@ def update(samples: np.ndarray, rewards: np.ndarray, kinds: np.ndarray, cfg: Pib
     """Weights (n,) and new mean (D*K,) of the kept samples (rewards already decayed and appended)."""
     w = sample_weights(normalise_rewards(rewards, eliteness(kinds, cfg)))
     return w, weighted_mean(samples, w)
+
+
+def bounded_update(samples: np.ndarray, rewards: np.ndarray, kinds: np.ndarray, cfg: PibbConfig) -> tuple:
+    """:func:`update` with the history bound of ``cfg.history`` (not in the paper; ``all`` is its rule).
+
+    ``count``: only the newest ``history_size`` samples take part (and are kept). ``share``: after the
+    weights are computed, samples holding less than ``history_min_share`` of the total weight are
+    dropped, except correction samples (they never decay, and keep the low end of the normalisation)
+    and the newest pair; the weights and mean are then computed over the rest. Returns (samples (m,
+    D*K), rewards (m,), kinds (m,), weights (m,), mean (D*K,)) of the m samples kept."""
+    samples = np.asarray(samples, dtype=float)
+    rewards = np.asarray(rewards, dtype=float)
+    kinds = np.asarray(kinds)
+    if cfg.history == "count" and rewards.size > cfg.history_size:
+        samples, rewards, kinds = samples[-cfg.history_size:], rewards[-cfg.history_size:], kinds[-cfg.history_size:]
+    w, mean = update(samples, rewards, kinds, cfg)
+    if cfg.history == "share":
+        keep = (w >= cfg.history_min_share) | (kinds == Kind.CORRECTION)
+        keep[-2:] = True
+        if not keep.all():
+            samples, rewards, kinds = samples[keep], rewards[keep], kinds[keep]
+            w, mean = update(samples, rewards, kinds, cfg)
+    return samples, rewards, kinds, w, mean

@@ -31,6 +31,12 @@ class PibbConfig:
     keep_demonstration_sample: bool = True
     demonstration_reward: float = 100.0
     spare_latest_guidance: bool = False
+    # Bounded history (not in the paper; "all" is its rule): "count" keeps the newest
+    # ``history_size`` samples for the update; "share" drops, after each update, the samples whose
+    # weight fell below ``history_min_share`` of the total (correction samples stay: they never decay).
+    history: str = "all"
+    history_size: int = 40
+    history_min_share: float = 1e-3
 
 
 @dataclass(frozen=True)
@@ -47,6 +53,14 @@ class ExplorationConfig:
     shape_rate: float = 0.2
     path_rate: float = 0.1
     shape_floor: float = 0.01
+    # Size of Sigma0 (not in the paper): "joint" = ``promp.initial_std`` as it is (the paper's fixed
+    # sigma); "task" = ``initial_std``'s shape scaled once, at the start, so that the middle level's
+    # draws spread the club head's launch heading at contact by at most ``heading_sd_deg`` and its speed
+    # by at most ``speed_sd`` (a fraction of the initial movement's head speed there), from the model's
+    # forward kinematics and Jacobian (learning/spread.py).
+    spread: str = "joint"
+    heading_sd_deg: float = 3.0
+    speed_sd: float = 0.06
 
 
 @dataclass(frozen=True)
@@ -171,7 +185,11 @@ def _pibb(s: Mapping[str, Any], where: str) -> PibbConfig:
         mark_eliteness_gain=num("mark_eliteness_gain", lo=0.0, lo_open=True),
         keep_demonstration_sample=_bool(s, "keep_demonstration_sample", dflt.keep_demonstration_sample, where),
         demonstration_reward=num("demonstration_reward"),
-        spare_latest_guidance=_bool(s, "spare_latest_guidance", dflt.spare_latest_guidance, where))
+        spare_latest_guidance=_bool(s, "spare_latest_guidance", dflt.spare_latest_guidance, where),
+        history=require_choice(s, "history", ["all", "count", "share"], where=where, default=dflt.history),
+        history_size=int(require_number(s, "history_size", where=where, lo=2, hi=100000, integer=True,
+                                        default=dflt.history_size)),
+        history_min_share=num("history_min_share", lo=0.0, hi=0.5, lo_open=True))
     if not c.reward_rejected < c.reward_preferred:
         raise ConfigError(f"{where}: reward_rejected must be below reward_preferred")
     if not c.reward_guidance >= c.reward_preferred:
@@ -183,7 +201,7 @@ def _pibb(s: Mapping[str, Any], where: str) -> PibbConfig:
 
 def _exploration(s: Mapping[str, Any], where: str) -> ExplorationConfig:
     dflt = ExplorationConfig()
-    reject_unknown(s, ["levels", "default_level", "shape_rate", "path_rate", "shape_floor"], where=where)
+    reject_unknown(s, [f.name for f in dataclasses.fields(ExplorationConfig)], where=where)
     levels = require_vector(s, "levels", where=where, length=5, default=dflt.levels)
     if any(v <= 0 for v in levels) or any(b <= a for a, b in zip(levels, levels[1:])):
         raise ConfigError(f"{where}: 'levels' must be five positive, increasing multipliers, got {levels}")
@@ -194,8 +212,12 @@ def _exploration(s: Mapping[str, Any], where: str) -> ExplorationConfig:
     path = require_number(s, "path_rate", where=where, lo=0.0, hi=1.0, lo_open=True, default=dflt.path_rate)
     # Below 1: a floor of 1 would be the fixed shape (say shape_rate: 0 for that).
     floor = require_number(s, "shape_floor", where=where, lo=0.0, hi=0.9, default=dflt.shape_floor)
+    spread = require_choice(s, "spread", ["joint", "task"], where=where, default=dflt.spread)
+    heading = require_number(s, "heading_sd_deg", where=where, lo=0.0, hi=45.0, lo_open=True,
+                             default=dflt.heading_sd_deg)
+    speed_sd = require_number(s, "speed_sd", where=where, lo=0.0, hi=1.0, lo_open=True, default=dflt.speed_sd)
     return ExplorationConfig(levels=tuple(levels), default_level=lvl, shape_rate=shape, path_rate=path,
-                             shape_floor=floor)
+                             shape_floor=floor, spread=spread, heading_sd_deg=heading, speed_sd=speed_sd)
 
 
 def _speed(s: Mapping[str, Any], where: str) -> SpeedConfig:
@@ -204,7 +226,9 @@ def _speed(s: Mapping[str, Any], where: str) -> SpeedConfig:
     lo = require_number(s, "min", where=where, lo=0.0, lo_open=True, default=dflt.min)
     hi = require_number(s, "max", where=where, lo=lo, default=dflt.max)
     d = require_number(s, "default", where=where, lo=lo, hi=hi, default=dflt.default)
-    pol = require_choice(s, "limit_policy", ["local", "clamp", "refuse"], where=where, default=dflt.limit_policy)
+    # local_v3: the local policy of state version 3 (not monotone), for resumed version-3 sessions only.
+    pol = require_choice(s, "limit_policy", ["local", "clamp", "refuse", "local_v3"], where=where,
+                         default=dflt.limit_policy)
     return SpeedConfig(min=lo, max=hi, default=d, limit_policy=pol)
 
 

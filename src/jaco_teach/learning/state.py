@@ -1,10 +1,11 @@
 """Reading a serialised learner state back (the writer is ``Learner.to_json``), with checks.
 
-Format ``jaco_teach.learner`` version 3 (versions 1 and 2 are read too, and resume as they drew:
-version 2 predates ``proposal.redraw``, ``exploration.shape_floor`` and
-``pibb.spare_latest_guidance``; version 1 also ``proposal.mirrored``, the ``local`` speed policy and
-the adapted shape): a JSON object with
-the config, the mean, the base spread, the exploration shape (null = Sigma0) and path, the
+Format ``jaco_teach.learner`` version 4 (versions 1-3 are read too, and resume as they drew and timed:
+version 3 predates the task-space spread (``spread_scale``, ``exploration.spread``), the bounded
+history (``pibb.history``) and the monotone ``local`` speed policy (it reads back as ``local_v3``);
+version 2 also ``proposal.redraw``, ``exploration.shape_floor`` and ``pibb.spare_latest_guidance``;
+version 1 also ``proposal.mirrored``, the ``local`` speed policy and the adapted shape): a JSON object
+with the config, the mean, the base spread and its task-space size, the exploration shape (null = Sigma0) and path, the
 kept samples with rewards and kinds, the fallbacks, the controls, the pending pair, and numpy's PCG64
 state. Anything missing, mis-shaped or non-finite raises :class:`errors.StateError`.
 """
@@ -22,8 +23,9 @@ from .errors import StateError
 from .feedback import Kind
 from .settings import LearnerConfig
 
-_KEYS = {"format", "version", "config", "n_dof", "n_basis", "mean", "cov_scale", "shape", "path", "samples",
-         "rewards", "kinds", "fallbacks", "exploration", "speed", "n_updates", "next_pair_id", "pending", "rng"}
+_KEYS = {"format", "version", "config", "n_dof", "n_basis", "mean", "cov_scale", "spread_scale", "shape", "path",
+         "samples", "rewards", "kinds", "fallbacks", "exploration", "speed", "n_updates", "next_pair_id", "pending",
+         "rng"}
 
 
 def _array(v: Any, shape: tuple, what: str) -> np.ndarray:
@@ -48,9 +50,16 @@ def decode_state(cls, s: str, model, checker):
         raise StateError(f"learner state is not valid JSON: {exc}") from None
     if not isinstance(d, dict) or d.get("format") != "jaco_teach.learner":
         raise StateError("learner state: not a jaco_teach.learner state")
-    if d.get("version") not in (1, 2, 3):
+    if d.get("version") not in (1, 2, 3, 4):
         raise StateError(f"learner state: version {d.get('version')!r} is not supported (this reader knows "
-                         f"1, 2 and 3)")
+                         f"1 to 4)")
+    if d["version"] < 4 and isinstance(d.get("config"), dict):
+        # Version 3 came before the task-space spread, the bounded history and the monotone local policy.
+        conf = dict(d["config"])
+        conf["exploration"] = {"spread": "joint", **dict(conf.get("exploration") or {})}
+        conf["pibb"] = {"history": "all", **dict(conf.get("pibb") or {})}
+        d["config"] = conf
+        d.setdefault("spread_scale", 1.0)
     if d["version"] < 3 and isinstance(d.get("config"), dict):
         # What an older version did not say it did not do, so a resumed session draws as it drew.
         # Version 2 came before the pair redraw, the shape's floor and the decaying guidance sample.
@@ -66,6 +75,9 @@ def decode_state(cls, s: str, model, checker):
             d.setdefault("shape", None)
             d.setdefault("path", None)
         d["config"] = conf
+    if d["version"] < 4 and isinstance(d.get("config"), dict) and isinstance(d["config"].get("speed"), dict) \
+            and d["config"]["speed"].get("limit_policy", "local") == "local":
+        d["config"] = {**d["config"], "speed": {**d["config"]["speed"], "limit_policy": "local_v3"}}
     missing = _KEYS - set(d)
     if missing:
         raise StateError(f"learner state: missing keys {sorted(missing)}")
@@ -80,7 +92,11 @@ def decode_state(cls, s: str, model, checker):
     obj = cls.__new__(cls)
     obj.cfg, obj.model, obj.checker = cfg, model, checker
     obj.mean = _array(d["mean"], (n,), "mean")
-    obj.chol0 = model.base_chol(cfg.promp.initial_std)
+    sc = d["spread_scale"]
+    if not isinstance(sc, float) or not (math.isfinite(sc) and sc > 0):
+        raise StateError("learner state: 'spread_scale' must be a positive float")
+    obj.spread_scale, obj.spread = sc, None
+    obj.chol0 = model.base_chol(cfg.promp.initial_std) * sc
     cov = d["cov_scale"]
     if not isinstance(cov, float) or not (math.isfinite(cov) and cov > 0):
         raise StateError("learner state: 'cov_scale' must be a positive float")
