@@ -103,3 +103,38 @@ def test_learner_config_runs_the_papers_learner_and_a_bad_file_is_refused(tmp_pa
                         "--no-progress", "--learner-config", str(bad)])
     assert rc == 2 and "mirrored" in capsys.readouterr().err
     assert not (tmp_path / "b").exists()
+
+
+def test_a_world_of_the_family_runs_a_study_and_says_which(tmp_path, capsys):
+    out = tmp_path / "w"
+    rc = simulate.main(["--n1", "2", "--n2", "2", "--trials", "2", "--jobs", "1", "--out", str(out), "--no-progress",
+                        "--world", "development:1", "--no-journals"])
+    assert rc == 0
+    summary = json.load(open(out / "summary.json"))
+    assert summary["summary"]["world"] == "development:1"
+    assert summary["participants"][0]["seed"] == 1000
+    # The world's own task: its ball is not the shipped one.
+    from jaco_teach.task.worlds import world
+    parts = simulate.parts_for(None, "development:1")
+    assert parts.task.ball == world("development", 1).task.ball != simulate.parts_for().task.ball
+    assert simulate.main(["--world", "development:99", "--no-progress", "--out", str(out)]) == 2
+    assert "development:99" in capsys.readouterr().err
+
+
+def test_worlds_report_the_targets_per_world_and_over_the_set(tmp_path, capsys):
+    out = tmp_path / "ws"
+    rc = simulate.main(["--n1", "2", "--n2", "2", "--trials", "2", "--jobs", "1", "--out", str(out), "--no-progress",
+                        "--worlds", "development", "--world-indices", "0,3", "--studies-per-world", "2"])
+    assert rc == 0
+    res = json.load(open(out / "worlds.json"))
+    assert [r["world"]["name"] for r in res["worlds"]] == ["development/00", "development/03"]
+    assert [r["seeds"] for r in res["worlds"]] == [[0, 1], [300, 301]]
+    s = res["summary"]
+    assert s["n_worlds"] == 2 and s["n_studies"] == 4
+    g2 = [r["mean"]["g2_first_hit_trial"] for r in res["worlds"]]
+    assert s["share_worlds_g2_within_10"] == pytest.approx(sum(x <= 10 for x in g2) / 2)
+    assert set(s["targets"]) == {"g2_within_10_in_80pct_of_worlds", "g2_more_hits_p05_in_80pct_of_studies",
+                                 "g1_within_25"}
+    text = capsys.readouterr().out
+    assert "development/03" in text and "target 80 %" in text
+    assert simulate.main(["--worlds", "nowhere", "--no-progress", "--out", str(out)]) == 2

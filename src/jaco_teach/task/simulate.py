@@ -65,20 +65,26 @@ class _SimJournal:
 
 
 @lru_cache(maxsize=None)
-def parts_for(learner_config: Optional[str] = None):
-    """The learner's parts from ``learner_config`` (a learner YAML path; None = config/learner.yaml),
-    built once per process."""
-    if learner_config is None:
+def parts_for(learner_config: Optional[str] = None, world_spec: Optional[str] = None):
+    """The learner's parts from ``learner_config`` (a learner YAML path; None = config/learner.yaml) in
+    the world ``world_spec`` ("development:3", task/worlds.py; None = config/task.yaml), built once per
+    process."""
+    if learner_config is None and world_spec is None:
         return default_parts()
     from jaco_teach.kinova.model import ArmModel
     from jaco_teach.learning.settings import load_learner_config
     from jaco_teach.task.settings import load_task_config
-    return make_parts(load_learner_config(learner_config), load_task_config(), ArmModel.default())
+    lcfg = load_learner_config(learner_config)
+    if world_spec is not None:
+        from .worlds import parse_world, world, world_parts
+        return world_parts(world(*parse_world(world_spec)), lcfg, ArmModel.default())
+    return make_parts(lcfg, load_task_config(), ArmModel.default())
 
 
 def run_participant(group: int, index: int, seed: int, n_trials: int = 40,
                     journal_dir: Optional[os.PathLike] = None, t0: Optional[float] = None,
-                    all_states: bool = False, learner_config: Optional[str] = None) -> dict:
+                    all_states: bool = False, learner_config: Optional[str] = None,
+                    world: Optional[str] = None) -> dict:
     """One simulated participant's whole session; returns a JSON-able record.
 
     Per movement (2 per trial): hit, closest distance (m), rest (x, y) m, contact; per trial: the
@@ -91,9 +97,10 @@ def run_participant(group: int, index: int, seed: int, n_trials: int = 40,
     ``feedback`` with its marks, then the controls the participant used after seeing the pair
     (``control`` speed / exploration / load_fallback, a demonstration), journaled under that trial.
     ``learner_state`` is written at the start and the end (``all_states``: after every change, as the
-    session does). ``t0``: the simulated session's start, unix s (default now).
+    session does). ``t0``: the simulated session's start, unix s (default now). ``world``: a world of
+    config/worlds.yaml ("held_out:7") instead of config/task.yaml.
     """
-    parts = parts_for(learner_config)
+    parts = parts_for(learner_config, world)
     learner = make_learner(seed, parts)
     person = SimulatedParticipant(group, seed + 1, parts.task, participant_params(parts.task.participants),
                                   (parts.config.speed.min, parts.config.speed.max))
@@ -101,7 +108,7 @@ def run_participant(group: int, index: int, seed: int, n_trials: int = 40,
     jr = _SimJournal(Path(journal_dir) if journal_dir is not None else None, pid,
                      time.time() if t0 is None else t0)
     jr("session_started", 0, participant=pid, group=group, lang="de", trials=n_trials,
-       config={"simulated": True, "seed": seed, "participant_seed": seed + 1,
+       config={"simulated": True, "seed": seed, "participant_seed": seed + 1, "world": world,
                "participant": dict(person.p), "propensity": dict(person.propensity)})
     jr.state(0, learner)
     movements, trials = [], []
@@ -237,19 +244,23 @@ def clear_journal_dir(journal_dir: os.PathLike) -> Path:
 
 def run_study(n1: int, n2: int, n_trials: int = 40, seed: int = 0, jobs: Optional[int] = None,
               progress: bool = True, journal_dir: Optional[os.PathLike] = None,
-              all_states: bool = False, learner_config: Optional[str] = None) -> List[dict]:
+              all_states: bool = False, learner_config: Optional[str] = None,
+              world: Optional[str] = None) -> List[dict]:
     """All participants (Group 1 first), in parallel over ``jobs`` processes (default: all cores).
 
     ``journal_dir``: also write one journal per participant there (earlier simulated journals in it are
     replaced, see :func:`clear_journal_dir`); every session starts at the run's start time.
     ``learner_config``: a learner YAML instead of config/learner.yaml (for instance
     config/learner_paper.yaml); it is read here first, so a bad file fails before any work starts.
+    ``world``: a world of config/worlds.yaml ("development:3"), built here first (the workers inherit it).
     """
     kw = {}
     if learner_config is not None:
         learner_config = str(Path(learner_config).resolve())
-        parts_for(learner_config)
         kw["learner_config"] = learner_config
+    if world is not None:
+        kw["world"] = world
+    parts_for(learner_config, world)
     if journal_dir is not None:
         kw.update({"journal_dir": str(clear_journal_dir(journal_dir)), "t0": time.time(), "all_states": all_states})
     tasks = [(1, i + 1, seed * 100003 + 1000 + 2 * i, n_trials, kw) for i in range(n1)]
@@ -275,8 +286,10 @@ def run_study(n1: int, n2: int, n_trials: int = 40, seed: int = 0, jobs: Optiona
     return out
 
 
-def summarise(records: Sequence[dict], n_trials: int, seed: int = 0) -> dict:
-    """Per-group first hit (per movement and per trial), hits, hits per trial, and the tests."""
+def summarise(records: Sequence[dict], n_trials: int, seed: int = 0,
+              tests: Sequence[str] = ("first_hit_movement", "first_hit_trial", "hits")) -> dict:
+    """Per-group first hit (per movement and per trial), hits, hits per trial, and the ``tests`` (the
+    permutation tests cost about as much as the study itself; replications need only the hits')."""
     g = {k: [r for r in records if r["group"] == k] for k in (1, 2)}
     out = {"n_trials": n_trials, "never_hit_coding": {
         "per_movement": f"{2 * n_trials + 1} (movements are numbered 1..{2 * n_trials})",
@@ -301,7 +314,7 @@ def summarise(records: Sequence[dict], n_trials: int, seed: int = 0) -> dict:
                                            "group1": {"mean": 34.60, "sd": 27.93, "n": 15}},
                     "first_hit_test": {"Z": 1.7622, "p": 0.0796}, "hits_test": {"Z": -3.24, "p": 0.0007}}
     if g[1] and g[2] and len(g[1]) > 1 and len(g[2]) > 1:
-        for key in ("first_hit_movement", "first_hit_trial", "hits"):
+        for key in tests:
             out["tests"][key] = compare([r[key] for r in g[2]], [r[key] for r in g[1]], seed=seed)
         out["tests"]["note"] = ("x = Group 2, y = Group 1, two-sided. scipy's exact Mann-Whitney ignores ties; "
                                 "the permutation test of U handles them and is the one to quote.")
@@ -349,7 +362,7 @@ def _report(summary: dict) -> str:
 
 
 def replicate(n1: int, n2: int, n_trials: int, seeds: Sequence[int], jobs: Optional[int] = None,
-              progress: bool = True, learner_config: Optional[str] = None) -> dict:
+              progress: bool = True, learner_config: Optional[str] = None, world: Optional[str] = None) -> dict:
     """Independent simulated studies of the same size, one per seed (no journals): per study the
     groups' mean first-hit trial and movement, mean hits and the hits test; over the studies the mean,
     SD and range of each, the share of studies whose Group-2 mean first hit is within 10 trials, and
@@ -361,8 +374,9 @@ def replicate(n1: int, n2: int, n_trials: int, seeds: Sequence[int], jobs: Optio
         from tqdm import tqdm
         bar = tqdm(total=len(seeds), desc="studies", unit="study", file=sys.stderr)
     for sd in seeds:
-        recs = run_study(n1, n2, n_trials, int(sd), jobs, progress=False, learner_config=learner_config)
-        summ = summarise(recs, n_trials, int(sd))
+        recs = run_study(n1, n2, n_trials, int(sd), jobs, progress=False, learner_config=learner_config,
+                         world=world)
+        summ = summarise(recs, n_trials, int(sd), tests=("hits",))
         row = {"seed": int(sd)}
         for g in ("1", "2"):
             if g in summ["groups"]:
@@ -430,6 +444,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--learner-config", type=Path, default=None,
                     help="learner YAML instead of config/learner.yaml (config/learner_paper.yaml: the paper's "
                          "learner as literally as it is described)")
+    ap.add_argument("--world", default=None, metavar="SET:INDEX",
+                    help="run in a world of config/worlds.yaml (for instance development:3) instead of config/task.yaml")
+    ap.add_argument("--worlds", default=None, metavar="SET",
+                    help="run --studies-per-world studies in every world of SET (development, held_out) and report "
+                         "the issue-16 figures; writes OUT/worlds.json")
+    ap.add_argument("--studies-per-world", type=int, default=5)
+    ap.add_argument("--world-indices", default=None, metavar="I,J,...", help="with --worlds: only these worlds")
     ap.add_argument("--replications", type=int, default=1,
                     help="R > 1: run R independent studies (seeds SEED..SEED+R-1, no journals) and report how "
                          "their group figures scatter; writes OUT/replications.json")
@@ -438,18 +459,43 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         ap.error("--n1/--n2 must be >= 0 and --trials >= 1")
     if a.replications < 1:
         ap.error("--replications must be >= 1")
+    if a.studies_per_world < 1:
+        ap.error("--studies-per-world must be >= 1")
+    if a.world is not None and a.worlds is not None:
+        ap.error("--world and --worlds exclude each other")
     t0 = time.monotonic()
     lcfg = None if a.learner_config is None else str(a.learner_config)
-    if lcfg is not None:
+    try:
+        if a.world is not None:
+            from .worlds import parse_world, world as make_world
+            make_world(*parse_world(a.world))
+        parts_for(None if lcfg is None else str(Path(lcfg).resolve()), a.world)
+    except (ConfigError, OSError, ValueError) as exc:
+        what = f"--learner-config {lcfg}" if lcfg is not None and not isinstance(exc, ValueError) else \
+            (f"--world {a.world}" if a.world is not None else f"--learner-config {lcfg}")
+        print(f"simulate_study: {what}: {exc}", file=sys.stderr)
+        return 2
+    if a.worlds is not None:
+        from .world_study import evaluate_worlds, report_worlds
         try:
-            parts_for(str(Path(lcfg).resolve()))
-        except (ConfigError, OSError) as exc:
-            print(f"simulate_study: --learner-config {lcfg}: {exc}", file=sys.stderr)
+            indices = None if a.world_indices is None else [int(x) for x in a.world_indices.split(",") if x.strip()]
+            res = evaluate_worlds(a.worlds, a.studies_per_world, a.seed, a.n1, a.n2, a.trials, a.jobs or None,
+                                  None if lcfg is None else str(Path(lcfg).resolve()), indices,
+                                  progress=not a.no_progress)
+        except (ConfigError, ValueError) as exc:
+            print(f"simulate_study: --worlds {a.worlds}: {exc}", file=sys.stderr)
             return 2
+        a.out.mkdir(parents=True, exist_ok=True)
+        with open(a.out / "worlds.json", "w") as f:
+            json.dump(res, f, indent=1)
+        print(report_worlds(res))
+        print(f"wrote {a.out}/worlds.json ({res['wall_time_s']} s)")
+        return 0
     if a.replications > 1:
         rep = replicate(a.n1, a.n2, a.trials, range(a.seed, a.seed + a.replications), a.jobs or None,
-                        progress=not a.no_progress, learner_config=lcfg)
+                        progress=not a.no_progress, learner_config=lcfg, world=a.world)
         rep["learner_config"] = lcfg or "config/learner.yaml"
+        rep["world"] = a.world
         rep["wall_time_s"] = round(time.monotonic() - t0, 2)
         a.out.mkdir(parents=True, exist_ok=True)
         with open(a.out / "replications.json", "w") as f:
@@ -460,12 +506,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     jdir = None if a.no_journals else (a.journal_dir or a.out / "journals")
     try:
         recs = run_study(a.n1, a.n2, a.trials, a.seed, a.jobs or None, progress=not a.no_progress,
-                         journal_dir=jdir, all_states=a.all_states, learner_config=lcfg)
+                         journal_dir=jdir, all_states=a.all_states, learner_config=lcfg, world=a.world)
     except JournalError as exc:
         print(f"simulate_study: {exc}", file=sys.stderr)
         return 2
     summary = summarise(recs, a.trials, a.seed)
     summary["learner_config"] = lcfg or "config/learner.yaml"
+    summary["world"] = a.world
     summary["wall_time_s"] = round(time.monotonic() - t0, 2)
     write_outputs(recs, summary, a.out)
     print(_report(summary))
