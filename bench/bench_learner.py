@@ -1,11 +1,17 @@
-"""Learner latency (issue 3): time from a participant's feedback to the next checked pair being ready
-(PIBB^2 update + two draws, redraws included, trajectories generated, speed factor applied, safety
-check with batch FK). Measured along real simulated sessions (Group 2 participants, 40 trials each,
-so the kept history grows to 80 samples); the judge's minigolf time is not counted. One core."""
+"""Learner latency (issues 3 and 16): time from a participant's feedback to the next checked pair being
+ready (PIBB^2 update + two draws, redraws included, trajectories generated, speed factor applied within
+the rate ceiling, safety check with batch FK). Measured along real simulated sessions (Group 2
+participants, 40 trials each, so the kept history grows to 80 samples) in the shipped world and in the
+first development worlds of config/worlds.yaml; the judge's minigolf time is not counted. One core.
+
+Also the stale history (issue 16, measured, not timed): the share of the mean's weight held by samples
+more than 20 updates old after 400 and 4000 updates of one simulated Group-2 participant in the shipped
+world, for the paper's rule (keep all) and the bounded histories of pibb.history."""
 from __future__ import annotations
 
 import statistics
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -13,20 +19,22 @@ from timing import fmt, table
 
 from jaco_teach.learning.factory import default_parts, make_learner
 from jaco_teach.learning.feedback import Feedback
+from jaco_teach.learning.learner import Learner
 from jaco_teach.task.execution import judge
 from jaco_teach.task.participants import SimulatedParticipant, participant_params
 
 SESSIONS, TRIALS = 8, 40
+WORLDS = ("development:0", "development:1", "development:2", "development:3")
 
 
-def _session(seed: int, lat: list, upd: list, prop: list, redraws: list) -> None:
-    parts = default_parts()
+def _session(parts, seed: int, lat: list, upd: list, prop: list, redraws: list) -> None:
     lr = make_learner(seed, parts)
     person = SimulatedParticipant(2, seed + 1, parts.task, participant_params(parts.task.participants))
     pair = lr.propose_pair()
     for trial in range(1, TRIALS + 1):
         outs = [judge(tr.t, tr.q, parts.arm, parts.task) for tr in pair.trajectories]
-        ans, _ = person.answer((outs[0], outs[1]), trial, lr.n_fallbacks() > 0)
+        ans, _ = person.answer((outs[0], outs[1]), trial, lr.n_fallbacks() > 0,
+                               applied=(pair.trajectories[0].speed, pair.trajectories[1].speed))
         f = Feedback(ans.preference, ans.guidance, ans.correction, ans.save_fallback)
         t0 = time.perf_counter()
         lr.give_feedback(pair.pair_id, f)
@@ -39,28 +47,62 @@ def _session(seed: int, lat: list, upd: list, prop: list, redraws: list) -> None
         redraws.append(sum(pair.redraws))
         if ans.speed is not None:
             lr.set_speed(ans.speed)     # the pending pair is retimed; not part of the measured path
+        if ans.exploration is not None:
+            lr.set_exploration(ans.exploration)
+
+
+def _stale_share(parts, mode: str, n_updates: int, seed: int = 1000, old: int = 20) -> float:
+    # One participant's feedback for n_updates trials; each sample is tagged with the update that added
+    # it (a column appended to the weights would change them, so the tags live beside them).
+    cfg = replace(parts.config, pibb=replace(parts.config.pibb, history=mode))
+    lr = Learner(cfg, parts.model, parts.checker, seed, initial_mean=parts.initial_mean.copy())
+    person = SimulatedParticipant(2, seed + 1, parts.task, participant_params(parts.task.participants))
+    tags: dict = {}
+    res = None
+    for k in range(1, n_updates + 1):
+        pair = lr.propose_pair()
+        outs = [judge(tr.t, tr.q, parts.arm, parts.task) for tr in pair.trajectories]
+        ans, _ = person.answer((outs[0], outs[1]), k, lr.n_fallbacks() > 0)
+        for w in pair.weights:
+            tags[w.tobytes()] = k
+        res = lr.give_feedback(pair.pair_id, Feedback(ans.preference, ans.guidance, ans.correction,
+                                                      ans.save_fallback))
+        if ans.exploration is not None:
+            lr.set_exploration(ans.exploration)
+    ages = np.array([n_updates - tags.get(w.tobytes(), 0) for w in lr.samples])
+    return float(res.weights[ages > old].sum())
 
 
 def main(results: dict) -> None:
-    default_parts()   # build the model and fit the initial swing outside the measurement
-    lat, upd, prop, redraws = [], [], [], []
-    for s in range(SESSIONS):
-        _session(1000 + 7 * s, lat, upd, prop, redraws)
-    q = lambda a, p: float(np.quantile(a, p))  # noqa: E731
-    rows = [("feedback -> next checked pair", fmt(statistics.median(lat)), fmt(q(lat, 0.9)), fmt(q(lat, 0.99)),
-             fmt(max(lat))),
-            ("  PIBB^2 update", fmt(statistics.median(upd)), fmt(q(upd, 0.9)), fmt(q(upd, 0.99)), fmt(max(upd))),
-            ("  draw + check pair", fmt(statistics.median(prop)), fmt(q(prop, 0.9)), fmt(q(prop, 0.99)),
-             fmt(max(prop)))]
-    print(f"{len(lat)} feedbacks over {SESSIONS} simulated Group-2 sessions of {TRIALS} trials")
-    print(table(rows, ("step", "median", "p90", "p99", "max")))
-    print(f"redrawn candidates per pair: mean {np.mean(redraws):.2f}, max {max(redraws)}; "
-          f"target: median feedback -> pair under 5 ms")
-    results.update({"feedback_to_pair_median_ms": statistics.median(lat) * 1e3,
-                    "feedback_to_pair_p90_ms": q(lat, 0.9) * 1e3, "feedback_to_pair_p99_ms": q(lat, 0.99) * 1e3,
-                    "feedback_to_pair_max_ms": max(lat) * 1e3, "update_median_ms": statistics.median(upd) * 1e3,
-                    "propose_median_ms": statistics.median(prop) * 1e3,
-                    "redraws_mean": float(np.mean(redraws)), "n": len(lat)})
+    from jaco_teach.task.simulate import parts_for
+    rows = []
+    for label, spec in [("shipped world", None)] + [(w, w) for w in WORLDS]:
+        parts = parts_for(None, spec)   # build the model, fit the swing outside the measurement
+        lat, upd, prop, redraws = [], [], [], []
+        for s in range(SESSIONS if spec is None else 2):
+            _session(parts, 1000 + 7 * s, lat, upd, prop, redraws)
+        q = lambda a, p: float(np.quantile(a, p))  # noqa: E731
+        rows.append((label, len(lat), lat, upd, prop, redraws))
+        key = "shipped" if spec is None else spec.replace(":", "_")
+        results[key] = {"feedback_to_pair_median_ms": statistics.median(lat) * 1e3,
+                        "feedback_to_pair_p90_ms": q(lat, 0.9) * 1e3, "feedback_to_pair_p99_ms": q(lat, 0.99) * 1e3,
+                        "feedback_to_pair_max_ms": max(lat) * 1e3, "update_median_ms": statistics.median(upd) * 1e3,
+                        "propose_median_ms": statistics.median(prop) * 1e3,
+                        "redraws_mean": float(np.mean(redraws)), "n": len(lat)}
+    print(table([(lab, str(n), fmt(statistics.median(la)), fmt(float(np.quantile(la, 0.9))),
+                  fmt(float(np.quantile(la, 0.99))), fmt(max(la)), fmt(statistics.median(u)), fmt(statistics.median(p)),
+                  f"{np.mean(r):.2f}") for lab, n, la, u, p, r in rows],
+                ("feedback -> next checked pair", "n", "median", "p90", "p99", "max", "update", "draw+check",
+                 "redraws")))
+    print("target: median feedback -> pair under 5 ms")
+    parts = default_parts()
+    stale = []
+    for mode in ("all", "count", "share"):
+        vals = [_stale_share(parts, mode, n) for n in (400, 4000)]
+        stale.append((mode, f"{100 * vals[0]:.1f} %", f"{100 * vals[1]:.1f} %"))
+        results[f"stale_weight_{mode}"] = vals
+    print("share of the mean's weight on samples more than 20 updates old (one simulated Group-2 participant):")
+    print(table(stale, ("pibb.history", "after 400 updates", "after 4000 updates")))
 
 
 if __name__ == "__main__":

@@ -8,9 +8,11 @@
 pibb:
   keep_demonstration_sample: false   # a demonstration or fallback load forgets every past sample
   spare_latest_guidance: true        # the most recent guidance sample is spared from the reward decay
+  history: all                       # every sample is kept (the paper's rule)
 
 exploration:
   shape_rate: 0.0                    # the fixed shape Sigma0; only its size changes (levels, decay)
+  spread: joint                      # the fixed sigma in radians (promp.initial_std), whatever the world
 
 proposal:
   mirrored: false                    # the two movements of a pair are independent draws
