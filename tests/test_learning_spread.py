@@ -12,7 +12,7 @@ from jaco_teach.kinova.model import ArmModel
 from jaco_teach.learning.factory import default_parts
 from jaco_teach.learning.learner import Learner
 from jaco_teach.learning.settings import LearnerConfig, load_learner_config
-from jaco_teach.learning.spread import contact_gradient, head_velocity, size_spread
+from jaco_teach.learning.spread import contact_gradient, damped_shape, head_velocity, size_spread
 from jaco_teach.config import config_dir
 from jaco_teach.task.worlds import parse_world, world, world_parts
 
@@ -40,11 +40,16 @@ def test_head_velocity_is_the_time_derivative_of_the_head_position():
 def test_the_gradient_predicts_the_head_velocity_of_a_nearby_movement():
     parts = default_parts()
     club = np.asarray(parts.task.club_head)
-    i, v0, grad = contact_gradient(parts.model, parts.arm, parts.initial_mean, club, _ball(parts))
+    i, v0, grad, pos = contact_gradient(parts.model, parts.arm, parts.initial_mean, club, _ball(parts))
     dw = np.random.default_rng(2).standard_normal(parts.model.n_weights) * 1e-3
     _, q, qd = parts.model.trajectory(parts.initial_mean + dw)
     v1 = head_velocity(parts.arm, q[i], qd[i], club)[:2]
     np.testing.assert_allclose(v1 - v0, grad @ dw, rtol=0.02, atol=1e-6)
+    # The head's height and its offset across the swing at that sample, likewise.
+    h0 = np.asarray(parts.arm.point_batch(parts.model.trajectory(parts.initial_mean)[1][i:i + 1], club))[0]
+    h1 = np.asarray(parts.arm.point_batch(q[i:i + 1], club))[0]
+    across = np.array([-v0[1], v0[0], 0.0]) / np.hypot(*v0)
+    np.testing.assert_allclose([h1[2] - h0[2], (h1 - h0) @ across], pos @ dw, rtol=0.02, atol=1e-7)
 
 
 @pytest.mark.parametrize("spec", [None, "development:3", "development:7"])
@@ -107,3 +112,36 @@ def test_the_paper_mode_keeps_the_fixed_sigma():
 def test_bad_spread_settings_are_refused(d, match):
     with pytest.raises(ConfigError, match=match):
         LearnerConfig.from_dict(d)
+
+
+def test_damping_the_contact_directions_keeps_the_head_on_the_ball():
+    parts = default_parts()
+    arm, ck = parts.arm, parts.checker
+    chol = parts.model.base_chol(parts.config.promp.initial_std)
+    sp = size_spread(parts.model, arm, parts.initial_mean, chol, ck.club_head, _ball(parts), 9.0, 0.18, 0.05)
+    assert sp.damped.shape == (2, parts.model.n_weights)
+    L = damped_shape(chol, sp.damped, 0.05)
+    S, S2 = chol @ chol.T, L @ L.T
+    # The damped directions keep 5 % of their variance; the heading and speed spread are what was asked.
+    for g in sp.damped:
+        assert g @ S2 @ g == pytest.approx(0.05 * (g @ S @ g), rel=1e-6)
+    assert max(sp.heading_sd * sp.scale / math.radians(9.0), sp.speed_sd * sp.scale / (0.18 * sp.speed)) \
+        == pytest.approx(1.0)
+    # Real draws: the head passes the ball at almost the same height and line.
+    rng = np.random.default_rng(4)
+    club = ck.club_head
+    h0 = np.asarray(arm.point_batch(parts.model.trajectory(parts.initial_mean)[1][sp.index:sp.index + 1], club))[0]
+    spread = {}
+    for name, f in (("plain", chol), ("damped", L)):
+        _, q, _ = parts.model.sample(parts.initial_mean, f * sp.scale, rng.standard_normal((200, parts.model.n_weights)))
+        h = np.asarray(arm.point_batch(np.ascontiguousarray(q[:, sp.index]), club))
+        spread[name] = np.std(h[:, 2] - h0[2])
+    assert spread["damped"] < 0.35 * spread["plain"]
+    # Keeping everything is the plain shape; a learner in this mode resumes with the same factor.
+    assert damped_shape(chol, sp.damped, 1.0) is chol
+    cfg = replace(_task_cfg(parts.config, 9.0, 0.18), exploration=replace(_task_cfg(parts.config, 9.0, 0.18).exploration,
+                                                                          contact_keep=0.05))
+    lr = Learner(cfg, parts.model, ck, 1, initial_mean=parts.initial_mean.copy())
+    again = Learner.from_json(lr.to_json(), parts.model, ck)
+    np.testing.assert_array_equal(again.chol0, lr.chol0)
+    assert again.to_json() == lr.to_json()

@@ -29,7 +29,7 @@ from .errors import FeedbackError, ProposalError, StateError
 from .feedback import CheckedFeedback, Feedback, Kind, pair_rewards, validate_feedback
 from .promp import MovementModel
 from .settings import LearnerConfig
-from .spread import ContactSpread, size_spread
+from .spread import ContactSpread, damped_shape, size_spread
 from .timing import Trajectory, retime, retime_within_limits
 from .timing_v3 import retime_within_limits_v3
 
@@ -117,15 +117,15 @@ class Learner:
         # The base spread's size: the paper's fixed sigma, or sized once from the initial movement's
         # club-head velocity at the ball (learning/spread.py); stored in the state, never recomputed.
         self.spread: Optional[ContactSpread] = None
-        self.spread_scale = 1.0
+        self.spread_scale, self.spread_damped = 1.0, None
         ex = config.exploration
         if ex.spread == "task":
             level = ex.levels[ex.default_level]
             self.spread = size_spread(model, checker.arm, mean, shape_chol * math.sqrt(level), checker.club_head,
                                       (checker.ball[0], checker.ball[1], checker.table_z), ex.heading_sd_deg,
-                                      ex.speed_sd)
-            self.spread_scale = self.spread.scale
-        self.chol0 = shape_chol * self.spread_scale
+                                      ex.speed_sd, ex.contact_keep)
+            self.spread_scale, self.spread_damped = self.spread.scale, self.spread.damped
+        self.chol0 = damped_shape(shape_chol, self.spread_damped, ex.contact_keep) * self.spread_scale
         self.cov_scale = 1.0
         self._reset_shape()
         n = model.n_weights
@@ -488,6 +488,7 @@ class Learner:
             "config": self.cfg.to_dict(),
             "n_dof": self.model.n_dof, "n_basis": self.model.n_basis,
             "mean": self.mean.tolist(), "cov_scale": self.cov_scale, "spread_scale": self.spread_scale,
+            "spread_damped": None if self.spread_damped is None else self.spread_damped.tolist(),
             "shape": None if self.shape is None else self.shape.tolist(), "path": self.path.tolist(),
             "samples": self.samples.tolist(), "rewards": self.rewards.tolist(),
             "kinds": [int(k) for k in self.kinds],

@@ -61,6 +61,9 @@ class ExplorationConfig:
     spread: str = "joint"
     heading_sd_deg: float = 3.0
     speed_sd: float = 0.06
+    # "task" only: share of the shape kept in the directions that move the head's point of passage at
+    # the ball (height, offset across the swing): they decide only whether it meets the ball (1 = all).
+    contact_keep: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -216,8 +219,10 @@ def _exploration(s: Mapping[str, Any], where: str) -> ExplorationConfig:
     heading = require_number(s, "heading_sd_deg", where=where, lo=0.0, hi=45.0, lo_open=True,
                              default=dflt.heading_sd_deg)
     speed_sd = require_number(s, "speed_sd", where=where, lo=0.0, hi=1.0, lo_open=True, default=dflt.speed_sd)
+    keep = require_number(s, "contact_keep", where=where, lo=0.0, hi=1.0, lo_open=True, default=dflt.contact_keep)
     return ExplorationConfig(levels=tuple(levels), default_level=lvl, shape_rate=shape, path_rate=path,
-                             shape_floor=floor, spread=spread, heading_sd_deg=heading, speed_sd=speed_sd)
+                             shape_floor=floor, spread=spread, heading_sd_deg=heading, speed_sd=speed_sd,
+                             contact_keep=keep)
 
 
 def _speed(s: Mapping[str, Any], where: str) -> SpeedConfig:

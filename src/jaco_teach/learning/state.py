@@ -22,9 +22,10 @@ from jaco_teach.config import ConfigError
 from .errors import StateError
 from .feedback import Kind
 from .settings import LearnerConfig
+from .spread import damped_shape
 
-_KEYS = {"format", "version", "config", "n_dof", "n_basis", "mean", "cov_scale", "spread_scale", "shape", "path",
-         "samples", "rewards", "kinds", "fallbacks", "exploration", "speed", "n_updates", "next_pair_id", "pending",
+_KEYS = {"format", "version", "config", "n_dof", "n_basis", "mean", "cov_scale", "spread_scale", "spread_damped",
+         "shape", "path", "samples", "rewards", "kinds", "fallbacks", "exploration", "speed", "n_updates", "next_pair_id", "pending",
          "rng"}
 
 
@@ -60,6 +61,7 @@ def decode_state(cls, s: str, model, checker):
         conf["pibb"] = {"history": "all", **dict(conf.get("pibb") or {})}
         d["config"] = conf
         d.setdefault("spread_scale", 1.0)
+        d.setdefault("spread_damped", None)
     if d["version"] < 3 and isinstance(d.get("config"), dict):
         # What an older version did not say it did not do, so a resumed session draws as it drew.
         # Version 2 came before the pair redraw, the shape's floor and the decaying guidance sample.
@@ -96,7 +98,12 @@ def decode_state(cls, s: str, model, checker):
     if not isinstance(sc, float) or not (math.isfinite(sc) and sc > 0):
         raise StateError("learner state: 'spread_scale' must be a positive float")
     obj.spread_scale, obj.spread = sc, None
-    obj.chol0 = model.base_chol(cfg.promp.initial_std) * sc
+    obj.spread_damped = None if d["spread_damped"] is None else _array(d["spread_damped"], (2, n), "spread_damped")
+    try:
+        obj.chol0 = damped_shape(model.base_chol(cfg.promp.initial_std), obj.spread_damped,
+                                 cfg.exploration.contact_keep) * sc
+    except np.linalg.LinAlgError:
+        raise StateError("learner state: 'spread_damped' gives no positive definite shape") from None
     cov = d["cov_scale"]
     if not isinstance(cov, float) or not (math.isfinite(cov) and cov > 0):
         raise StateError("learner state: 'cov_scale' must be a positive float")
