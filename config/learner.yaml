@@ -22,6 +22,14 @@ pibb:
   # still lead the next few updates, then later preferences take over. Correction samples stay spared.
   # true = the paper's rule (config/learner_paper.yaml). docs/learner.md, "Better than the paper".
   spare_latest_guidance: false
+  # Bounded history (not in the paper; docs/learner.md, PIBB^2 step 8). all: every sample is kept (the
+  # paper's rule); count: only the newest history_size samples take part in an update; share: samples
+  # holding less than history_min_share of the weight are dropped after each update (corrections and
+  # the newest pair stay). count 40 / share 0.001 are the values the options start from; on the
+  # development worlds count 10 did not beat all (11.71 against 11.58 trials), so all is shipped.
+  history: all
+  history_size: 40                     # [samples] count only
+  history_min_share: 0.001             # [-] share only
 
 exploration:
   levels: [0.25, 0.5, 1.0, 2.0, 4.0]   # five multipliers of the base covariance (dimensionless)
@@ -35,6 +43,22 @@ exploration:
   # [-] share of Sigma0 put back into the shape after each update (0..0.9), so no direction's spread
   # falls below this fraction of Sigma0's and the shape cannot turn singular in a long session.
   shape_floor: 0.01
+  # Size of the base covariance Sigma0 (not in the paper; docs/learner.md, "Exploration sized in task
+  # space"). joint: promp.initial_std as it is, in radians, whatever the world (the paper's fixed sigma,
+  # config/learner_paper.yaml). task: initial_std's shape scaled once, when the learner starts, so that
+  # at the middle level the draws spread the club head's heading where it meets the ball by at most
+  # heading_sd_deg and its speed there by at most speed_sd (of that speed), whichever is reached first,
+  # from the arm model's FK and Jacobian along the initial movement. 9 deg / 0.18 is about what the
+  # fixed sigma gives in the median development world of config/worlds.yaml (6-20 deg there); on those
+  # worlds 5.5 deg / 0.12 was worse (14.06 trials to Group 2's first hit), 9 / 0.18 and 12 / 0.24 as
+  # good as the fixed sigma (11.58, 11.46 against 11.39) with more studies where Group 2 hits more.
+  spread: task
+  heading_sd_deg: 9.0                  # [deg] SD of the head's heading at the ball, middle level
+  speed_sd: 0.18                       # [-] SD of the head's speed at the ball / that speed, middle level
+  # [-] task only: share of the shape kept along the weights that move the head's passage at the ball
+  # (height, offset across the swing), which decide only whether it touches the ball. 1 = keep all;
+  # 0.05 removed the misses but slowed learning on the development worlds (12.95 against 11.58 trials).
+  contact_keep: 1.0
 
 speed:
   min: 0.5                      # slowest accepted execution speed factor (1.0 = as generated)

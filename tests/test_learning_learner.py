@@ -168,8 +168,9 @@ def test_fallback_save_counts_as_guidance_and_load_acts_as_demonstration(learner
 
 @pytest.mark.parametrize("level", range(5))
 def test_exploration_decreases_over_time_at_every_level(parts, level):
-    # The paper's fixed shape Sigma0 (shape adaptation has its own tests in test_learning_shape.py).
-    cfg = replace(parts.config, exploration=replace(parts.config.exploration, shape_rate=0.0))
+    # The paper's fixed shape Sigma0 (shape adaptation has its own tests in test_learning_shape.py) and
+    # its fixed size (few rejected draws, so most pairs are the first draw).
+    cfg = replace(parts.config, exploration=replace(parts.config.exploration, shape_rate=0.0, spread="joint"))
     lr = Learner(cfg, parts.model, parts.checker, 3, initial_mean=parts.initial_mean.copy())
     lr.set_exploration(level)
     scales, checked = [], 0
@@ -233,7 +234,10 @@ def test_speed_factor_retimes_after_generation_and_clamps(parts):
 
 
 def test_refuse_policy_refuses_a_speed_the_pending_pair_cannot_take(parts):
-    cfg = replace(parts.config, speed=replace(parts.config.speed, limit_policy="refuse"))
+    # The fixed sigma: the refuse policy redraws until a draw keeps the limits at 1.3, which the shipped
+    # world's task-space spread (1.5 x as wide there) seldom gives.
+    cfg = replace(parts.config, speed=replace(parts.config.speed, limit_policy="refuse"),
+                  exploration=replace(parts.config.exploration, spread="joint"))
     lr = Learner(cfg, parts.model, parts.checker, 5, initial_mean=parts.initial_mean.copy())
     p = lr.propose_pair()
     before = lr.to_json()

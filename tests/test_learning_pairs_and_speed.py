@@ -20,7 +20,8 @@ def parts():
 
 
 def _learner(parts, seed, **changes):
-    cfg = parts.config
+    # The fixed sigma (spread: joint): these tests are about pairs and timing, not the spread's size.
+    cfg = replace(parts.config, exploration=replace(parts.config.exploration, spread="joint"))
     if "mirrored" in changes:
         cfg = replace(cfg, proposal=replace(cfg.proposal, mirrored=changes["mirrored"]))
     if "policy" in changes:

@@ -64,10 +64,13 @@ def test_the_papers_learner_config_differs_only_in_the_documented_switches():
     assert paper.exploration.shape_rate == 0.0
     assert paper.proposal.mirrored is False
     assert paper.speed.limit_policy == "clamp"
+    assert paper.exploration.spread == "joint" and paper.pibb.history == "all"
     import dataclasses
     back = dataclasses.replace(
-        paper, pibb=dataclasses.replace(paper.pibb, keep_demonstration_sample=True, spare_latest_guidance=False),
-        exploration=dataclasses.replace(paper.exploration, shape_rate=shipped.exploration.shape_rate),
+        paper, pibb=dataclasses.replace(paper.pibb, keep_demonstration_sample=True, spare_latest_guidance=False,
+                                        history=shipped.pibb.history),
+        exploration=dataclasses.replace(paper.exploration, shape_rate=shipped.exploration.shape_rate,
+                                        spread=shipped.exploration.spread),
         proposal=dataclasses.replace(paper.proposal, mirrored=True),
         speed=dataclasses.replace(paper.speed, limit_policy="local"))
     assert back == shipped

@@ -58,9 +58,9 @@ class ExplorationConfig:
     # draws spread the club head's launch heading at contact by at most ``heading_sd_deg`` and its speed
     # by at most ``speed_sd`` (a fraction of the initial movement's head speed there), from the model's
     # forward kinematics and Jacobian (learning/spread.py).
-    spread: str = "joint"
-    heading_sd_deg: float = 3.0
-    speed_sd: float = 0.06
+    spread: str = "task"
+    heading_sd_deg: float = 9.0
+    speed_sd: float = 0.18
     # "task" only: share of the shape kept in the directions that move the head's point of passage at
     # the ball (height, offset across the swing): they decide only whether it meets the ball (1 = all).
     contact_keep: float = 1.0
