@@ -23,6 +23,7 @@
   <arg name="respawn_teach" default="false" doc="restart the teach node when it dies (it resumes from its journal)"/>
   <arg name="respawn_driver" default="false" doc="arm:=driver only: restart the driver node when it dies"/>
   <arg name="export_on_finish" default="true" doc="write the bag and CSV beside the journal when the session ends"/>
+  <arg name="rviz" default="false" doc="also open RViz with the session's markers (needs a display)"/>
   <arg name="real_time" default="$(arg gui)" doc="pace the simulated clock at wall-clock speed (default: with the GUI); false = as fast as the CPU allows"/>
 
   <param name="robot_description" textfile="$(find jaco_teach)/urdf/j2n6s300.urdf"/>
@@ -56,6 +57,11 @@
     <param name="export_on_finish" value="$(arg export_on_finish)"/>
     <param name="driver_ns" value="/driver"/>
   </node>
+
+  <include if="$(arg rviz)" file="$(find jaco_teach)/launch/rviz.launch">
+    <arg name="lang" value="$(arg lang)"/>
+    <arg name="learner_config" value="$(arg learner_config)"/>
+  </include>
 
   <include if="$(arg gui)" file="$(find jaco_teach)/launch/gui.launch">
     <arg name="group" value="$(arg group)"/>
