@@ -292,8 +292,11 @@ class Driver(TorqueModeMixin):
         """Enter torque mode through the arm's handshake and float the arm on our gravity model.
 
         Raises DriverError saying why when the arm refuses (the driver then holds in position mode).
+        An arm still moving after a swing is first let come to rest (actuators refuse the switch while
+        a joint moves).
         """
         self._require_mode("start a demonstration")
+        self.wait_until_still()
         self._call(self._enter_torque_mode)
 
     def stop_demonstration(self) -> Recording:
