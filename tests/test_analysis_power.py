@@ -108,3 +108,17 @@ def test_a_stopped_run_resumes_from_its_checkpoint(tmp_path):
     assert again.rows == full.rows and "2 studies from the checkpoint" in again.where
     with pytest.raises(P.PowerError, match="other settings"):
         P.run_power(P.PowerConfig(ns=(2,), studies=1, n_trials=3), jobs=1, progress=False, checkpoint=ck)
+
+
+def test_the_script_on_a_local_dask_cluster(tmp_path):
+    """The command line's own Dask path: its workers are spawned processes that import the script
+    again, which must not start another analysis."""
+    import subprocess
+    import sys
+    from pathlib import Path
+    script = Path(__file__).resolve().parent.parent / "scripts" / "power_analysis"
+    r = subprocess.run([sys.executable, str(script), "--n", "2", "--studies", "2", "--trials", "2",
+                        "--resamples", "200", "--scheduler", "local:1", "-o", str(tmp_path), "--formats", "png",
+                        "--no-progress"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert "on Dask scheduler tcp://127.0.0.1:" in r.stdout and "(1 workers)" in r.stdout

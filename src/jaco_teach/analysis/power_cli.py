@@ -48,7 +48,7 @@ def power_figure(run: PowerRun, stem: Path, lang: str = "en",
         pw = np.array([100 * r[f"power_{name}"] for r in run.summary])
         lo = np.array([100 * r[f"power_{name}_lo"] for r in run.summary])
         hi = np.array([100 * r[f"power_{name}_hi"] for r in run.summary])
-        dx = (k - 0.5) * 0.15 * (np.min(np.diff(ns)) if ns.size > 1 else 1.0)   # keep the bars apart
+        dx = (k - 0.5) * 0.06 * (np.min(np.diff(ns)) if ns.size > 1 else 1.0)   # keep the bars apart
         ax.errorbar(ns + dx, pw, yerr=[pw - lo, hi - pw], color=colour, marker=marker, linestyle=ls, capsize=3,
                     label=t[name])
     ax.axhline(80, color="grey", lw=1, ls=":", label=t["target"])
