@@ -7,9 +7,9 @@ Run it under a virtual X server with software OpenGL:
 
 It starts its own ROS master on a free loopback port, launch/sim.launch (fake arm and driver in the
 teach node, the minigolf judge, robot_state_publisher) and launch/rviz.launch, starts the session
-through the teach node's services, and grabs the screen (xwd) twice: while movement 2 of trial 1 is
-being shown (its path drawn wide, movement 1's ball path on the table), and when the pair awaits
-feedback (both ball paths). The fake arm's tracking check is widened for the picture (a loaded host
+through the teach node's services, and grabs the screen (xwd) twice: while movement 1 of trial 1 is
+being shown, as its club head reaches the ball (its path drawn wide), and once it is done and
+movement 2 begins (movement 1's ball path on the table, movement 2's path drawn wide). The fake arm's tracking check is widened for the picture (a loaded host
 makes the real-time fake arm lag, and the session would pause), and a pause is resumed as an
 experimenter would. Everything it started is stopped at the end; the journal goes to a temporary
 folder.
@@ -89,24 +89,57 @@ def main(argv) -> int:
         reply = client.start_session()
         if not reply.ok:
             raise RuntimeError(f"start_session refused: {reply.message}")
-        def until(pred, timeout: float = 240.0):
-            # On a busy host the fake arm's tracking check can pause the session; resume, as the
-            # experimenter would, and keep waiting.
+        def until(pred, timeout: float = 900.0):
+            # On a busy host the real-time fake arm lags and the driver pauses the session (did not
+            # settle, lost feedback); resume, as the experimenter would, and keep waiting.
             deadline = time.monotonic() + timeout
             while True:
-                left = max(1.0, deadline - time.monotonic())
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    raise TimeoutError("the session did not get there; see the logs")
                 st = client.wait_for(lambda s: pred(s) or s.phase == Phase.PAUSED, left)
                 if pred(st):
                     return st
                 print(f"session paused ({st.last_error}); resuming")
                 client.start_session()
-                client.wait_for(lambda s: s.phase != Phase.PAUSED, 30.0)
+                try:
+                    client.wait_for(lambda s: s.phase != Phase.PAUSED, 10.0)
+                except TimeoutError:
+                    pass                    # the driver is still reconnecting; try again
 
-        until(lambda st: st.trial == 1 and st.playing == 2)
-        time.sleep(1.5)                     # mid-movement
+        # Movement 1 as the club head reaches the ball (the arm first moves to the swing's start).
+        import numpy as np
+        from sensor_msgs.msg import JointState
+        from jaco_teach.learning.factory import default_parts
+        parts = default_parts()
+        names = list(parts.arm.joint_names)
+        ball = np.array([*parts.task.ball, parts.task.table_z + parts.task.ball_radius])
+        latest = {}
+
+        def on_joints(js) -> None:
+            index = {n: i for i, n in enumerate(js.name)}
+            if all(n in index for n in names):
+                latest["q"] = np.array([js.position[index[n]] for n in names])
+        rospy.Subscriber("/joint_states", JointState, on_joints, queue_size=1)
+
+        def near_ball(st) -> bool:
+            if not (st.trial == 1 and st.playing == 1 and "q" in latest):
+                return False
+            head = parts.arm.point_batch(latest["q"][None, :], np.asarray(parts.task.club_head, float))[0]
+            return float(np.linalg.norm(head - ball)) < 0.12
+        deadline = time.monotonic() + 900
+        while not near_ball(client.state()):
+            st = client.state()
+            if time.monotonic() > deadline:
+                raise TimeoutError("movement 1 never reached the ball; see the logs")
+            if st.phase == Phase.PAUSED:
+                until(lambda s: s.trial == 1 and s.playing == 1)      # resumes
+            time.sleep(0.02)
+        time.sleep(0.3)                     # RViz draws a few frames a second in software
         _grab(out_dir / "rviz_sim_de_playing.png")
-        until(lambda st: st.trial == 1 and st.phase == Phase.AWAITING_FEEDBACK)
-        time.sleep(3.0)
+        # movement 1 done, its ball path drawn, movement 2 about to be shown
+        until(lambda st: st.trial == 1 and st.outcomes and st.outcomes[0] is not None and st.playing == 2)
+        time.sleep(2.0)
         _grab(out_dir / "rviz_sim_de.png")
         return 0
     finally:
