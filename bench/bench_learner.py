@@ -27,7 +27,7 @@ SESSIONS, TRIALS = 8, 40
 WORLDS = ("development:0", "development:1", "development:2", "development:3")
 
 
-def _session(parts, seed: int, lat: list, upd: list, prop: list, redraws: list) -> None:
+def _session(parts, seed: int, lat: list, upd: list, prop: list, redraws: list, cpu: list) -> None:
     lr = make_learner(seed, parts)
     person = SimulatedParticipant(2, seed + 1, parts.task, participant_params(parts.task.participants))
     pair = lr.propose_pair()
@@ -36,14 +36,15 @@ def _session(parts, seed: int, lat: list, upd: list, prop: list, redraws: list) 
         ans, _ = person.answer((outs[0], outs[1]), trial, lr.n_fallbacks() > 0,
                                applied=(pair.trajectories[0].speed, pair.trajectories[1].speed))
         f = Feedback(ans.preference, ans.guidance, ans.correction, ans.save_fallback)
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         lr.give_feedback(pair.pair_id, f)
         t1 = time.perf_counter()
         pair = lr.propose_pair()
-        t2 = time.perf_counter()
+        t2, c2 = time.perf_counter(), time.process_time()
         lat.append(t2 - t0)
         upd.append(t1 - t0)
         prop.append(t2 - t1)
+        cpu.append(c2 - c0)
         redraws.append(sum(pair.redraws))
         if ans.speed is not None:
             lr.set_speed(ans.speed)     # the pending pair is retimed; not part of the measured path
@@ -73,29 +74,64 @@ def _stale_share(parts, mode: str, n_updates: int, seed: int = 1000, old: int = 
     return float(res.weights[ages > old].sum())
 
 
+def _speed_policies(parts, learners: int = 40):
+    # The first pair of each of ``learners`` learners (both movements), timed by each policy on a grid
+    # of asked factors: the median effective factor at 2.0, and the share of movements where a higher
+    # factor ran some segment slower (or the whole movement longer) than a lower one.
+    grid = np.round(np.arange(1.0, 2.0001, 0.05), 2)
+    out = {}
+    for pol in ("local", "local_v3", "clamp"):
+        cfg = replace(parts.config, speed=replace(parts.config.speed, limit_policy=pol))
+        at2, seg_slower, total_slower, n = [], 0, 0, 0
+        for seed in range(learners):
+            lr = Learner(cfg, parts.model, parts.checker, seed, initial_mean=parts.initial_mean.copy())
+            pair = lr.propose_pair()
+            for w in pair.weights:
+                _, q, qd = parts.model.trajectory(w)
+                trs = [lr._timed(q, qd, float(f)) for f in grid]
+                seg = np.array([np.diff(tr.t) for tr in trs])
+                dur = np.array([tr.duration for tr in trs])
+                seg_slower += bool(np.any(seg[1:] > seg[:-1] * (1 + 1e-12)))
+                total_slower += bool(np.any(dur[1:] > dur[:-1] * (1 + 1e-12)))
+                at2.append(trs[-1].speed)
+                n += 1
+        out[pol] = (float(np.median(at2)), seg_slower / n, total_slower / n, n)
+    return out
+
+
 def main(results: dict) -> None:
     from jaco_teach.task.simulate import parts_for
     rows = []
     for label, spec in [("shipped world", None)] + [(w, w) for w in WORLDS]:
         parts = parts_for(None, spec)   # build the model, fit the swing outside the measurement
-        lat, upd, prop, redraws = [], [], [], []
+        lat, upd, prop, redraws, cpu = [], [], [], [], []
         for s in range(SESSIONS if spec is None else 2):
-            _session(parts, 1000 + 7 * s, lat, upd, prop, redraws)
+            _session(parts, 1000 + 7 * s, lat, upd, prop, redraws, cpu)
         q = lambda a, p: float(np.quantile(a, p))  # noqa: E731
-        rows.append((label, len(lat), lat, upd, prop, redraws))
+        rows.append((label, len(lat), lat, upd, prop, redraws, cpu))
         key = "shipped" if spec is None else spec.replace(":", "_")
         results[key] = {"feedback_to_pair_median_ms": statistics.median(lat) * 1e3,
                         "feedback_to_pair_p90_ms": q(lat, 0.9) * 1e3, "feedback_to_pair_p99_ms": q(lat, 0.99) * 1e3,
                         "feedback_to_pair_max_ms": max(lat) * 1e3, "update_median_ms": statistics.median(upd) * 1e3,
                         "propose_median_ms": statistics.median(prop) * 1e3,
-                        "redraws_mean": float(np.mean(redraws)), "n": len(lat)}
+                        "redraws_mean": float(np.mean(redraws)), "n": len(lat),
+                        "feedback_to_pair_cpu_median_ms": statistics.median(cpu) * 1e3}
     print(table([(lab, str(n), fmt(statistics.median(la)), fmt(float(np.quantile(la, 0.9))),
                   fmt(float(np.quantile(la, 0.99))), fmt(max(la)), fmt(statistics.median(u)), fmt(statistics.median(p)),
-                  f"{np.mean(r):.2f}") for lab, n, la, u, p, r in rows],
+                  f"{np.mean(r):.2f}", fmt(statistics.median(c))) for lab, n, la, u, p, r, c in rows],
                 ("feedback -> next checked pair", "n", "median", "p90", "p99", "max", "update", "draw+check",
-                 "redraws")))
-    print("target: median feedback -> pair under 5 ms")
+                 "redraws", "cpu median")))
+    # Wall time is what a participant waits; the process's own CPU time shows how much of it a busy host
+    # added (on an idle core the two agree).
+    print("target: median feedback -> pair under 5 ms (wall); 'cpu median' is this process's CPU time")
     parts = default_parts()
+    pols = _speed_policies(parts)
+    print("speed policies on the first pairs of 40 learners (shipped world), asked 1.00..2.00 in steps of 0.05:")
+    print(table([(k, f"{v[0]:.2f}", f"{100 * v[1]:.0f} %", f"{100 * v[2]:.0f} %", str(v[3])) for k, v in pols.items()],
+                ("limit_policy", "median factor run at 2.0", "a higher factor slower somewhere",
+                 "a higher factor slower overall", "movements")))
+    results["speed_policies"] = {k: {"median_at_2": v[0], "share_segment_slower": v[1], "share_total_slower": v[2],
+                                     "n": v[3]} for k, v in pols.items()}
     stale = []
     for mode in ("all", "count", "share"):
         vals = [_stale_share(parts, mode, n) for n in (400, 4000)]
