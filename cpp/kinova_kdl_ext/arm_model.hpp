@@ -110,16 +110,20 @@ class ArmModel {
     return out;
   }
   const std::vector<Step>& steps() const { return steps_; }
-  // A segment as the batch kernels read it (fk_batch.cpp): x <- origin.R (Rot(axis, q) x) + origin.p,
-  // with Rot(a, q) = a0 + cos(q) ac + sin(q) as (a0 = a a^T, ac = I - a a^T, as = [a]x) unless the
-  // axis is z. Matrices row-major. When origin.R is a signed permutation (a rotation by multiples of
-  // 90 degrees), perm (0..5, see fk_batch.cpp) and sign (0.0 or -0.0, XOR masks) replace it.
+  // A segment as the batch kernels read it (fk_batch.cpp): x <- origin.R (Rot(axis, q) x) + origin.p.
+  // Rot(a, q) = a0 + cos(q) ac + sin(q) as (a0 = a a^T, ac = I - a a^T, as = [a]x) unless the axis is
+  // z. origin.R is held as P Ra(alpha): a signed permutation P (row r picks entry perm_cols[r], times
+  // perm_sign[r]) after a rotation about coordinate axis elem_axis by alpha (cos, sin in elem_cs), or
+  // none (elem_axis = -1); when it has no such form, as the dense rot (row-major, dense = true).
   struct BatchOp {
     double rot[9];
     double pos[3];
     double a0[9], ac[9], as[9];
-    double sign[3];
-    int perm;  // -1: dense
+    int perm_cols[3];
+    double perm_sign[3];
+    int elem_axis;
+    double elem_cs[2];
+    bool dense;
     int q_index;
     bool z_axis;
   };

@@ -1,10 +1,16 @@
 // Batch forward kinematics across configurations. The AVX2 path computes four configurations per
-// block, one per vector lane, with the segment constants broadcast and each joint's sin and cos from
-// one vectorised call (vec_math.hpp). Without AVX2 the scalar path (ArmModel::fk_raw) is used.
+// vector lane set ("block"), with the segment constants broadcast and each joint's sin and cos from
+// one vectorised call (vec_math.hpp). Without AVX2 (or for angles beyond the vector sincos's range)
+// the scalar path, ArmModel::fk_raw, is used.
 //
 // The vector path multiplies the chain T = A_1 Z_1 ... A_n Z_n (A origin, Z joint rotation) from the
-// tip towards the base: x <- A_k (Z_k x) for two columns of the rotation and the position (or, for
-// point_batch, the point alone), each a 3-vector, so a segment costs a few FMAs per quantity.
+// tip towards the base: x <- A_k (Z_k x) for two columns of the rotation and the position (for
+// point_batch, the point alone), each a 3-vector; the third column is the cross product of the two.
+// It works on 16 blocks at a time, segment by segment, with their state in a small buffer: a
+// segment's kind is looked at once per chunk, and the loops over blocks are branch-free. An origin by
+// multiples of 90 degrees (a signed permutation) moves no data at all: the chunk keeps which buffer
+// slot holds which coordinate, and with which sign, so only a joint's rotation (two coordinates) and
+// an origin's translation touch memory.
 #include <algorithm>
 #include <cmath>
 
@@ -20,109 +26,157 @@ using Op = ArmModel::BatchOp;
 #if JACO_X86
 using V = __m256d;
 
-JACO_AVX2_INLINE V bc(const double* x) { return _mm256_broadcast_sd(x); }
+JACO_AVX2_INLINE V bc(double x) { return _mm256_set1_pd(x); }
 
-// Lanes of one block: the four configurations' joint j; lanes beyond `lanes` repeat the last one.
-struct Rows {
-  const double* row[4];
-  JACO_AVX2_INLINE V joint(int j) const { return _mm256_set_pd(row[3][j], row[2][j], row[1][j], row[0][j]); }
-};
+constexpr int kChunk = 16;  // blocks of four configurations per pass: the state stays in L1
 
-// A pass over the chain works on kChunk blocks (64 configurations) at a time, segment by segment:
-// each segment's kind is decided once per chunk, the loop over blocks is branch-free and its blocks
-// are independent, so the CPU overlaps them; the chunk's state (NV 3-vectors per block) stays in L1.
-constexpr int kChunk = 16;
-
+// Chunk state: NV 3-vectors per block, vector NV - 1 the position (it alone gets translations).
+// Coordinate r of every vector lives in slot slot[r], negated when neg[r]: shared by all vectors and
+// blocks, so signed permutations are bookkeeping.
 template <int NV>
 struct Chunk {
-  Rows rows[kChunk];
+  const double* rows[kChunk][4];
   int blocks = 0;
-  V x[kChunk][NV][3];  // x[.][NV - 1] is the position (affine); the others are directions
+  int slot[3] = {0, 1, 2};
+  bool neg[3] = {false, false, false};
+  alignas(32) V x[kChunk][NV][3];
+
+  JACO_AVX2_INLINE V joint(int b, int j) const {
+    return _mm256_set_pd(rows[b][3][j], rows[b][2][j], rows[b][1][j], rows[b][0][j]);
+  }
+  double sign(int r) const { return neg[r] ? -1.0 : 1.0; }
 };
 
-constexpr auto& kPerms = ArmModel::kPerms;
-
-// x <- origin.R (Rot(axis, q) x) + origin.p (the last vector only) over a chunk. JOINT: 0 fixed,
-// 1 z axis, 2 any axis. PERM: -1 a dense origin.R, else the signed permutation kPerms[PERM].
-template <int NV, int JOINT, int PERM>
-JACO_AVX2 void step(const Op& op, Chunk<NV>& ch) {
-  const V p[3] = {bc(&op.pos[0]), bc(&op.pos[1]), bc(&op.pos[2])};
-  for (int b = 0; b < ch.blocks; ++b) {
-    V(&x)[NV][3] = ch.x[b];
-    if constexpr (JOINT != 0) {
-      V s, c;
-      avx2::sincos4(ch.rows[b].joint(op.q_index), &s, &c);
-      if constexpr (JOINT == 1) {
-        for (int v = 0; v < NV; ++v) {
-          const V x0 = x[v][0], x1 = x[v][1];
-          x[v][0] = _mm256_fmsub_pd(c, x0, _mm256_mul_pd(s, x1));
-          x[v][1] = _mm256_fmadd_pd(s, x0, _mm256_mul_pd(c, x1));
-        }
-      } else {
-        V m[9];
-        for (int e = 0; e < 9; ++e) m[e] = _mm256_fmadd_pd(c, bc(&op.ac[e]), _mm256_fmadd_pd(s, bc(&op.as[e]), bc(&op.a0[e])));
-        for (int v = 0; v < NV; ++v) {
-          V y[3];
-          for (int r = 0; r < 3; ++r) {
-            y[r] = _mm256_fmadd_pd(m[r * 3], x[v][0], _mm256_fmadd_pd(m[r * 3 + 1], x[v][1], _mm256_mul_pd(m[r * 3 + 2], x[v][2])));
-          }
-          for (int r = 0; r < 3; ++r) x[v][r] = y[r];
-        }
-      }
-    }
-    for (int v = 0; v < NV; ++v) {
-      V y[3];
-      if constexpr (PERM >= 0) {
-        // Row r picks entry kPerms[PERM][r], its sign flipped by XOR with sign[r] (0.0 or -0.0).
-        for (int r = 0; r < 3; ++r) y[r] = _mm256_xor_pd(x[v][kPerms[PERM][r]], bc(&op.sign[r]));
-        if (v == NV - 1) {
-          for (int r = 0; r < 3; ++r) y[r] = _mm256_add_pd(y[r], p[r]);
-        }
-      } else {
-        for (int r = 0; r < 3; ++r) {
-          const V t = v == NV - 1 ? _mm256_fmadd_pd(bc(&op.rot[r * 3 + 2]), x[v][2], p[r])
-                                  : _mm256_mul_pd(bc(&op.rot[r * 3 + 2]), x[v][2]);
-          y[r] = _mm256_fmadd_pd(bc(&op.rot[r * 3]), x[v][0], _mm256_fmadd_pd(bc(&op.rot[r * 3 + 1]), x[v][1], t));
-        }
-      }
-      for (int r = 0; r < 3; ++r) x[v][r] = y[r];
-    }
+// Coordinates u, v <- (a u + b v, c u + d v) of every vector, with a..d per block (a joint about z)
+// or constant (an origin about a coordinate axis). The slots' signs are folded into the coefficients
+// by the caller; the results are stored with positive sign.
+template <int NV>
+JACO_AVX2_INLINE void turn(V x[][3], int iu, int iv, V a, V b, V c, V d) {
+  for (int v = 0; v < NV; ++v) {
+    const V u0 = x[v][iu], v0 = x[v][iv];
+    x[v][iu] = _mm256_fmadd_pd(a, u0, _mm256_mul_pd(b, v0));
+    x[v][iv] = _mm256_fmadd_pd(c, u0, _mm256_mul_pd(d, v0));
   }
 }
 
-template <int NV, int JOINT>
-JACO_AVX2_INLINE void step_perm(const Op& op, Chunk<NV>& ch) {
-  switch (op.perm) {
-    case 0: step<NV, JOINT, 0>(op, ch); break;
-    case 1: step<NV, JOINT, 1>(op, ch); break;
-    case 2: step<NV, JOINT, 2>(op, ch); break;
-    case 3: step<NV, JOINT, 3>(op, ch); break;
-    case 4: step<NV, JOINT, 4>(op, ch); break;
-    case 5: step<NV, JOINT, 5>(op, ch); break;
-    default: step<NV, JOINT, -1>(op, ch); break;
+// Joint about z: coordinates 0 and 1 turn by q. With stored values m = sign * x:
+// x0' = c x0 - s x1 = (c f0) m0 - (s f1) m1, x1' = (s f0) m0 + (c f1) m1.
+template <int NV>
+JACO_AVX2 void joint_z(Chunk<NV>& ch, int j) {
+  const V f0 = bc(ch.neg[0] ? -0.0 : 0.0), f1 = bc(ch.neg[1] ? -0.0 : 0.0);
+  const int i0 = ch.slot[0], i1 = ch.slot[1];
+  for (int b = 0; b < ch.blocks; ++b) {
+    V s, c;
+    avx2::sincos4(ch.joint(b, j), &s, &c);
+    const V ms1 = _mm256_xor_pd(s, _mm256_xor_pd(f1, bc(-0.0)));
+    turn<NV>(ch.x[b], i0, i1, _mm256_xor_pd(c, f0), ms1, _mm256_xor_pd(s, f0), _mm256_xor_pd(c, f1));
+  }
+  ch.neg[0] = ch.neg[1] = false;
+}
+
+// Joint about any axis: x <- (a0 + c ac + s as) x, the slots' signs folded into the matrix columns.
+template <int NV>
+JACO_AVX2 void joint_general(Chunk<NV>& ch, const Op& op) {
+  double k0[9], kc[9], ks[9];
+  for (int e = 0; e < 9; ++e) {
+    const double f = ch.sign(e % 3);
+    k0[e] = op.a0[e] * f;
+    kc[e] = op.ac[e] * f;
+    ks[e] = op.as[e] * f;
+  }
+  const int* sl = ch.slot;
+  for (int b = 0; b < ch.blocks; ++b) {
+    V s, c;
+    avx2::sincos4(ch.joint(b, op.q_index), &s, &c);
+    V m[9];
+    for (int e = 0; e < 9; ++e) m[e] = _mm256_fmadd_pd(c, bc(kc[e]), _mm256_fmadd_pd(s, bc(ks[e]), bc(k0[e])));
+    for (int v = 0; v < NV; ++v) {
+      const V x0 = ch.x[b][v][sl[0]], x1 = ch.x[b][v][sl[1]], x2 = ch.x[b][v][sl[2]];
+      for (int r = 0; r < 3; ++r) {
+        ch.x[b][v][sl[r]] = _mm256_fmadd_pd(m[r * 3], x0, _mm256_fmadd_pd(m[r * 3 + 1], x1, _mm256_mul_pd(m[r * 3 + 2], x2)));
+      }
+    }
+  }
+  ch.neg[0] = ch.neg[1] = ch.neg[2] = false;
+}
+
+// Origin: rotation about coordinate axis a by alpha, then the signed permutation, then the translation.
+template <int NV>
+JACO_AVX2 void origin(Chunk<NV>& ch, const Op& op) {
+  if (op.dense) {
+    double m[9];
+    for (int e = 0; e < 9; ++e) m[e] = op.rot[e] * ch.sign(e % 3);
+    const int* sl = ch.slot;
+    for (int b = 0; b < ch.blocks; ++b) {
+      for (int v = 0; v < NV; ++v) {
+        const V x0 = ch.x[b][v][sl[0]], x1 = ch.x[b][v][sl[1]], x2 = ch.x[b][v][sl[2]];
+        for (int r = 0; r < 3; ++r) {
+          V y = _mm256_fmadd_pd(bc(m[r * 3]), x0, _mm256_fmadd_pd(bc(m[r * 3 + 1]), x1, _mm256_mul_pd(bc(m[r * 3 + 2]), x2)));
+          if (v == NV - 1) y = _mm256_add_pd(y, bc(op.pos[r]));
+          ch.x[b][v][sl[r]] = y;
+        }
+      }
+    }
+    ch.neg[0] = ch.neg[1] = ch.neg[2] = false;
+    return;
+  }
+  if (op.elem_axis >= 0) {
+    const int u = (op.elem_axis + 1) % 3, w = (op.elem_axis + 2) % 3;
+    const double ca = op.elem_cs[0], sa = op.elem_cs[1], fu = ch.sign(u), fw = ch.sign(w);
+    const V a = bc(ca * fu), b2 = bc(-sa * fw), c = bc(sa * fu), d = bc(ca * fw);
+    for (int b = 0; b < ch.blocks; ++b) turn<NV>(ch.x[b], ch.slot[u], ch.slot[w], a, b2, c, d);
+    ch.neg[u] = ch.neg[w] = false;
+  }
+  // Row r of the permutation picks coordinate perm_cols[r]: relabel, no data moves.
+  int slot[3];
+  bool neg[3];
+  for (int r = 0; r < 3; ++r) {
+    slot[r] = ch.slot[op.perm_cols[r]];
+    neg[r] = ch.neg[op.perm_cols[r]] != (op.perm_sign[r] < 0);
+  }
+  for (int r = 0; r < 3; ++r) {
+    ch.slot[r] = slot[r];
+    ch.neg[r] = neg[r];
+  }
+  for (int r = 0; r < 3; ++r) {
+    if (op.pos[r] == 0.0) continue;
+    const V add = bc(ch.neg[r] ? -op.pos[r] : op.pos[r]);
+    const int sr = ch.slot[r];
+    for (int b = 0; b < ch.blocks; ++b) ch.x[b][NV - 1][sr] = _mm256_add_pd(ch.x[b][NV - 1][sr], add);
   }
 }
 
 template <int NV>
 JACO_AVX2_INLINE void apply(const Op& op, Chunk<NV>& ch) {
-  if (op.q_index < 0) {
-    step_perm<NV, 0>(op, ch);
-  } else if (op.z_axis) {
-    step_perm<NV, 1>(op, ch);
-  } else {
-    step_perm<NV, 2>(op, ch);
+  if (op.q_index >= 0) {
+    if (op.z_axis) {
+      joint_z(ch, op.q_index);
+    } else {
+      joint_general(ch, op);
+    }
   }
+  origin(ch, op);
 }
 
-// The chunk of configurations [i, i + 4 * kChunk) clipped to n: block row pointers.
+// Chunk of configurations [i, i + 4 kChunk) clipped to n; lanes past n repeat the last configuration.
 template <int NV>
 JACO_AVX2_INLINE void start_chunk(Chunk<NV>& ch, const double* q, long i, long n, int dof) {
   ch.blocks = static_cast<int>(std::min<long>(kChunk, (n - i + 3) / 4));
   for (int b = 0; b < ch.blocks; ++b) {
-    const long first = i + 4 * b;
-    const long last = std::min<long>(first + 3, n - 1);
-    for (int l = 0; l < 4; ++l) ch.rows[b].row[l] = q + static_cast<size_t>(std::min<long>(first + l, last)) * dof;
+    const long first = i + 4 * b, last = std::min<long>(first + 3, n - 1);
+    for (int l = 0; l < 4; ++l) ch.rows[b][l] = q + static_cast<size_t>(std::min<long>(first + l, last)) * dof;
   }
+  for (int r = 0; r < 3; ++r) {
+    ch.slot[r] = r;
+    ch.neg[r] = false;
+  }
+}
+
+// Coordinate r of vector v of block b, its sign applied.
+template <int NV>
+JACO_AVX2_INLINE V coord(const Chunk<NV>& ch, int b, int v, int r) {
+  const V x = ch.x[b][v][ch.slot[r]];
+  return ch.neg[r] ? _mm256_xor_pd(x, bc(-0.0)) : x;
 }
 
 // 4x4 transpose: out[l] holds entry l of each of a, b, c, d.
@@ -135,48 +189,50 @@ JACO_AVX2_INLINE void transpose4(V a, V b, V c, V d, V out[4]) {
   out[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
 }
 
-// Four lanes' 3-vectors v[0..2] to rows out[l * 3 + 0..2], l < lanes. With room behind the block
-// (`spare`) each row is one 4-wide store whose fourth value the next row overwrites.
-JACO_AVX2_INLINE void store_rows3(const V v[3], double* out, int lanes, bool spare) {
+// Four lanes' 3-vectors to rows out[l * 3 + 0..2], l < lanes. With room behind the block (`spare`)
+// each row is one 4-wide store whose fourth value the next row overwrites.
+JACO_AVX2_INLINE void store_rows3(V x, V y, V z, double* out, int lanes, bool spare) {
   if (lanes == 4 && spare) {
     V t[4];
-    transpose4(v[0], v[1], v[2], v[2], t);
+    transpose4(x, y, z, z, t);
     for (int l = 0; l < 4; ++l) _mm256_storeu_pd(out + l * 3, t[l]);
     return;
   }
   alignas(32) double buf[3][4];
-  for (int r = 0; r < 3; ++r) _mm256_store_pd(buf[r], v[r]);
+  _mm256_store_pd(buf[0], x);
+  _mm256_store_pd(buf[1], y);
+  _mm256_store_pd(buf[2], z);
   for (int l = 0; l < lanes; ++l) {
     for (int r = 0; r < 3; ++r) out[l * 3 + r] = buf[r][l];
   }
 }
 
-// Pose: x[0], x[1] the rotation's first two columns and x[2] the position, carried from the tip; the
-// third column is their cross product (a rotation's columns are orthonormal), cheaper than carrying
-// it through the chain.
 JACO_AVX2 void fk_batch_avx2(const std::vector<Op>& ops, const double* q, long n, int dof, double* pos, double* rot) {
   Chunk<3> ch;
-  const Op& tip = ops.back();
-  const bool fixed_tip = tip.q_index < 0;
   for (long i = 0; i < n; i += 4 * kChunk) {
     start_chunk(ch, q, i, n, dof);
     for (int b = 0; b < ch.blocks; ++b) {
       for (int r = 0; r < 3; ++r) {
-        // A fixed tip segment applied to the identity is its own constants.
-        ch.x[b][0][r] = fixed_tip ? bc(&tip.rot[r * 3]) : _mm256_set1_pd(r == 0 ? 1.0 : 0.0);
-        ch.x[b][1][r] = fixed_tip ? bc(&tip.rot[r * 3 + 1]) : _mm256_set1_pd(r == 1 ? 1.0 : 0.0);
-        ch.x[b][2][r] = fixed_tip ? bc(&tip.pos[r]) : _mm256_setzero_pd();
+        ch.x[b][0][r] = bc(r == 0 ? 1.0 : 0.0);
+        ch.x[b][1][r] = bc(r == 1 ? 1.0 : 0.0);
+        ch.x[b][2][r] = _mm256_setzero_pd();
       }
     }
-    for (size_t k = ops.size() - (fixed_tip ? 1 : 0); k-- > 0;) apply(ops[k], ch);
+    for (size_t k = ops.size(); k-- > 0;) apply(ops[k], ch);
     for (int b = 0; b < ch.blocks; ++b) {
       const long first = i + 4 * b;
       const int lanes = static_cast<int>(std::min<long>(4, n - first));
-      const V(&x)[3][3] = ch.x[b];
-      const V e[9] = {x[0][0], x[1][0], _mm256_fmsub_pd(x[0][1], x[1][2], _mm256_mul_pd(x[0][2], x[1][1])),
-                      x[0][1], x[1][1], _mm256_fmsub_pd(x[0][2], x[1][0], _mm256_mul_pd(x[0][0], x[1][2])),
-                      x[0][2], x[1][2], _mm256_fmsub_pd(x[0][0], x[1][1], _mm256_mul_pd(x[0][1], x[1][0]))};
-      store_rows3(x[2], pos + static_cast<size_t>(first) * 3, lanes, first + 4 < n);
+      V c0[3], c1[3], p[3];
+      for (int r = 0; r < 3; ++r) {
+        c0[r] = coord(ch, b, 0, r);
+        c1[r] = coord(ch, b, 1, r);
+        p[r] = coord(ch, b, 2, r);
+      }
+      // Row-major rotation: entry (r, c) is coordinate r of column c; column 2 = column 0 x column 1.
+      const V e[9] = {c0[0], c1[0], _mm256_fmsub_pd(c0[1], c1[2], _mm256_mul_pd(c0[2], c1[1])),
+                      c0[1], c1[1], _mm256_fmsub_pd(c0[2], c1[0], _mm256_mul_pd(c0[0], c1[2])),
+                      c0[2], c1[2], _mm256_fmsub_pd(c0[0], c1[1], _mm256_mul_pd(c0[1], c1[0]))};
+      store_rows3(p[0], p[1], p[2], pos + static_cast<size_t>(first) * 3, lanes, first + 4 < n);
       double* ro = rot + static_cast<size_t>(first) * 9;
       if (lanes == 4) {
         V t[4], u[4];
@@ -206,13 +262,13 @@ JACO_AVX2 void point_batch_avx2(const std::vector<Op>& ops, const double* q, lon
   for (long i = 0; i < n; i += 4 * kChunk) {
     start_chunk(ch, q, i, n, dof);
     for (int b = 0; b < ch.blocks; ++b) {
-      for (int r = 0; r < 3; ++r) ch.x[b][0][r] = bc(&pt[r]);
+      for (int r = 0; r < 3; ++r) ch.x[b][0][r] = bc(pt[r]);
     }
     for (size_t k = ops.size(); k-- > 0;) apply(ops[k], ch);
     for (int b = 0; b < ch.blocks; ++b) {
       const long first = i + 4 * b;
-      store_rows3(ch.x[b][0], out + static_cast<size_t>(first) * 3, static_cast<int>(std::min<long>(4, n - first)),
-                  first + 4 < n);
+      store_rows3(coord(ch, b, 0, 0), coord(ch, b, 0, 1), coord(ch, b, 0, 2), out + static_cast<size_t>(first) * 3,
+                  static_cast<int>(std::min<long>(4, n - first)), first + 4 < n);
     }
   }
 }
@@ -241,6 +297,36 @@ bool in_sincos_range(const double* q, long count) {
   return ok;
 }
 
+// rot = P Ra(alpha) with P a proper signed permutation and Ra a rotation about a coordinate axis, to
+// within 1e-15 per entry (as Step::perm, an exact structure the URDF's rounding hides).
+bool elementary_form(const Mat3& rot, Op& op) {
+  constexpr double kSnap = 1e-15;
+  for (int p = 0; p < 6; ++p) {
+    for (int signs = 0; signs < 8; ++signs) {
+      Mat3 pm = Mat3::Zero();
+      for (int r = 0; r < 3; ++r) pm(r, ArmModel::kPerms[p][r]) = (signs >> r) & 1 ? -1.0 : 1.0;
+      if (pm.determinant() < 0) continue;
+      const Mat3 m = pm.transpose() * rot;  // should be Ra(alpha)
+      for (int a = 0; a < 3; ++a) {
+        const int u = (a + 1) % 3, w = (a + 2) % 3;
+        const bool fits = std::fabs(m(a, a) - 1.0) < kSnap && std::fabs(m(a, u)) < kSnap && std::fabs(m(a, w)) < kSnap &&
+                          std::fabs(m(u, a)) < kSnap && std::fabs(m(w, a)) < kSnap &&
+                          std::fabs(m(u, u) - m(w, w)) < kSnap && std::fabs(m(u, w) + m(w, u)) < kSnap;
+        if (!fits) continue;
+        op.elem_axis = a;
+        op.elem_cs[0] = m(u, u);
+        op.elem_cs[1] = m(w, u);
+        for (int r = 0; r < 3; ++r) {
+          op.perm_cols[r] = ArmModel::kPerms[p][r];
+          op.perm_sign[r] = pm(r, op.perm_cols[r]);
+        }
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 std::vector<ArmModel::BatchOp> ArmModel::make_batch_ops(const std::vector<Step>& steps) {
@@ -261,9 +347,15 @@ std::vector<ArmModel::BatchOp> ArmModel::make_batch_ops(const std::vector<Step>&
         op.as[r * 3 + c] = ax(r, c);
       }
     }
-    // XOR masks for the permuted rows (Step: an origin by multiples of 90 degrees taken as exact).
-    op.perm = s.perm;
-    for (int r = 0; r < 3; ++r) op.sign[r] = s.perm_sign[r] < 0 ? -0.0 : 0.0;
+    op.elem_axis = -1;
+    if (s.perm >= 0) {
+      for (int r = 0; r < 3; ++r) {
+        op.perm_cols[r] = kPerms[s.perm][r];
+        op.perm_sign[r] = s.perm_sign[r];
+      }
+    } else if (!elementary_form(s.rot, op)) {
+      op.dense = true;
+    }
     op.q_index = s.q_index;
     op.z_axis = s.z_axis;
     ops.push_back(op);

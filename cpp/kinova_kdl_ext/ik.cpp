@@ -98,26 +98,34 @@ template <typename MatN, typename VecN>
 bool cholesky_solve(MatN& a, VecN& b) {
   constexpr int kN = VecN::SizeAtCompileTime;
   const int n = kN > 0 ? kN : static_cast<int>(b.size());
+#pragma GCC unroll 8
   for (int j = 0; j < n; ++j) {
     double d = a(j, j);
+#pragma GCC unroll 8
     for (int k = 0; k < j; ++k) d -= a(j, k) * a(j, k);
     if (!(d > 0.0)) return false;
     d = std::sqrt(d);
     a(j, j) = d;
     const double inv = 1.0 / d;
+#pragma GCC unroll 8
     for (int i = j + 1; i < n; ++i) {
       double v = a(i, j);
+#pragma GCC unroll 8
       for (int k = 0; k < j; ++k) v -= a(i, k) * a(j, k);
       a(i, j) = v * inv;
     }
   }
+#pragma GCC unroll 8
   for (int i = 0; i < n; ++i) {
     double v = b(i);
+#pragma GCC unroll 8
     for (int k = 0; k < i; ++k) v -= a(i, k) * b(k);
     b(i) = v / a(i, i);
   }
+#pragma GCC unroll 8
   for (int i = n - 1; i >= 0; --i) {
     double v = b(i);
+#pragma GCC unroll 8
     for (int k = i + 1; k < n; ++k) v -= a(k, i) * b(k);
     b(i) = v / a(i, i);
   }

@@ -14,18 +14,14 @@ JACO_AVX2 void sincos_n_avx2(const double* q, int n, double* s, double* c) {
     _mm256_storeu_pd(s + i, vs);
     _mm256_storeu_pd(c + i, vc);
   }
-  if (i < n) {
-    alignas(32) double qi[4] = {0.0, 0.0, 0.0, 0.0}, si[4], ci[4];
-    for (int k = i; k < n; ++k) qi[k - i] = q[k];
-    __m256d vs, vc;
-    avx2::sincos4(_mm256_load_pd(qi), &vs, &vc);
-    _mm256_store_pd(si, vs);
-    _mm256_store_pd(ci, vc);
-    for (int k = i; k < n; ++k) {
-      s[k] = si[k - i];
-      c[k] = ci[k - i];
-    }
-  }
+  if (i == n) return;
+  // The last one to three angles through a masked load and store.
+  const int rem = n - i;
+  const __m256i mask = _mm256_setr_epi64x(-1, rem > 1 ? -1 : 0, rem > 2 ? -1 : 0, 0);
+  __m256d vs, vc;
+  avx2::sincos4(_mm256_maskload_pd(q + i, mask), &vs, &vc);
+  _mm256_maskstore_pd(s + i, mask, vs);
+  _mm256_maskstore_pd(c + i, mask, vc);
 }
 #endif
 
@@ -33,11 +29,11 @@ JACO_AVX2 void sincos_n_avx2(const double* q, int n, double* s, double* c) {
 
 void sincos_n(const double* q, int n, double* s, double* c) {
 #if JACO_X86
-  if (simd_level() >= 1) {
-    int i = 0;
-    for (; i < n && std::fabs(q[i]) < kSincosRange; ++i) {
-    }
-    if (i == n) {
+  static const bool avx2 = simd_level() >= 1;  // the CPU's own; tests cap only the batch kernels
+  if (avx2) {
+    bool small = true;
+    for (int i = 0; i < n; ++i) small &= std::fabs(q[i]) < kSincosRange;
+    if (small) {
       sincos_n_avx2(q, n, s, c);
       return;
     }
