@@ -186,7 +186,7 @@ def _far_seed(model, q, rng):
 
 
 @pytest.mark.parametrize("far", [False, True], ids=["mid_seed", "far_seed"])
-def test_ik_round_trip_with_limits(model, far):
+def test_ik_round_trip_with_limits(model, simd_mode, far):
     # A budget of restarts, not of time: the verdict does not depend on how busy the machine is. Each
     # answer is checked with the exact-constant reference FK, component by component.
     Q = random_configs(model, 300, seed=7)
@@ -203,7 +203,7 @@ def test_ik_round_trip_with_limits(model, far):
         assert np.all(np.abs(np.asarray(r.q) - seed)[~model.limited] <= math.pi + 1e-12)
 
 
-def test_ik_is_deterministic_for_a_seed(model):
+def test_ik_is_deterministic_for_a_seed(model, simd_mode):
     T = model.fk(random_configs(model, 1, seed=8)[0])
     seed = np.array([1.0, 3.0, 2.0, 0.5, 0.5, 0.5])
     a = model.ext.ik(T, seed, 1e-5, 1.0, 42, 60)
