@@ -45,6 +45,7 @@ pybind11_add_module(kinova_kdl_ext
   cpp/kinova_kdl_ext/fk_batch.cpp
   cpp/kinova_kdl_ext/ik.cpp
   cpp/kinova_kdl_ext/promp.cpp
+  cpp/kinova_kdl_ext/promp_eval.cpp
   cpp/kinova_kdl_ext/simd.cpp
   cpp/kinova_kdl_ext/vec_math.cpp)
 target_include_directories(kinova_kdl_ext PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})

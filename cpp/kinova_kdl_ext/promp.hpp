@@ -31,6 +31,12 @@ Eigen::VectorXd phase_grid(int n_steps);
 // AVX-512) follows simd_level() (simd.hpp).
 void promp_eval(const Basis& b, const double* w, int n_dof, double duration, double* pos, double* vel);
 
+// The paired AVX2 kernel of PrompKernel (promp_eval.cpp), up to six joints: phi_dup and dphi_dup
+// (K x n_dup) hold each basis value (dphi already divided by the duration) twice, wp (K x 2 ceil(D/2))
+// W as joint pairs; pos and vel (N x D), vel skipped when null.
+void promp_eval_paired(const double* phi_dup, const double* dphi_dup, int n, int n_dup, int k, const double* wp,
+                       int n_dof, double* pos, double* vel);
+
 // The basis of (n_basis, n_steps, sigma) on the phase grid, made once and shared (a small cache).
 std::shared_ptr<const Basis> cached_basis(int n_basis, int n_steps, double sigma);
 

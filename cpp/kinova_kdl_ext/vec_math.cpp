@@ -29,8 +29,7 @@ JACO_AVX2 void sincos_n_avx2(const double* q, int n, double* s, double* c) {
 
 void sincos_n(const double* q, int n, double* s, double* c) {
 #if JACO_X86
-  static const bool avx2 = simd_level() >= 1;  // the CPU's own; tests cap only the batch kernels
-  if (avx2) {
+  if (simd_level() >= 1) {
     bool small = true;
     for (int i = 0; i < n; ++i) small &= std::fabs(q[i]) < kSincosRange;
     if (small) {
