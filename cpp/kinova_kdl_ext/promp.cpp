@@ -204,7 +204,7 @@ PrompKernel::PrompKernel(int n_dof, int n_basis, int n_steps, double duration, d
   basis_ = cached_basis(n_basis, n_steps, sigma);
   // Each basis value twice, samples padded to whole blocks with zeros, for the paired kernel (dphi
   // already divided by the duration).
-  n_dup_ = 2 * ((n_steps + 11) / 12 * 12);  // blocks of 4 and 6 samples
+  n_dup_ = 2 * ((n_steps + 7) / 8 * 8);  // whole blocks of 4 and 8 samples
   phi_dup_.assign(static_cast<size_t>(n_basis) * n_dup_, 0.0);
   dphi_dup_.assign(static_cast<size_t>(n_basis) * n_dup_, 0.0);
   for (int j = 0; j < n_basis; ++j) {

@@ -282,7 +282,7 @@ template <int P>
 void eval_pairs(const double* phi_dup, const double* dphi_dup, int n, int n_dup, int k, const double* wp, int n_dof,
                 double* pos, double* vel) {
   if (vel) eval_pairs_avx2<P, 2, true>(phi_dup, dphi_dup, n, n_dup, k, wp, n_dof, pos, vel);
-  else eval_pairs_avx2<P, 3, false>(phi_dup, dphi_dup, n, n_dup, k, wp, n_dof, pos, vel);
+  else eval_pairs_avx2<P, 4, false>(phi_dup, dphi_dup, n, n_dup, k, wp, n_dof, pos, vel);
 }
 
 // n_dof <= 8: one 8-wide register holds a whole row of positions (and one its velocities).
