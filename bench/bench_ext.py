@@ -138,12 +138,16 @@ def bench_promp_peer(results: dict, rows: list) -> None:
     errs.append(_agree("fitted weights", fit, mp.weights(t.copy(), demo, lmbda=1e-12), 1e-7))
     mp_rng = np.random.RandomState(0)
     draw = np.random.default_rng(2)
+
+    def ext_pair():
+        # movement_primitives draws its weights inside; the extension's draw is timed too.
+        return kernel.sample(w, chol, draw.standard_normal((2, D * k)), with_velocity=False)
+
     load0 = load_average()
     tm = side_by_side({"ext_pos": lambda: kernel.mean(w, False), "mp_pos": lambda: mp.mean_trajectory(t.copy()),
                        "ext_posvel": lambda: kernel.mean(w),
                        "mp_posvel": lambda: (mp.mean_trajectory(t.copy()), mp.mean_velocities(t.copy())),
-                       # movement_primitives draws its weights inside; the extension's draw is timed too.
-                       "ext_pair": lambda: kernel.sample(w, chol, draw.standard_normal((2, D * k)), with_velocity=False),
+                       "ext_pair": ext_pair,
                        "mp_pair": lambda: mp.sample_trajectories(t.copy(), 2, mp_rng),
                        "ext_fit": lambda: ext.promp_fit(t, demo, k, sigma, 1e-12),
                        "mp_fit": lambda: mp.weights(t.copy(), demo, lmbda=1e-12)}, repeat=5, budget=0.1)

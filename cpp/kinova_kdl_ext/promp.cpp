@@ -90,11 +90,23 @@ void make_band(Basis& out) {
 Eigen::VectorXd promp_fit(const Eigen::VectorXd& t, const RowMat& pos, int n_basis, double sigma, double ridge) {
   const int m = static_cast<int>(t.size()), n_dof = static_cast<int>(pos.cols());
   const double t0 = t(0), span = t(m - 1) - t(0);
-  const Eigen::VectorXd z = (t.array() - t0) / span;
-  const Basis b = make_basis(z, n_basis, sigma);
-  Eigen::MatrixXd a = b.phi.transpose() * b.phi;
+  // The normalised basis alone (no derivatives), column-major so that phi^T phi is one symmetric
+  // rank update.
+  const double inv_s2 = 1.0 / (sigma * sigma);
+  Eigen::MatrixXd phi(m, n_basis);
+  for (int i = 0; i < m; ++i) {
+    const double z = (t(i) - t0) / span;
+    double sum = 0.0;
+    for (int k = 0; k < n_basis; ++k) {
+      const double d = z - (n_basis == 1 ? 0.5 : static_cast<double>(k) / (n_basis - 1));
+      sum += phi(i, k) = std::exp(-0.5 * d * d * inv_s2);
+    }
+    phi.row(i) /= sum;
+  }
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n_basis, n_basis);
+  a.selfadjointView<Eigen::Lower>().rankUpdate(phi.transpose());
   a.diagonal().array() += ridge;
-  const Eigen::MatrixXd wt = a.ldlt().solve(b.phi.transpose() * pos);  // (K x D)
+  const Eigen::MatrixXd wt = a.selfadjointView<Eigen::Lower>().ldlt().solve(phi.transpose() * pos);  // (K x D)
   Eigen::VectorXd w(n_dof * n_basis);
   for (int d = 0; d < n_dof; ++d) w.segment(d * n_basis, n_basis) = wt.col(d);
   return w;
