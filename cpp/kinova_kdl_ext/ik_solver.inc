@@ -176,9 +176,21 @@ IkResult solve(const ArmModel& model, const Mat4& target, const Vec& seed_in, do
         finish(best, q, e);
         return best;
       }
-      MatN a = jac.transpose() * jac;
-      a.diagonal().array() += lambda * (1.0 + a.diagonal().array());
-      VecN step = jac.transpose() * e;
+      // J^T J (its lower triangle: all cholesky_solve reads) and J^T e as plain loops, which the
+      // compiler unrolls at a fixed size.
+      MatN a(n, n);
+      VecN step(n);
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j <= i; ++j) {
+          double v = 0.0;
+          for (int r = 0; r < 6; ++r) v += jac(r, i) * jac(r, j);
+          a(i, j) = v;
+        }
+        double g = 0.0;
+        for (int r = 0; r < 6; ++r) g += jac(r, i) * e(r);
+        step(i) = g;
+        a(i, i) += lambda * (1.0 + a(i, i));
+      }
       if (!cholesky_solve(a, step)) {
         lambda *= 8.0;  // damping makes the system positive definite again
         if (lambda > 1e8) break;
