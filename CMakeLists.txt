@@ -46,6 +46,7 @@ pybind11_add_module(kinova_kdl_ext
   cpp/kinova_kdl_ext/ik.cpp
   cpp/kinova_kdl_ext/promp.cpp
   cpp/kinova_kdl_ext/promp_eval.cpp
+  cpp/kinova_kdl_ext/plant.cpp
   cpp/kinova_kdl_ext/simd.cpp
   cpp/kinova_kdl_ext/vec_math.cpp
   cpp/kinova_kdl_ext/timing.cpp)

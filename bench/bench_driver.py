@@ -1,18 +1,22 @@
-"""Driver closed loop on the wall clock, the real-arm path: the driver and a fake arm in its own thread
-(``SimArm(lockstep=False)``, a stand-in for the real arm) on a python-can virtual bus, at 100 Hz and
-at 333 Hz, while the arm executes back-and-forth trajectories; idle, and with two CPU-bound processes
-beside it. The simulation itself runs in lockstep on simulated time (tests); its speed (simulated
-seconds per wall second) is measured here too, idle and loaded, and the stall table of late cycles.
+"""Driver closed loop on the wall clock, the real-arm path, at 100 Hz and at 333 Hz while the arm executes
+back-and-forth trajectories; idle, and with two CPU-bound processes beside it. As with a real arm, the
+arm is not in the driver's process: the fake arm runs in its own process (``fake_arm_server``, at a
+higher priority where allowed, as hardware is not slowed by a busy host) behind the test stand-in of
+Kinova's library (tests/sdk_stub/kinova_stub.c), and the driver reaches it through :class:`SdkLink` and
+a real C ABI, as driver_node does with ``link:=sdk``. One row keeps the old set-up for comparison: the
+fake arm's 1 kHz plant in a thread of the driver's own process (one GIL for both).
+The simulation itself runs in lockstep on simulated time (tests); its speed (simulated seconds per wall
+second) is measured here too, idle and loaded, and the stall table of late cycles.
 
 Per rate: achieved rate; cycle start jitter against the schedule (p50 / p99 / max); cycles on time
 (started within 20 % of a period of their slot and finished before the next one); replies missed;
-CPU of the whole process (driver + fake arm with its 1 kHz plant) as a share of one core. Normal
-scheduling first (the default); where the machine allows it, again with the loop thread at SCHED_FIFO
-20 (driver.yaml ``realtime_priority``, the lab option). "late/overrun": cycles that started more than
-20 % of a period late / that ran into the next slot; "missed/lost": replies missing after resends /
-times feedback was silent for 3 cycles (the driver stops, holds, and reconnects).
-"reading age": how long the reading a cycle acted on had waited on the host (median / p99; the old
-driver left replies in the queue and its reading lagged by up to 1.6 s).
+CPU of the driver's process as a share of one core. Normal scheduling first (the default); where the
+machine allows it, again with the loop thread at SCHED_FIFO 20 (driver.yaml ``realtime_priority``, the
+lab option). "late/overrun": cycles that started more than 20 % of a period late / that ran into the
+next slot; "missed/lost": replies missing after resends / times feedback was silent for 3 cycles (the
+driver stops, holds, and reconnects).
+"reading age": how long the reading a cycle acted on had waited on the host since it was read from the
+link (median / p99; the old driver left replies in the queue and its reading lagged by up to 1.6 s).
 Target: 100 Hz with 99.5 % of cycles on time on the shared 2-core machine. Kinova's own figures:
 feedback 10 Hz by default, 40-60 Hz over USB; base loop 100 Hz; direct actuator loops 300-500 Hz.
 """
@@ -21,10 +25,13 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -33,10 +40,13 @@ from timing import table
 from jaco_teach.kinova.driver import Driver, DriverError
 from jaco_teach.kinova.model import ArmModel
 from jaco_teach.kinova.settings import DriverConfig, FakeArmConfig
+from jaco_teach.kinova.fake_arm_server import FakeArmControl
+from jaco_teach.kinova.sdk_link import SdkLink, SdkLinkConfig
 from jaco_teach.kinova.sim import SimArm
 from jaco_teach.kinova.trajectory import min_jerk_move
 
 SECONDS = 20.0  # measured per rate
+STUB_SRC = Path(__file__).resolve().parent.parent / "tests" / "sdk_stub" / "kinova_stub.c"
 
 
 @contextlib.contextmanager
@@ -51,11 +61,80 @@ def cpu_hogs(n: int):
             p.wait()
 
 
-def _run(rate: float, seconds: float, priority: int = 0, tag: str = "") -> dict:
+@contextlib.contextmanager
+def real_arm_path():
+    """The fake arm in its own process behind the stand-in of Kinova's library; yields a function that
+    opens an :class:`SdkLink` to it (one at a time). The server ends with the block."""
+    gcc = shutil.which("gcc")
+    if gcc is None:
+        raise RuntimeError("gcc is needed to build the stand-in of Kinova's library (Debian: build-essential)")
+    work = Path(tempfile.mkdtemp(prefix="bdrv"))  # short: Unix socket paths are limited to 107 bytes
+    lib = work / "Kinova.API.CommLayerUbuntu.so"
+    subprocess.run([gcc, "-shared", "-fPIC", "-O2", "-o", str(lib), str(STUB_SRC)], check=True)
+    sock, ctl = str(work / "arm.sock"), str(work / "arm.ctl")
+
+    def above_the_host():
+        try:  # hardware is not slowed by a busy host; where allowed (root) the stand-in is not either
+            os.nice(-10)
+        except OSError:
+            pass
+
+    proc = subprocess.Popen([sys.executable, "-m", "jaco_teach.kinova.fake_arm_server", "--socket", sock,
+                             "--control", ctl], stdout=subprocess.PIPE, text=True, preexec_fn=above_the_host)
+    old_env = {k: os.environ.get(k) for k in ("KINOVA_STUB_SOCKET", "KINOVA_STUB_MODE")}
+    try:
+        if proc.stdout.readline().strip() != "ready":
+            raise RuntimeError(f"fake arm server did not start (exit {proc.poll()})")
+        os.environ["KINOVA_STUB_SOCKET"] = sock
+        os.environ["KINOVA_STUB_MODE"] = "ok"
+        control = FakeArmControl(ctl)
+
+        def open_link() -> SdkLink:
+            control.call("clear")
+            return SdkLink.open(SdkLinkConfig(library=str(lib), activation_settle=0.0), logger=lambda s: None)
+
+        yield open_link
+        try:
+            control.call("shutdown")
+        except (RuntimeError, OSError):
+            pass
+        control.close()
+        proc.wait(timeout=10)
+    finally:
+        for k, v in old_env.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        shutil.rmtree(work, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def in_process_arm(tag: str):
+    """The old set-up: the fake arm's thread in this process on a virtual bus; yields a link factory."""
     model = ArmModel.default()
-    sim = SimArm(f"bench_driver_{rate:.0f}_{priority}{tag}", FakeArmConfig(), driver_model=model, lockstep=False)
+    sims = []
+
+    def open_link():
+        sim = SimArm(f"bench_driver_{tag}_{len(sims)}", FakeArmConfig(), driver_model=model, lockstep=False)
+        sims.append(sim)
+        return sim.host_link()
+
+    try:
+        yield open_link
+    finally:
+        for sim in sims:
+            sim.close()
+
+
+def _run(open_link, rate: float, seconds: float, priority: int = 0) -> dict:
+    model = ArmModel.default()
+    link = open_link()
     cfg = dataclasses.replace(DriverConfig().with_rate(rate), realtime_priority=priority)
-    drv = Driver(sim.host_link(), model, cfg)
+    drv = Driver(link, model, cfg)
     drv.connect()
     drv.start()
     stop = threading.Event()
@@ -90,7 +169,7 @@ def _run(rate: float, seconds: float, priority: int = 0, tag: str = "") -> dict:
     drv.cancel()
     th.join(3.0)
     drv.close()
-    sim.close()
+    link.close()
     period = 1.0 / rate
     k = min(len(late), len(busy))
     on_time = (late[:k] <= 0.2 * period) & (late[:k] + busy[:k] <= period)
@@ -135,12 +214,12 @@ def _lockstep_speed(sim_seconds: float) -> dict:
             "ms_per_cycle": wall / (simt * DriverConfig().rate_hz) * 1e3}
 
 
-def _stall(speed: float, stall: float) -> tuple[float, bool]:
-    """One 30/40 deg move of joints 4 and 6 on the wall clock with one stall of ``stall`` s mid-move:
-    (largest tracking error in deg, stopped on the tracking tolerance)."""
+def _stall(open_link, speed: float, stall: float) -> tuple[float, bool]:
+    """One 30/40 deg move of joints 4 and 6 on the wall clock with one stall of ``stall`` s of the driver's
+    loop mid-move: (largest tracking error in deg, stopped on the tracking tolerance)."""
     model = ArmModel.default()
-    sim = SimArm(f"bench_stall_{time.monotonic_ns()}", FakeArmConfig(), driver_model=model, lockstep=False)
-    drv = Driver(sim.host_link(), model, DriverConfig())
+    link = open_link()
+    drv = Driver(link, model, DriverConfig())
     drv.connect()
     drv.start()
     try:
@@ -157,7 +236,7 @@ def _stall(speed: float, stall: float) -> tuple[float, bool]:
         return float(np.rad2deg(res.max_tracking_error)), (not res.ok and "tracking" in res.error)
     finally:
         drv.close()
-        sim.close()
+        link.close()
 
 
 def _can_use_fifo() -> bool:
@@ -173,22 +252,30 @@ def _can_use_fifo() -> bool:
 def main(results: dict) -> None:
     # as in the node: a 3 ms cycle must not wait out another thread's default 5 ms time slice
     sys.setswitchinterval(0.0005)
-    runs = [(100.0, 0, 0), (333.0, 0, 0), (100.0, 0, 2)]
+    runs = [("sdk", 100.0, 0, 0), ("sdk", 333.0, 0, 0), ("sdk", 100.0, 0, 2)]
     if _can_use_fifo():  # the lab option (driver.yaml realtime_priority); off by default
-        runs += [(100.0, 20, 0), (333.0, 20, 0), (100.0, 20, 2)]
+        runs += [("sdk", 100.0, 20, 0), ("sdk", 333.0, 20, 0), ("sdk", 100.0, 20, 2)]
+    runs += [("thread", 100.0, 0, 0)]
     rows = []
-    for rate, prio, hogs in runs:
-        with cpu_hogs(hogs):
-            r = _run(rate, SECONDS, prio, tag=f"_{hogs}")
-        key = f"closed_loop_{rate:.0f}hz" + (f"_fifo{prio}" if prio else "") + (f"_{hogs}hogs" if hogs else "")
-        results[key] = r
-        rows.append((f"{rate:.0f} Hz", "normal" if not prio else f"FIFO {prio}", "idle" if not hogs else f"{hogs} CPU hogs",
-                     f"{r['rate_achieved_hz']:.1f}",
-                     f"{r['jitter_p50_ms']:.3f}", f"{r['jitter_p99_ms']:.3f}", f"{r['jitter_max_ms']:.2f}",
-                     f"{r['busy_p99_ms']:.2f}", f"{r['on_time_pct']:.2f} %", f"{r['late_starts']}/{r['ran_into_next_slot']}",
-                     f"{r['missed_replies']}/{r['link_losses']}", f"{r['reading_age_p50_ms']:.3f}/{r['reading_age_p99_ms']:.3f}",
-                     f"{r['cpu_pct_of_one_core']:.0f} %"))
-    print(table(rows, ("target", "scheduling", "load", "achieved Hz", "jitter p50 ms", "p99 ms", "max ms", "busy p99 ms",
+    with real_arm_path() as sdk:
+        for where, rate, prio, hogs in runs:
+            with contextlib.ExitStack() as stack:
+                open_link = sdk if where == "sdk" else stack.enter_context(in_process_arm(f"{rate:.0f}"))
+                with cpu_hogs(hogs):
+                    r = _run(open_link, rate, SECONDS, prio)
+            key = (f"closed_loop_{rate:.0f}hz" + (f"_fifo{prio}" if prio else "") + (f"_{hogs}hogs" if hogs else "")
+                   + ("_in_process" if where == "thread" else ""))
+            results[key] = r
+            rows.append(("own process (SDK link)" if where == "sdk" else "thread, same process",
+                         f"{rate:.0f} Hz", "normal" if not prio else f"FIFO {prio}",
+                         "idle" if not hogs else f"{hogs} CPU hogs",
+                         f"{r['rate_achieved_hz']:.1f}",
+                         f"{r['jitter_p50_ms']:.3f}", f"{r['jitter_p99_ms']:.3f}", f"{r['jitter_max_ms']:.2f}",
+                         f"{r['busy_p99_ms']:.2f}", f"{r['on_time_pct']:.2f} %", f"{r['late_starts']}/{r['ran_into_next_slot']}",
+                         f"{r['missed_replies']}/{r['link_losses']}",
+                         f"{r['reading_age_p50_ms']:.3f}/{r['reading_age_p99_ms']:.3f}",
+                         f"{r['cpu_pct_of_one_core']:.0f} %"))
+    print(table(rows, ("fake arm", "target", "scheduling", "load", "achieved Hz", "jitter p50 ms", "p99 ms", "max ms", "busy p99 ms",
                        "on time", "late/overrun", "missed/lost", "age p50/p99 ms", "CPU")))
     rows = []
     for hogs in (0, 2):
@@ -200,13 +287,14 @@ def main(results: dict) -> None:
     print("\nlockstep simulation (fake arm + driver on simulated time, executing moves):")
     print(table(rows, ("load", "simulated s", "wall s", "speed", "wall ms per 10 ms cycle")))
     rows, stalls = [], {}
-    for stall in (0.10, 0.25, 0.50, 1.00):
-        cells = [f"{stall:.2f} s"]
-        for speed in (0.5, 1.0):
-            errs = [_stall(speed, stall) for _ in range(2)]
-            stalls[f"{speed}_{stall}"] = errs
-            cells.append(f"{max(e for e, _ in errs):.2f} deg, {sum(s for _, s in errs)} of 2 stopped")
-        rows.append(tuple(cells))
+    with real_arm_path() as sdk:
+        for stall in (0.10, 0.25, 0.50, 1.00):
+            cells = [f"{stall:.2f} s"]
+            for speed in (0.5, 1.0):
+                errs = [_stall(sdk, speed, stall) for _ in range(2)]
+                stalls[f"{speed}_{stall}"] = errs
+                cells.append(f"{max(e for e, _ in errs):.2f} deg, {sum(s for _, s in errs)} of 2 stopped")
+            rows.append(tuple(cells))
     results["stall_table"] = stalls
     print("\none stall of the wall-clock loop mid-move (largest tracking error; stopped on the 5 deg tolerance):")
     print(table(rows, ("stall", "half speed", "full speed")))

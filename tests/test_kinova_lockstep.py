@@ -61,7 +61,7 @@ def test_readings_stay_fresh_over_a_minute_of_holding(rig):
     # its reading lagged the arm by 1.6 s. Now every cycle drains what arrived and nothing is left over.
     sim, drv = rig
     left = []  # frames still queued for the host at the end of each cycle (read in the loop thread)
-    drv.add_listener(lambda smp: left.append(sim._links[0].inner._bus.queue.qsize()))
+    drv.add_listener(lambda smp: left.append(sim._links[0].inner._bus.pending()))
     n0 = len(drv.reading_ages)
     sim.clock.sleep(60.0)
     ages = list(drv.reading_ages)[n0:]
@@ -77,7 +77,7 @@ def test_late_replies_are_used_not_left_behind(rig):
     sim, drv = rig
     sim.fake.set_faults(latency=0.015)
     left = []
-    drv.add_listener(lambda smp: left.append(sim._links[0].inner._bus.queue.qsize()))
+    drv.add_listener(lambda smp: left.append(sim._links[0].inner._bus.pending()))
     n0 = len(drv.reading_ages)
     sim.clock.sleep(5.0)
     ages = list(drv.reading_ages)[n0 + 10:]
@@ -166,3 +166,63 @@ def test_huge_requests_are_refused_before_any_conversion():
     with pytest.raises(TrajectoryError, match="30001 points"):
         validate_trajectory((t, q), lower=MODEL.lower, upper=MODEL.upper, max_velocity=MODEL.max_velocity,
                             max_duration=120, max_points=cfg.max_trajectory_points)
+
+
+def test_sim_bus_carries_frames_in_order_to_every_other_end_only():
+    import can
+
+    from jaco_teach.kinova.sim import SimBus, SimChannel
+
+    wire = SimChannel("t")
+    a, b, c = SimBus(wire), SimBus(wire), SimBus(wire)
+    frames = [can.Message(arbitration_id=i, data=bytes([i] * 16), is_extended_id=True, is_fd=True, timestamp=0.5 * i)
+              for i in range(3)]
+    for f in frames:
+        a.send(f)
+    assert a.recv(0.0) is None  # not to itself
+    got_b = [b.recv(0.0) for _ in range(3)]
+    assert [f.arbitration_id for f in got_b] == [0, 1, 2] and [f.timestamp for f in got_b] == [0.0, 0.5, 1.0]
+    assert [c.recv(0.0).arbitration_id for _ in range(3)] == [0, 1, 2]
+    assert b.recv(0.0) is None
+    c.shutdown()
+    a.send(frames[0])
+    assert b.recv(0.0).arbitration_id == 0
+    with pytest.raises(can.CanOperationError):
+        c.send(frames[0])
+    a.shutdown()
+    b.shutdown()
+
+
+def test_a_sleeper_is_released_in_the_cycle_its_deadline_falls_in_while_the_stepper_is_busy():
+    # A stepper with work to do (an execution) never blocks between cycles; a woken sleeper must still get
+    # out before the next cycle starts. Before the hand-over, it found the clock cycling every time it
+    # looked and slept through the whole move (a 0.3 s sleep ended 2 s later, when the move did).
+    from jaco_teach.clock import SimClock
+
+    clock = SimClock()
+    period, stop = 0.01, threading.Event()
+    started = []
+    clock.on_advance(lambda t: started.append(t))
+
+    def stepper():
+        clock.attach_stepper()
+        try:
+            while not stop.is_set():
+                # busy once it has started, until 2 s: what an execution makes the driver's loop
+                clock.sleep_until(clock.now() + period, busy=lambda: bool(started) and clock.now() < 2.0,
+                                  stop=stop.is_set)
+        finally:
+            clock.detach_stepper()
+
+    th = threading.Thread(target=stepper, daemon=True)
+    th.start()
+    try:
+        t0 = clock.now()  # the clock stands still until someone waits: this is the sleep's start
+        woke = clock.sleep(0.3)
+        assert t0 + 0.3 - 1e-9 <= woke <= t0 + 0.3 + period + 1e-9
+        woke2 = clock.sleep(0.5)
+        assert woke + 0.5 - 1e-9 <= woke2 <= clock.now()
+    finally:
+        stop.set()
+        clock.notify()
+        th.join(5.0)

@@ -7,11 +7,14 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "arm_model.hpp"
+#include "plant.hpp"
 #include "promp.hpp"
 #include "py_args.hpp"
 #include "simd.hpp"
@@ -19,6 +22,7 @@
 
 namespace py = pybind11;
 using jaco::ArmModel;
+using jaco::Plant;
 using jaco::PrompKernel;
 using jaco::RowMat;
 using namespace jaco::py_args;
@@ -352,6 +356,74 @@ void bind_promp(py::module_& m) {
         "0-based or -1, sweeps, converged).");
 }
 
+
+// A (6,) view of one of the plant's state arrays, alive as long as the plant object.
+template <typename T>
+py::array_t<T> state_view(const py::object& self, T* data) {
+  return py::array_t<T>({static_cast<py::ssize_t>(Plant::kDof)}, {static_cast<py::ssize_t>(sizeof(T))}, data, self);
+}
+
+std::array<double, 6> six(const py::object& obj, const char* name, bool finite = true) {
+  const Arr a = finite ? checked(obj, name, {6}) : checked_shape(obj, name, {6});
+  std::array<double, 6> out{};
+  std::copy(a.data(), a.data() + 6, out.begin());
+  return out;
+}
+
+void bind_plant(py::module_& m) {
+  py::class_<Plant>(m, "Plant",
+                    "The fake arm's plant (jaco_teach.kinova.plant.ArmPlant's kernel): six joints, rad, rad/s, N m, "
+                    "s. The state arrays are (6,) views into the plant, written in place by step().")
+      .def(py::init([](const ArmModel& model, const py::object& q0, const py::object& lower, const py::object& upper,
+                       const py::object& vmax, const py::object& amax, const py::object& f_static,
+                       const py::object& f_coulomb, const py::object& f_viscous, double stick_velocity, double kpos,
+                       double dt, long model_every) {
+             if (model.dof() != Plant::kDof) fail("model: the plant needs a 6-joint chain, got " + std::to_string(model.dof()));
+             jaco::PlantParams p;
+             p.lower = six(lower, "lower", false);  // +-inf where a joint has no hard stop
+             p.upper = six(upper, "upper", false);
+             for (int j = 0; j < 6; ++j) {
+               if (!(p.lower[j] < p.upper[j])) {  // also NaN, and +inf..+inf
+                 fail("lower/upper: joint " + std::to_string(j + 1) + " has no valid range");
+               }
+             }
+             p.vmax = six(vmax, "vmax");
+             p.amax = six(amax, "amax");
+             p.f_static = six(f_static, "f_static");
+             p.f_coulomb = six(f_coulomb, "f_coulomb");
+             p.f_viscous = six(f_viscous, "f_viscous");
+             check_positive(dt, "dt");
+             check_positive(kpos, "kpos");
+             check_positive(stick_velocity, "stick_velocity");
+             check_count(model_every, "model_every", 1);
+             p.stick_velocity = stick_velocity;
+             p.kpos = kpos;
+             p.dt = dt;
+             p.model_every = static_cast<int>(model_every);
+             return std::make_unique<Plant>(&model, p, six(q0, "q0"));
+           }),
+           py::keep_alive<1, 2>(), py::arg("model"), py::arg("q0"), py::arg("lower"), py::arg("upper"),
+           py::arg("vmax"), py::arg("amax"), py::arg("f_static"), py::arg("f_coulomb"), py::arg("f_viscous"),
+           py::arg("stick_velocity"), py::arg("kpos"), py::arg("dt"), py::arg("model_every"))
+      .def("step", &Plant::step, py::arg("n") = 1,
+           "Advance n substeps of dt; the joints (0-based) that hit a hard stop meanwhile.")
+      .def("refresh", &Plant::refresh, "Re-evaluate M(q), g(q) and g + C(q, qd) qd at the current state now.")
+      .def_readwrite("t", &Plant::t, "plant time, s")
+      .def_readwrite("n", &Plant::n, "substeps taken")
+#define JACO_VIEW(name, doc) \
+  .def_property_readonly(#name, [](py::object self) { return state_view(self, self.cast<Plant&>().name); }, doc)
+      JACO_VIEW(q, "(6,) rad")
+      JACO_VIEW(qd, "(6,) rad/s")
+      JACO_VIEW(q_target, "(6,) rad, the position loops' targets")
+      JACO_VIEW(ff_velocity, "(6,) rad/s, the command stream's speed fed forward")
+      JACO_VIEW(ff_until, "(6,) s of plant time until which ff_velocity applies")
+      JACO_VIEW(tau_motor, "(6,) N m, torque-mode motor torques")
+      JACO_VIEW(tau_ext, "(6,) N m, external torques (a hand on the arm)")
+      JACO_VIEW(tau_joint, "(6,) N m, what the joint torque sensors read (set by step)")
+      JACO_VIEW(g, "(6,) N m, the held gravity torques")
+      JACO_VIEW(torque_joint, "(6,) bool, joints in torque mode");
+#undef JACO_VIEW
+}
 }  // namespace
 
 PYBIND11_MODULE(kinova_kdl_ext, m) {
@@ -363,4 +435,5 @@ PYBIND11_MODULE(kinova_kdl_ext, m) {
   m.def("_set_simd_level", &jaco::set_simd_level, py::arg("level"),
         "Testing aid: cap the kernel path (0, 1 or 2); the CPU's best path below the cap is used.");
   bind_promp(m);
+  bind_plant(m);
 }

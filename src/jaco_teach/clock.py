@@ -114,6 +114,10 @@ class SimClock(Clock):
     so what it does next does not depend on which thread the host ran first.
     """
 
+    HANDOVER_WAIT = 5.0
+    """Wall s the stepper waits at most for woken waiters to leave before it runs its next cycle (they
+    leave at once; the bound only keeps a wedged thread from stopping the simulation)."""
+
     def __init__(self, start: float = 0.0, *, real_time: bool = False, speed: float = 1.0,
                  guard: float = 120.0) -> None:
         if not speed > 0:
@@ -200,6 +204,13 @@ class SimClock(Clock):
             self._done = self._t      # the last cycle is complete: waiters due by now may go on
             self._cycling = False
             self._cond.notify_all()
+            # ... and do go on before the next cycle starts: without this hand-over a stepper with
+            # nothing to block on takes the lock straight back, marks the next cycle begun, and a woken
+            # waiter finds the clock cycling again every time it looks (it slept through a whole move)
+            handover = time.monotonic() + self.HANDOVER_WAIT
+            while (any(not w.pending(self._t) for w in self._waiters) and not stop()
+                   and time.monotonic() < handover):
+                self._cond.wait(0.005)
             while not (self.real_time or busy() or stop() or any(w.pending(self._t) for w in self._waiters)):
                 self._cond.wait(0.05)
                 self._pace_wall = None  # standing still is not lateness: pacing restarts from here
@@ -221,15 +232,16 @@ class SimClock(Clock):
             self._pace_wall, self._pace_sim = wall, self._t
 
     # -- waiting ----------------------------------------------------------------------------------
-    def sleep(self, seconds: float) -> None:
-        """Block for ``seconds`` of simulated time. The stepper (or any thread while there is no
-        stepper) advances the clock itself: inside the loop that is a late cycle, as a stalled host
-        would make one."""
+    def sleep(self, seconds: float) -> float:
+        """Block for ``seconds`` of simulated time; returns the simulated time (s) at which the sleep
+        ended: the end of the stepper's cycle in which its deadline fell (later only if the clock stood
+        still). The stepper (or any thread while there is no stepper) advances the clock itself: inside
+        the loop that is a late cycle, as a stalled host would make one."""
         seconds = max(0.0, float(seconds))
         if self._self_driven():
             self.advance(seconds)
-            return
-        self._block(_Waiter(self._t + seconds, None))
+            return self._t
+        return self._block(_Waiter(self._t + seconds, None))
 
     def wait(self, event: threading.Event, timeout: float) -> bool:
         """Block until ``event`` is set or ``timeout`` s of simulated time passed."""
@@ -242,7 +254,7 @@ class SimClock(Clock):
         self._block(_Waiter(self._t + max(0.0, float(timeout)), event))
         return event.is_set()
 
-    def _block(self, w: _Waiter) -> None:
+    def _block(self, w: _Waiter) -> float:
         with self._cond:
             self._waiters.append(w)
             self._cond.notify_all()  # the stepper may be standing still
@@ -260,5 +272,9 @@ class SimClock(Clock):
                                            "of wall time: the simulation's stepper is not running")
             finally:
                 self._waiters.remove(w)
+                self._cond.notify_all()  # the stepper may be waiting for this waiter to leave
+                released = self._done
         if w.pending(self._done) and self._self_driven():
             self.advance_to(w.deadline)
+            released = self._t
+        return released

@@ -375,7 +375,7 @@ class FakeArm:
             if a.fault != p.ErrorKind.NONE:
                 self._emit(p.error_report(a.address, a.fault))
             elif a.torque_mode:
-                a.torque_cmd = float(np.clip(tc.torque, -a.max_torque, a.max_torque))
+                a.torque_cmd = min(max(float(tc.torque), -a.max_torque), a.max_torque)
                 a.last_torque_t = self._t
                 self.plant.tau_motor[j] = a.torque_cmd
             elif (abs(tc.torque) <= self.cfg.zero_torque_threshold
@@ -433,7 +433,8 @@ class FakeArm:
         a = self.actuators[j]
         dt = self._t - a.last_cmd_t
         if 0.0 < dt <= 0.1:
-            pl.ff_velocity[j] = float(np.clip((target - pl.q_target[j]) / dt, -self.vmax[j], self.vmax[j]))
+            v = float(self.vmax[j])  # scalar min/max: np.clip on one value costs ten times as much
+            pl.ff_velocity[j] = min(max((target - float(pl.q_target[j])) / dt, -v), v)
             pl.ff_until[j] = pl.t + 1.5 * dt
         else:
             pl.ff_velocity[j] = 0.0

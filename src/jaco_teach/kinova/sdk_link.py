@@ -362,7 +362,7 @@ class SdkLink(Link):
         self._sleep = sleep
         self._lock = threading.Lock()
         self._pending: list[Message] = []
-        self._queue: deque[Message] = deque()
+        self._queue: deque[tuple[float, Message]] = deque()  # (host clock s when read, message)
         self._out = (RS485Message * RS485_MESSAGE_MAX_COUNT)()
         self._in = (RS485Message * cfg.read_batch)()
         self._last_write = -1e9
@@ -462,7 +462,7 @@ class SdkLink(Link):
                     raise LinkError("link is closed")
                 self._write_pending()
                 if self._queue:
-                    return self._queue.popleft()
+                    return self._pop()
                 wait = self._last_write + self.cfg.read_delay - self._clock()
             if wait > 0:
                 # the replies to a burst need about 1.25 ms on the RS-485 bus before a read finds them
@@ -472,11 +472,18 @@ class SdkLink(Link):
                     raise LinkError("link is closed")
                 self._read_available()
                 if self._queue:
-                    return self._queue.popleft()
+                    return self._pop()
             remaining = deadline - self._clock()
             if remaining <= 0:
                 return None
             self._sleep(min(self.cfg.poll_interval, remaining))
+
+    def _pop(self) -> Message:
+        # the age counts from the read that brought the message to the host; how long it sat in the
+        # library's own buffer before that, the library does not say
+        t_read, m = self._queue.popleft()
+        self.last_age = max(0.0, self._clock() - t_read)
+        return m
 
     def close(self) -> None:
         with self._lock:
@@ -514,6 +521,7 @@ class SdkLink(Link):
 
     def _read_available(self) -> None:
         batch = self.cfg.read_batch
+        now = self._clock()
         for _ in range(self.cfg.max_reads_per_poll):
             got = ctypes.c_int(0)
             rc = self.lib.read(self._in, batch, ctypes.byref(got))
@@ -531,7 +539,7 @@ class SdkLink(Link):
                 m = struct_to_message(self._in[i])
                 if self._accept is None or m.destination in self._accept:
                     self.stats.received += 1
-                    self._queue.append(m)
+                    self._queue.append((now, m))
                 else:
                     self.stats.ignored += 1
             if n < batch:

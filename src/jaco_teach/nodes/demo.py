@@ -31,8 +31,8 @@ from typing import List, Optional, Sequence
 import numpy as np
 
 
-ARMS = {"sim": "fake arm + driver in the teach node (python-can virtual bus, real protocol bytes)",
-        "driver": "driver node + fake arm (python-can virtual bus, real protocol bytes)"}
+ARMS = {"sim": "fake arm + driver in the teach node (in-process CAN bus, real protocol bytes)",
+        "driver": "driver node + fake arm (in-process CAN bus, real protocol bytes)"}
 
 
 def free_port() -> int:

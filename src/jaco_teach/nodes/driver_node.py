@@ -6,7 +6,7 @@ executing), ``~result`` (DriverResult, latched).
 Services: ``~execute`` (DriverExecute; ``wait`` blocks until done), ``~cancel`` (DriverCancel),
 ``~home``, ``~stop``, ``~start_demonstration``, ``~clear_fault`` (std_srvs/Trigger),
 ``~stop_demonstration`` (DemoStop, returns the recording), ``~set_gravity_scale`` (DriverSetGravityScale).
-With ``~link: fake`` the fake arm runs in this process on a python-can virtual bus, in lockstep with the
+With ``~link: fake`` the fake arm runs in this process on an in-process CAN bus, in lockstep with the
 driver on one simulated clock that this node publishes on ``/clock`` (run every node with
 ``use_sim_time``; ``~real_time`` paces it against the wall clock), and adds ``~fake_arm/state``
 (DriverFakeArmState), ``~fake_arm/inject`` (DriverFakeArmFault) and ``~sim/advance`` (DriverSimAdvance:

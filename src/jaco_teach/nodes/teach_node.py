@@ -48,7 +48,7 @@ def _param(name: str, default: Any) -> Any:
 
 def build_arm(kind: str, settings: Any):
     """The session's arm, what owns it (closed on shutdown), the in-process driver and the clock:
-    sim = fake arm + driver in this process on a virtual bus (real protocol bytes), lockstep on a
+    sim = fake arm + driver in this process on an in-process CAN bus (real protocol bytes), lockstep on a
     SimClock published on /clock; can = the driver in this process on a real python-can bus
     (~can_interface, ~can_channel); driver = the driver node over ROS (~driver_ns), on its simulated
     clock when it has one; kinematic = ideal arm, no driver.

@@ -1,6 +1,6 @@
 """Arms for the session built on the real driver: ``DriverArm`` wraps a ROS-free ``kinova.driver.Driver``;
-``SimRig`` puts the fake arm and a driver on one python-can ``virtual`` bus in this process (the
-virtual interface does not cross processes), speaking the real protocol bytes.
+``SimRig`` puts the fake arm and a driver on one in-process CAN bus (``kinova.sim.SimBus``, a python-can
+bus that does not cross processes), speaking the real protocol bytes.
 """
 from __future__ import annotations
 
@@ -88,7 +88,7 @@ class DriverArm(Arm):
 
 
 class SimRig:
-    """The lockstep simulation rig for a session: fake arm + driver on a private virtual CAN bus, stepped
+    """The lockstep simulation rig for a session: fake arm + driver on a private in-process CAN bus, stepped
     by the driver's loop on one :class:`~jaco_teach.clock.SimClock` (``clock``); ``arm`` is the
     session's DriverArm.
 
