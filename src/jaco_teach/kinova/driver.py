@@ -232,6 +232,15 @@ class Driver(TorqueModeMixin):
         then ``start_hold`` s more, on the driver's clock."""
         tol, still = self.cfg.start_settle_tolerance, self.cfg.still_speed
 
+        def hold_the_start() -> None:
+            # hold exactly the start, not a reading near it: a hold taken from a reading (after connect
+            # or a reconnect) is off by the sensor noise, and the movement would start from there
+            with self._lock:
+                if self._mode == Mode.HOLD:
+                    self._hold = np.clip(np.asarray(q0, float), self._cmd_lo, self._cmd_hi)
+
+        self._call(hold_the_start)
+
         def resting() -> bool:
             s = self.joint_state()
             return float(np.max(np.abs(s.q - q0))) < tol and float(np.max(np.abs(s.qd))) < still
@@ -766,7 +775,8 @@ class Driver(TorqueModeMixin):
             self._mode = Mode.HOLD
         ex.result = ExecutionResult(np.array(ex.ts), np.array(ex.qs).reshape(-1, 6),
                                     np.array(ex.cmds).reshape(-1, 6), ok, error, cancelled, ex.max_err,
-                                    max(0.0, (ex.last_now - ex.t0) - ex.t_traj) if ex.t0 is not None else 0.0)
+                                    max(0.0, (ex.last_now - ex.t0) - ex.t_traj) if ex.t0 is not None else 0.0,
+                                    t_start=ex.t0 if ex.t0 is not None else 0.0)
         ex.done.set()
 
     def _clear_fault(self) -> None:

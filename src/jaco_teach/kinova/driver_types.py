@@ -4,7 +4,7 @@ from __future__ import annotations
 import threading
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import Callable
+from typing import Callable, Optional
 
 import numpy as np
 
@@ -54,6 +54,11 @@ class ExecutionResult:
     held_back: float = 0.0
     """s by which the trajectory's own clock fell behind the driver's: a late control cycle does not
     advance it by more than 1.5 periods (see ``Driver._advance_clock``)."""
+    t_start: float = 0.0
+    """Driver clock s at which the execution began: ``t`` counts from here."""
+    q_true: Optional[np.ndarray] = None
+    """(M, 6) rad: a simulated arm's true joints at ``t``, filled in by whoever owns the simulation rig
+    (never by the driver, which sees only what the arm reports); None on a real arm."""
 
 
 @dataclass

@@ -30,6 +30,9 @@ import numpy as np
 from . import protocol as p
 from .link import Link, LinkError
 from .plant import ArmPlant, Friction
+
+TRUTH_SAMPLES = 60000
+"""Advances of the truth record kept (each one clock advance, a driver cycle in lockstep)."""
 from .settings import FakeArmConfig
 
 R2D = 180.0 / np.pi
@@ -132,6 +135,9 @@ class FakeArm:
         self._seq = 0
         self._t = 0.0
         self._steps = 0
+        # the arm's true joints after every advance, (clock s, q (6,) rad): what a simulation may judge by
+        # (the ball meets the club where it is, not where the sensors say); about 10 min at 100 Hz
+        self._truth: deque = deque(maxlen=TRUTH_SAMPLES)
         self._t0: float | None = None
         self._thread: threading.Thread | None = None
         self._running = False
@@ -235,6 +241,19 @@ class FakeArm:
                     "torque_mode": [a.torque_mode for a in self.actuators],
                     "fault": [a.fault.name for a in self.actuators]}
 
+    def true_positions(self, times) -> np.ndarray:
+        """The arm's true joints (M, 6) rad at clock times ``times`` (M,) s, from the record of every
+        advance (exact at the driver's cycles in lockstep, linear between records, held beyond them);
+        empty (0, 6) when nothing is recorded. Simulation only: a real arm has no such record."""
+        t = np.asarray(times, float).reshape(-1)
+        with self._lock:
+            rec = list(self._truth)
+        if not rec or t.size == 0:
+            return np.zeros((0, 6))
+        ts = np.array([r[0] for r in rec])
+        qs = np.array([r[1] for r in rec])
+        return np.stack([np.interp(t, ts, qs[:, j]) for j in range(6)], axis=1)
+
     def set_position(self, q) -> None:
         """Place the arm (rad, (6,)) at rest, in position mode (test set-up only)."""
         with self._lock:
@@ -297,6 +316,8 @@ class FakeArm:
             if np.max(np.abs(self.plant.qd)) > MOVING_SPEED:
                 self.log.last_motion_t = self._t
                 self.log.last_motion_received = self.log.received
+        if self._t0 is not None:
+            self._truth.append((self._t0 + self._t, self.plant.q.copy()))
 
     def _rules(self) -> None:
         for j, a in enumerate(self.actuators):

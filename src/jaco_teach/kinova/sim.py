@@ -20,6 +20,7 @@ import threading
 from collections import deque
 
 import can
+import numpy as np
 
 from ..clock import SimClock
 from . import protocol as p
@@ -167,6 +168,11 @@ class SimArm:
         link: Link = LockstepLink(inner, self.fake, self.clock) if self.lockstep else inner
         self._links.append(link)
         return link
+
+    def true_positions(self, times) -> "np.ndarray":
+        """The fake arm's true joints (M, 6) rad at clock times ``times`` (M,) s (see
+        :meth:`FakeArm.true_positions`)."""
+        return self.fake.true_positions(times)
 
     def close(self) -> None:
         """Stop the fake arm and shut every bus it opened."""

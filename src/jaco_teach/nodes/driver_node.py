@@ -78,7 +78,8 @@ def result_to_msg(goal_id: int, res: ExecutionResult) -> DriverResult:
     return DriverResult(goal_id=goal_id, ok=res.ok, cancelled=res.cancelled, message=res.error,
                         max_tracking_error=res.max_tracking_error, held_back=res.held_back,
                         time_from_start=list(map(float, res.t)),
-                        positions=list(map(float, np.ravel(res.q))), commanded=list(map(float, np.ravel(res.q_cmd))))
+                        positions=list(map(float, np.ravel(res.q))), commanded=list(map(float, np.ravel(res.q_cmd))),
+                        true_positions=[] if res.q_true is None else list(map(float, np.ravel(res.q_true))))
 
 
 class DriverNode:
@@ -245,6 +246,8 @@ class DriverNode:
                 self._goal = gid
             try:
                 res = self.driver.execute((t, q, qd), on_progress=progress, approach=req.approach)
+                if self.sim is not None and len(res.t):
+                    res.q_true = self.sim.true_positions(res.t_start + np.asarray(res.t))
                 outcome["result"] = res
                 self.result_pub.publish(result_to_msg(gid, res))
             except (DriverError, TrajectoryError) as exc:

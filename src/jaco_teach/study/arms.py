@@ -5,7 +5,7 @@ bus that does not cross processes), speaking the real protocol bytes.
 from __future__ import annotations
 
 import itertools
-from typing import Any, Optional, Tuple
+from typing import Any, Callable, Optional, Tuple
 
 import numpy as np
 
@@ -22,9 +22,11 @@ class DriverArm(Arm):
     Followed with the driver's reason.
     """
 
-    def __init__(self, driver: Any, approach_fraction: Optional[float] = None) -> None:
+    def __init__(self, driver: Any, approach_fraction: Optional[float] = None,
+                 truth: Optional[Callable[[np.ndarray], np.ndarray]] = None) -> None:
         self.driver = driver
         self.approach_fraction = approach_fraction
+        self.truth = truth  # simulation only: clock times (M,) s -> true joints (M, 6) rad
 
     def prepare(self, trajectory: Any) -> None:
         """Minimum-jerk move to the trajectory's first pose at ``approach_fraction`` of the speed limits
@@ -59,10 +61,11 @@ class DriverArm(Arm):
             return Followed(False, np.zeros(0), np.zeros((0, 6)), error=str(exc))
         t = np.asarray(res.t, float)
         q = np.asarray(res.q, float)
+        q_true = self.truth(res.t_start + t) if self.truth is not None and t.size else None
         if t.size:
             t = t - t[0]
         return Followed(bool(res.ok), t, q, error=res.error, cancelled=bool(res.cancelled),
-                        held_back=float(res.held_back))
+                        held_back=float(res.held_back), q_true=q_true)
 
     def cancel(self) -> None:
         self.driver.cancel()
@@ -120,7 +123,7 @@ class SimRig:
         self.driver = Driver(self.sim.host_link(), self.model, driver_config, clock=self.clock)
         self.driver.connect()
         self.driver.start()
-        self.arm = DriverArm(self.driver)
+        self.arm = DriverArm(self.driver, truth=self.sim.true_positions)
 
     def close(self) -> None:
         self.driver.close()

@@ -29,8 +29,11 @@ class Pair:
 @dataclass
 class Followed:
     """What the arm did: ``ok`` False when cancelled or faulted (``error`` says why); ``t`` (M,) s from
-    the start of the movement, ``q`` (M, 6) rad as measured (the judge uses this); ``held_back`` s by
-    which late control cycles of the driver's host lengthened it (the driver slows rather than rushes)."""
+    the start of the movement, ``q`` (M, 6) rad as measured; ``held_back`` s by which late control cycles
+    of the driver's host lengthened it (the driver slows rather than rushes). ``q_true`` (M, 6) rad: where a
+    simulation knows it, where the arm truly was at ``t``; the simulated judge uses it when given (the ball
+    meets the club where it is, not where the joint sensors say, whose noise would make the verdict
+    depend on how many readings an arm had given before)."""
 
     ok: bool
     t: np.ndarray
@@ -38,6 +41,7 @@ class Followed:
     error: str = ""
     cancelled: bool = False
     held_back: float = 0.0
+    q_true: Optional[np.ndarray] = None
 
 
 class LearnerPort(ABC):

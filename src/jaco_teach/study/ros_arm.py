@@ -91,11 +91,13 @@ class RosDriverArm(Arm):
         r = resp.result
         tt = np.asarray(r.time_from_start, float)
         qq = np.asarray(r.positions, float).reshape(-1, 6) if len(r.positions) else np.zeros((0, 6))
+        truth = np.asarray(r.true_positions, float)
+        q_true = truth.reshape(-1, 6) if truth.size and truth.size == qq.size else None  # fake arm only
         if tt.size:
             tt = tt - tt[0]
         ok = bool(resp.ok and r.ok)
         return Followed(ok, tt, qq, error="" if ok else (resp.message or r.message), cancelled=bool(r.cancelled),
-                        held_back=float(r.held_back))
+                        held_back=float(r.held_back), q_true=q_true)
 
     def cancel(self) -> None:
         self._cancelled.set()

@@ -668,7 +668,9 @@ class Session:
             t1 = self._clock()
             outcome = None
             if res.ok and self.judge is not None:
-                outcome = self.judge(res.t, res.q)
+                # a simulation judges where the arm truly was (Followed.q_true), where it can tell
+                q_seen = res.q_true if res.q_true is not None and len(res.q_true) == len(res.q) else res.q
+                outcome = self.judge(res.t, q_seen)
             with self._lock:
                 stale = gen != self._gen
                 fields = dict(movement=m, replay=replay, t_start=t0, t_end=t1, speed=speed, ok=res.ok)
