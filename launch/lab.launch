@@ -20,6 +20,7 @@
   <arg name="payload" default="0.0" doc="kg held at the end effector (the putter), for gravity compensation"/>
   <arg name="gui" default="true" doc="open the participant window and the experimenter panel"/>
   <arg name="export_on_finish" default="true" doc="write the bag and CSV beside the journal when the session ends"/>
+  <arg name="rviz" default="false" doc="also open RViz with the session's markers (launch/rviz.launch; needs a display)"/>
 
   <include file="$(find jaco_teach)/launch/driver.launch">
     <arg name="link" value="$(arg link)"/>
@@ -50,6 +51,10 @@
 
   <include if="$(arg gui)" file="$(find jaco_teach)/launch/gui.launch">
     <arg name="group" value="$(arg group)"/>
+    <arg name="lang" value="$(arg lang)"/>
+  </include>
+  <include if="$(arg rviz)" file="$(find jaco_teach)/launch/rviz.launch">
+    <arg name="learner_config" value="$(arg learner_config)"/>
     <arg name="lang" value="$(arg lang)"/>
   </include>
 </launch>

@@ -18,6 +18,7 @@
   <arg name="interface" default="socketcan" doc="lab only: python-can interface"/>
   <arg name="payload" default="0.0" doc="lab only: kg of the putter at the end effector"/>
   <arg name="gui" default="true" doc="open the participant window and the experimenter panel"/>
+  <arg name="rviz" default="false" doc="also open RViz with the session's markers (launch/rviz.launch; needs a display)"/>
 
   <group if="$(arg sim)">
     <include file="$(find jaco_teach)/launch/sim.launch">
@@ -29,6 +30,7 @@
       <arg name="journal_dir" value="$(arg journal_dir)"/>
       <arg name="respawn_teach" value="true"/>
       <arg name="gui" value="$(arg gui)"/>
+      <arg name="rviz" value="$(arg rviz)"/>
     </include>
   </group>
   <group unless="$(arg sim)">
@@ -47,6 +49,7 @@
       <arg name="interface" value="$(arg interface)"/>
       <arg name="payload" value="$(arg payload)"/>
       <arg name="gui" value="$(arg gui)"/>
+      <arg name="rviz" value="$(arg rviz)"/>
     </include>
   </group>
 </launch>
