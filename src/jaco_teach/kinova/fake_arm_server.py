@@ -342,6 +342,10 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     from .settings import load_fake_arm_config
 
+    # hardware answers within a millisecond: the actuator thread must not wait out another thread's
+    # default 5 ms time slice (the control-socket threads) before it replies
+    sys.setswitchinterval(0.0005)
+
     server = FakeArmServer(args.socket, args.control, load_fake_arm_config(args.config))
     print("ready", flush=True)
     try:
