@@ -77,7 +77,8 @@ def one_run(out_dir: Path, participant: str, trials: int, seed: int, timeout: fl
         if kill:
             def do_kill():
                 try:
-                    client.wait_for(lambda st: st.trial >= kill_trial, timeout)
+                    # ``timeout`` is one trial's budget: reaching trial k takes k of them at most
+                    client.wait_for(lambda st: st.trial >= kill_trial, timeout * (kill_trial + 1))
                     time.sleep(kill_delay)
                     pid = _node_pid(stack.uri, kill)
                     result["before"] = _events(journal)
