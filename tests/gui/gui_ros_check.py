@@ -41,16 +41,16 @@ class GuiOverRos(unittest.TestCase):
         panel.show()
         window.show()
         pump_until(lambda: panel.start.isEnabled(), what="start enabled")
-        QTest.mouseClick(panel.start, Qt.LeftButton)
-
-        # The window follows the node: it sees the arm show movement 1 and 2, then may act.
+        # The window follows the node: the arm shows movement 1 and 2, then the window may act. Every
+        # state the client receives is recorded: the window itself keeps only the latest, and on a busy
+        # host a 40 ms phase can come and go between two looks at it.
         seen = set()
+        client.subscribe(lambda st: seen.add(st.phase))
+        QTest.mouseClick(panel.start, Qt.LeftButton)
 
         def awaiting(trial):
             def pred():
                 st = window.state
-                if st is not None:
-                    seen.add(st.phase)
                 return st is not None and st.phase == Phase.AWAITING_FEEDBACK and st.trial == trial \
                     and window.submit.isEnabled()
             return pred
