@@ -16,6 +16,10 @@ session:
   # offers resume only once the driver reports the arm back, or after this long with a message saying
   # it did not come back (param ~arm_recovery_timeout)
   arm_recovery_timeout: 30.0
+  # Absenden (the participant's submit) waits until both movements of the trial carry a hit mark, so a
+  # mark the experimenter makes by hand cannot be late for its trial: auto = wait when no judge marks
+  # them (execution.judge none, the real arm), true = always, false = never (param ~submit_waits_for_marks)
+  submit_waits_for_marks: auto
 
 execution:
   # What executes the movements (param ~arm):

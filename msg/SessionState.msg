@@ -21,6 +21,10 @@ bool simulated                # true: the minigolf model judges every execution
 bool resumed                  # true: this session was resumed from its journal
 bool waiting_for_arm          # true: paused after an arm failure until the arm reports back (start refused)
 MovementOutcome[] outcomes    # two entries, movements 1 and 2 of the current pair
+float64 speed_effective       # factor the current pair actually runs at (<= speed); 0 = no pair
+int8[] marks                  # hit mark in force, 2 per trial from trial 1: -1 unmarked, 0 miss, 1 hit
+bool[] shown                  # (2,) movements of the current trial shown to the end (only those can be marked)
+uint8[] marks_missing         # movements of the current trial whose mark the submit waits for
 string last_error             # reason of the last refused command; empty after an accepted one
 string last_message
 string journal_path

@@ -117,15 +117,18 @@ def test_speed_clamp_is_reported(tmp_path):
     s.start_session()
     s.wait_for(AWAIT, 10)
     r = s.set_speed(1.9)
-    assert r.ok and "limited" in r.message
+    assert r.ok and r.code == "speed_set_slowed" and r.message == "speed 1.9, in effect 1.50"
     st = s.state()
     assert st.speed == pytest.approx(1.9) and "limited" in st.speed_note
+    assert st.speed_effective == pytest.approx(1.5)        # what the arm runs at, beside the asked 1.9
     ev = s.journal.last("control")
     assert ev["name"] == "speed" and ev["value"] == 1.9 and ev["applied"] == 1.5
-    # the replay runs at the new speed: duration 3 s / 1.5
+    # the replay runs at the new speed: duration 3 s / 1.5; the journal keeps asked and effective speed
     s.replay(2)
     s.wait_for(AWAIT, 10)
     assert s.arm.executed[-1].t[-1] == pytest.approx(2.0)
+    ex = s.journal.last("execution")
+    assert ex["speed"] == 1.9 and ex["applied_speed"] == pytest.approx(1.5)
     s.close()
 
 

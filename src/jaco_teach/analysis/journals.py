@@ -23,7 +23,8 @@ __all__ = ["JOURNAL_VERSION", "EVENT_TYPES", "MAX_TRIALS", "JournalError", "Line
 JOURNAL_VERSION = 1
 
 EVENT_TYPES = ("session_started", "pair_proposed", "execution", "control", "feedback", "hit_mark",
-               "demonstration", "learner_state", "session_paused", "session_resumed", "session_finished", "arm_status")
+               "demonstration", "learner_state", "session_paused", "session_resumed", "session_finished", "arm_status",
+               "hit_correction")
 
 MAX_TRIALS = 10_000
 """Largest ``trials`` a ``session_started`` may declare. The study has 40; the analysis allocates

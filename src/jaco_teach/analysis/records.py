@@ -5,8 +5,9 @@ Counting rules (docs/analysis.md states them for the report's reader):
 
 - A movement is one execution of movement 1 or 2 of a trial, replays excluded; movement index
   ``m = 2 (trial - 1) + movement``, 1..2T for T trials (T = 40: 1..80). Trial index 1..T.
-- A movement is a hit when the last ``hit_mark`` for (trial, movement) says so (the experimenter may
-  correct a mark); an unmarked movement is a miss and is counted in the data-quality table. A journal
+- A movement is a hit when the last ``hit_mark`` for (trial, movement) says so, or a later
+  ``hit_correction`` of that trial's movement (``of_trial``; the experimenter corrected a past trial,
+  the original stays in the journal); an unmarked movement is a miss and is counted in the data-quality table. A journal
   with no ``hit_mark`` at all falls back to the ``outcome`` of its non-replay ``execution`` events.
 - First hit: the index of the first hit movement (per movement) or trial with a hit (per trial). A
   participant who never hits is coded one past the last index: 2T + 1 per movement (81), T + 1 per
@@ -45,7 +46,8 @@ class Participant:
     ``hits`` and ``marked``: bool arrays of shape (T, 2), row = trial 1..T, column = movement 1|2.
     ``usage``: modality -> int array (T,) of uses per trial (see the module docstring), or None when
     the source recorded only totals (simulate_study's summary); ``usage_totals``: modality -> uses.
-    ``speed``: (T,) mean speed factor of the trial's non-replay executions (NaN if none).
+    ``speed``: (T,) mean speed factor asked for (the slider) in the trial's non-replay executions (NaN if
+    none); ``speed_effective`` the same of the factor they ran at.
     ``exploration``: (T,) exploration level 0..4 in effect when the trial's pair was proposed.
     ``warnings``: data-quality remarks (unfinished session, torn last line, unmarked movements).
     """
@@ -63,6 +65,9 @@ class Participant:
     hit_source: str
     warnings: List[str] = field(default_factory=list)
     usage_totals: Dict[str, int] = field(default_factory=dict)
+    speed_effective: Optional[np.ndarray] = None
+    """(T,) mean factor the trial's non-replay executions ran at (the joints' limits may slow a movement
+    below the slider's ``speed``); None when the source recorded only the asked speed."""
 
     def __post_init__(self) -> None:
         for m, per_trial in self.usage.items():
@@ -177,6 +182,12 @@ def read_journal(text: str, path: str = "<journal>", *, initial_exploration: int
             marked[k, m] = True
             mark_distance[k, m] = ln.number_or_none("distance")
             mark_source[k][m] = str(ev.get("source", ""))[:40]
+        elif typ == "hit_correction":
+            k = ln.get("of_trial", "int", lo=1, hi=min(trials, ln.trial)) - 1
+            m = ln.get("movement", "int", choices=(1, 2)) - 1
+            hits[k, m] = ln.get("hit", "bool")
+            marked[k, m] = True
+            mark_source[k][m] = "correction"
         elif typ == "execution":
             k = trial_of(ln)
             m = ln.get("movement", "int", choices=(1, 2))
@@ -279,15 +290,17 @@ def read_journal(text: str, path: str = "<journal>", *, initial_exploration: int
     unmarked = int((~marked[:n_fb]).sum()) if n_fb else 0
     if unmarked:
         notes.append(f"{unmarked} movement(s) of the completed trials without a hit mark (counted as misses)")
-    speed_sum, speed_n = np.zeros(trials), np.zeros(trials, int)
+    speed_sum, speed_n, eff_sum = np.zeros(trials), np.zeros(trials, int), np.zeros(trials)
     for e in execs:
         if not e["replay"] and e["ok"]:
             speed_sum[e["trial"] - 1] += e["speed_asked"]
+            eff_sum[e["trial"] - 1] += e["speed_effective"]
             speed_n[e["trial"] - 1] += 1
     with np.errstate(invalid="ignore", divide="ignore"):
         spd = np.where(speed_n > 0, speed_sum / np.maximum(speed_n, 1), np.nan)
+        spd_eff = np.where(speed_n > 0, eff_sum / np.maximum(speed_n, 1), np.nan)
     p = Participant(pid, group, path, trials, hits, marked, n_fb, finished, usage, spd, exploration,
-                    source, notes)
+                    source, notes, speed_effective=spd_eff)
     ex_rows = _execution_rows(p, execs, counted, trial_rows, mark_distance, mark_source)
     tr_rows = _trial_rows(p, trial_rows, mark_distance, ex_rows)
     t_all = [float(ln.ev["t"]) for ln in lines]

@@ -309,7 +309,8 @@ def usage_correlations(ps: Sequence[Participant], modalities: Sequence[str] = US
                 cols[m] = None                  # one participant without per-trial uses spoils the pool
             else:
                 cols[m].extend(p.usage[m][:k].tolist())
-        cols["speed factor"].extend(p.speed[:k].tolist())
+        # the speed in effect (the arm runs slower than asked where the joints' limits require it)
+        cols["speed factor"].extend((p.speed if p.speed_effective is None else p.speed_effective)[:k].tolist())
         cols["exploration level"].extend(p.exploration[:k].tolist())
     y = np.asarray(rows_hits, float)
     out = []

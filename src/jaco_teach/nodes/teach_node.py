@@ -35,7 +35,7 @@ from jaco_teach.study.interface import Group, Phase, Reply
 from jaco_teach.study.journal import Journal, journal_path
 from jaco_teach.study.ros_client import outcome_to_msg, state_to_msg
 from jaco_teach.study.session import Session, SessionConfig
-from jaco_teach.study.settings import load_study_settings
+from jaco_teach.study.settings import load_study_settings, submit_waits
 
 
 def _log(level: str, text: str) -> None:
@@ -154,6 +154,9 @@ def build_session(settings: Any) -> Session:
     cfg = SessionConfig(participant=participant, group=group, n_trials=n_trials, lang=lang,
                         seed=None if seed < 0 else seed, speed_min=speed_lo, speed_max=speed_hi,
                         arm_recovery_timeout=float(_param("arm_recovery_timeout", settings.arm_recovery_timeout)),
+                        submit_waits_for_marks=submit_waits(str(_param("submit_waits_for_marks",
+                                                                       settings.submit_waits_for_marks)).lower(),
+                                                            judge is not None),
                         extra={"arm": _param("arm", settings.arm), "judge": judge is not None,
                                "learner": learner_kind})
     journal = Journal(journal_path(jdir, participant), clock=clock)
@@ -182,7 +185,7 @@ class TeachNode:
             self._serve("set_exploration", srv.SetExploration, lambda r: s.set_exploration(r.level)),
             self._serve("set_speed", srv.SetSpeed, lambda r: s.set_speed(r.factor),
                         extra=lambda resp: setattr(resp, "applied", s.state().speed)),
-            self._serve("mark_hit", srv.MarkHit, lambda r: s.mark_hit(r.movement, r.hit)),
+            self._serve("mark_hit", srv.MarkHit, lambda r: s.mark_hit(r.movement, r.hit, r.trial)),
             self._serve("record_control", srv.RecordControl, lambda r: s.record_control(r.name, _json(r.value))),
         ]
         for name in ("start_demonstration", "stop_demonstration", "load_fallback", "start_session",

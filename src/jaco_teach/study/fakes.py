@@ -20,11 +20,12 @@ _LIKED = {"none": (False, False), "first": (True, False), "second": (False, True
 
 @dataclass
 class FakeTrajectory:
-    """``t`` (N,) s, ``q`` (N, 6) rad, ``qd`` (N, 6) rad/s."""
+    """``t`` (N,) s, ``q`` (N, 6) rad, ``qd`` (N, 6) rad/s; ``speed`` the factor it runs at (after the cap)."""
 
     t: np.ndarray
     q: np.ndarray
     qd: np.ndarray
+    speed: float = 1.0
 
 
 class FakeLearner(LearnerPort):
@@ -48,7 +49,7 @@ class FakeLearner(LearnerPort):
         end = np.resize(w, 6)
         q = np.outer(t / duration, end)
         qd = np.tile(end / duration, (n, 1))
-        return FakeTrajectory(t, q, qd)
+        return FakeTrajectory(t, q, qd, float(self.speed))
 
     def propose(self) -> Pair:
         scale = 0.1 * (0.5, 0.75, 1.0, 1.5, 2.0)[self.level] * (0.973 ** self.updates)

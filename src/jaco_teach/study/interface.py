@@ -175,6 +175,15 @@ class SessionState:
     resumed: bool = False
     waiting_for_arm: bool = False
     """Paused after an arm failure until the arm reports back (or the configured wait ends)."""
+    speed_effective: float = 0.0
+    """Speed factor the current pair actually runs at (the lower of its two movements' effective
+    factors, below ``speed`` where the joints' limits slow it); 0 = not known (no pair yet)."""
+    marks: Tuple[Tuple[Optional[bool], Optional[bool]], ...] = ()
+    """Hit mark in force per trial 1..``trial`` and movement (corrections applied); None = unmarked."""
+    shown: Tuple[bool, bool] = (False, False)
+    """Which movements of the current trial have been shown to the end (only those can be marked)."""
+    marks_missing: Tuple[int, ...] = ()
+    """Movements of the current trial whose hit mark the submit waits for (empty when it does not wait)."""
 
     def with_changes(self, **changes: Any) -> "SessionState":
         """Copy with ``changes`` applied (dataclasses.replace)."""
@@ -187,15 +196,33 @@ class SessionState:
         d["phase"] = self.phase.value
         d["controls"] = list(self.controls.names())
         d["outcomes"] = [dataclasses.asdict(o) if o is not None else None for o in self.outcomes]
+        d["marks"] = [list(m) for m in self.marks]
+        d["shown"] = list(self.shown)
+        d["marks_missing"] = list(self.marks_missing)
         return d
 
 
 @dataclass(frozen=True)
 class Reply:
-    """Answer to every command: ``ok`` False means refused and nothing changed; ``message`` says why."""
+    """Answer to every command: ``ok`` False means refused and nothing changed; ``message`` says why.
+
+    ``code`` and ``params``: the message as a code of ``study.messages.CATALOGUE`` with its parameters
+    (what a GUI translates); filled from ``message`` when not given, '' / {} for a text the catalogue
+    does not know. Over ROS only ``message`` travels; the code is recovered the same way.
+    """
 
     ok: bool
     message: str = ""
+    code: str = field(default="", compare=False)
+    params: dict = field(default_factory=dict, compare=False)
+
+    def __post_init__(self) -> None:
+        if not self.code and self.message:
+            from .messages import parse
+            got = parse(self.message)
+            if got is not None:
+                object.__setattr__(self, "code", got[0])
+                object.__setattr__(self, "params", got[1])
 
     @classmethod
     def accept(cls, message: str = "accepted") -> "Reply":
@@ -204,6 +231,12 @@ class Reply:
     @classmethod
     def refuse(cls, message: str) -> "Reply":
         return cls(False, message)
+
+    @classmethod
+    def of(cls, ok: bool, code: str, **params: Any) -> "Reply":
+        """Reply with catalogue ``code`` and ``params`` (the English message made from them)."""
+        from .messages import text
+        return cls(ok, text(code, **params), code, dict(params))
 
     def __bool__(self) -> bool:
         return self.ok
@@ -283,22 +316,31 @@ def allowed_controls(group: Group, phase: Phase, *, n_fallbacks: int = 0,
     meta = group == Group.META_MODALITIES
     if phase == Phase.IDLE:
         return Controls(start_session=True, stop_session=True)
+    # mark_hit: the experimenter may mark (or correct) any movement that has been shown, in every phase
+    # after the start; which movements have been shown is SessionState.shown / .marks.
     if phase == Phase.PAUSED:
         # Group 2 may change speed/exploration while paused (e.g. slower after the arm failed a swing).
-        return Controls(start_session=not waiting_for_arm, stop_session=True, speed=meta, exploration=meta)
+        return Controls(start_session=not waiting_for_arm, stop_session=True, speed=meta, exploration=meta,
+                        mark_hit=True)
     if phase == Phase.FINISHED:
-        return Controls(emergency_stop=True)
+        return Controls(emergency_stop=True, mark_hit=True)
     if phase in (Phase.PROPOSING, Phase.UPDATING):
-        return Controls(pause_session=True, stop_session=True)
+        return Controls(pause_session=True, stop_session=True, mark_hit=True)
     if phase in (Phase.EXECUTING_1, Phase.EXECUTING_2):
         return Controls(pause_session=True, stop_session=True, mark_hit=True)
     if phase == Phase.DEMONSTRATING:
-        return Controls(stop_demonstration=True, stop_session=True)
+        return Controls(stop_demonstration=True, stop_session=True, mark_hit=True)
     if phase == Phase.AWAITING_FEEDBACK:
         return Controls(feedback=True, replay=True, mark_hit=True, pause_session=True, stop_session=True,
                         guidance=meta, correction=meta, save_fallback=meta, exploration=meta, speed=meta,
                         start_demonstration=meta, load_fallback=meta and n_fallbacks > 0)
     raise AssertionError(f"unhandled phase {phase}")
+
+
+def text_of(code: str, **params: Any) -> str:
+    """English message of a ``study.messages`` code (shorthand for the fakes)."""
+    from .messages import text
+    return text(code, **params)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -347,8 +389,11 @@ class TeachClient(ABC):
         """Load the last saved fallback movement (acts as a demonstration; Group 2)."""
 
     @abstractmethod
-    def mark_hit(self, movement: int, hit: bool) -> Reply:
-        """Experimenter marks movement 1 or 2 of the current pair as hit or missed."""
+    def mark_hit(self, movement: int, hit: bool, trial: int = 0) -> Reply:
+        """Experimenter marks movement 1 or 2 of ``trial`` (0 = the current trial) as hit or missed.
+
+        Only a movement that has been shown can be marked; marking an earlier trial is a correction
+        (journaled as such, the original kept). The reply names the trial and the movement."""
 
     @abstractmethod
     def start_session(self) -> Reply:
@@ -435,6 +480,13 @@ class FakeTeachClient(TeachClient):
             st = self._state.with_changes(**changes)
             if "controls" not in changes:
                 st = st.with_changes(controls=allowed_controls(st.group, st.phase, n_fallbacks=st.n_fallbacks))
+            if "shown" not in changes:
+                # as a session would report it: what of the current pair has been shown by this phase
+                st = st.with_changes(shown={Phase.AWAITING_FEEDBACK: (True, True), Phase.EXECUTING_2: (True, False),
+                                            Phase.UPDATING: (True, True), Phase.FINISHED: (True, True)
+                                            }.get(st.phase, st.shown if "trial" not in changes else (False, False)))
+            if len(st.marks) < st.trial:
+                st = st.with_changes(marks=tuple(st.marks) + ((None, None),) * (st.trial - len(st.marks)))
             self._state = st
         self._subs.emit(st)
         return st
@@ -564,9 +616,9 @@ class FakeTeachClient(TeachClient):
                 return self._done("fallback loaded; session finished", phase=Phase.FINISHED)
             return self._done("fallback loaded", trial=st.trial + 1)
 
-    def mark_hit(self, movement, hit) -> Reply:
+    def mark_hit(self, movement, hit, trial=0) -> Reply:
         with self._lock:
-            self._call("mark_hit", movement, hit)
+            self._call("mark_hit", movement, hit, trial)
             try:
                 m = check_movement(movement)
                 if not isinstance(hit, bool):
@@ -576,9 +628,23 @@ class FakeTeachClient(TeachClient):
             r = self._guard("mark_hit")
             if r is not None:
                 return self._refused(r)
-            outs = list(self._state.outcomes)
+            st = self._state
+            k = int(trial) or st.trial
+            if not 1 <= k <= st.trial:
+                return self._refused(Reply.of(False, "mark_no_trial", trial=k, current=st.trial))
+            marks = [list(x) for x in st.marks] + [[None, None] for _ in range(st.trial - len(st.marks))]
+            verdict = "hit" if hit else "miss"
+            if k < st.trial:
+                previous = marks[k - 1][m - 1]
+                marks[k - 1][m - 1] = hit
+                prev = "unmarked" if previous is None else ("hit" if previous else "miss")
+                return self._done(text_of("corrected", trial=k, movement=m, verdict=verdict, previous=prev),
+                                  marks=tuple(tuple(x) for x in marks))
+            marks[k - 1][m - 1] = hit
+            outs = list(st.outcomes)
             outs[m - 1] = Outcome(hit=hit, source="experimenter")
-            return self._done(f"movement {m} marked {'hit' if hit else 'miss'}", outcomes=tuple(outs))
+            return self._done(text_of("marked", trial=k, movement=m, verdict=verdict), outcomes=tuple(outs),
+                              marks=tuple(tuple(x) for x in marks))
 
     def start_session(self) -> Reply:
         with self._lock:

@@ -22,6 +22,7 @@ JOURNAL_VERSION = 1
 EVENT_TYPES = (
     "session_started", "pair_proposed", "execution", "control", "feedback", "hit_mark",
     "demonstration", "learner_state", "session_paused", "session_resumed", "session_finished", "arm_status",
+    "hit_correction",
 )
 """Types a version-1 journal may hold."""
 
@@ -50,8 +51,10 @@ def _clean(value: Any) -> Any:
 
 def journal_path(journal_dir: os.PathLike | str, participant: str) -> Path:
     """``<journal_dir>/<participant>.jsonl``; the id must be a plain pseudonym (no path parts)."""
-    if not participant or not all(c.isalnum() or c in "-_" for c in participant):
-        raise JournalError(f"participant id {participant!r} must be letters, digits, '-' or '_' only")
+    from .participant_id import participant_id_problem
+    why = participant_id_problem(participant)
+    if why:
+        raise JournalError(why)
     return Path(journal_dir) / f"{participant}.jsonl"
 
 

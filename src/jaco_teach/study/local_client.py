@@ -41,8 +41,8 @@ class LocalTeachClient(TeachClient):
     def load_fallback(self) -> Reply:
         return self.session.load_fallback()
 
-    def mark_hit(self, movement: int, hit: bool) -> Reply:
-        return self.session.mark_hit(movement, hit)
+    def mark_hit(self, movement: int, hit: bool, trial: int = 0) -> Reply:
+        return self.session.mark_hit(movement, hit, trial)
 
     def start_session(self) -> Reply:
         return self.session.start_session()

@@ -6,6 +6,8 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
+from .marks import marks_in_force
+
 
 class ResumeError(RuntimeError):
     """The journal cannot be resumed consistently (other participant or group, weights that differ)."""
@@ -16,7 +18,7 @@ class ResumePoint:
     """``state_index``: index of the last learner_state event (None: there is none yet); ``trial`` the
     trial it belongs to, or the trial of the pair proposed after it; ``pending_weights`` (2, D*K) of that
     pair (None when no pair followed); ``controls`` the exploration/speed commands used after it, in order,
-    as (name, value); ``hits`` the last hit mark per (trial, movement); ``finished``: session_finished seen."""
+    as (name, value); ``hits`` the mark in force per (trial, movement) (corrections applied); ``finished``: session_finished seen."""
 
     state_index: Optional[int]
     trial: int
@@ -40,7 +42,7 @@ def find_resume_point(events: List[dict], participant: str, group: int, where: s
     if int(first.get("group", 0)) != int(group):
         raise ResumeError(f"{where}: participant {participant} is in group {first.get('group')}, not "
                           f"{int(group)}; refusing to mix conditions")
-    hits = {(e["trial"], e["movement"]): bool(e["hit"]) for e in events if e["type"] == "hit_mark"}
+    hits = marks_in_force(events)
     finished = any(e["type"] == "session_finished" for e in events)
     states = [i for i, e in enumerate(events) if e["type"] == "learner_state"]
     if not states:

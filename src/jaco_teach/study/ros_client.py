@@ -61,6 +61,10 @@ def state_to_msg(st: SessionState, stamp: Any = None):
     m.speed_min, m.speed_max, m.speed_note = st.speed_min, st.speed_max, st.speed_note
     m.n_fallbacks, m.hits, m.simulated, m.resumed = st.n_fallbacks, st.hits, st.simulated, st.resumed
     m.waiting_for_arm = st.waiting_for_arm
+    m.speed_effective = float(st.speed_effective)
+    m.marks = [-1 if v is None else int(bool(v)) for pair in st.marks for v in pair]
+    m.shown = [bool(v) for v in st.shown]
+    m.marks_missing = [int(v) for v in st.marks_missing]
     m.outcomes = [outcome_to_msg(o, st.trial, i + 1) for i, o in enumerate(st.outcomes)]
     m.last_error, m.last_message, m.journal_path = st.last_error, st.last_message, st.journal_path
     return m
@@ -77,7 +81,13 @@ def msg_to_state(m) -> SessionState:
         exploration=m.exploration, speed=m.speed, last_error=m.last_error, last_message=m.last_message,
         speed_note=m.speed_note, journal_path=m.journal_path, lang=m.lang, speed_min=m.speed_min,
         speed_max=m.speed_max, n_fallbacks=m.n_fallbacks, pair_id=m.pair_id, outcomes=tuple(outs),
-        hits=m.hits, simulated=m.simulated, resumed=m.resumed, waiting_for_arm=m.waiting_for_arm)
+        hits=m.hits, simulated=m.simulated, resumed=m.resumed, waiting_for_arm=m.waiting_for_arm,
+        speed_effective=float(getattr(m, "speed_effective", 0.0)),
+        marks=tuple((None if a < 0 else bool(a), None if b < 0 else bool(b))
+                    for a, b in zip(list(m.marks)[0::2], list(m.marks)[1::2])),
+        shown=(tuple(bool(v) for v in m.shown) + (False, False))[:2],
+        marks_missing=tuple(int(v) for v in bytearray(m.marks_missing)) if isinstance(m.marks_missing, bytes)
+        else tuple(int(v) for v in m.marks_missing))
 
 
 class RosTeachClient(TeachClient):
@@ -142,8 +152,8 @@ class RosTeachClient(TeachClient):
     def load_fallback(self) -> Reply:
         return self._call("load_fallback")
 
-    def mark_hit(self, movement: int, hit: bool) -> Reply:
-        return self._call("mark_hit", int(movement), bool(hit))
+    def mark_hit(self, movement: int, hit: bool, trial: int = 0) -> Reply:
+        return self._call("mark_hit", int(movement), bool(hit), int(trial))
 
     def start_session(self) -> Reply:
         return self._call("start_session")

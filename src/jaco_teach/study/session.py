@@ -32,7 +32,10 @@ from .interface import (ArgumentError, Controls, Group, Outcome, Phase, RECORDAB
                         SessionState, _Subscribers, allowed_controls, check_exploration,
                         check_feedback, check_movement, check_speed)
 from .journal import Journal, JournalError
+from .marks import executions_run
+from .participant_id import check_participant_id
 from .ports import Arm, ArmError, Followed, Judge, LearnerFactory, LearnerPort, Pair
+from .messages import text
 from .resume import ResumeError, find_resume_point
 
 META_ONLY = {"guidance", "correction", "save_fallback", "exploration", "speed", "start_demonstration",
@@ -54,6 +57,9 @@ class SessionConfig:
     speed_min: float = 0.5
     speed_max: float = 2.0
     arm_recovery_timeout: float = 30.0    # s the session waits for a failed arm to report back
+    # Absenden (submit) is refused until both movements of the trial carry a hit mark: with the real
+    # arm the experimenter marks by hand, so the next trial cannot start before the marks are in.
+    submit_waits_for_marks: bool = False
     extra: Optional[dict] = None          # journaled with session_started (config used)
 
     @property
@@ -83,6 +89,7 @@ class Session:
     def __init__(self, config: SessionConfig, learners: LearnerFactory, arm: Arm, journal: Journal,
                  judge: Optional[Judge] = None, clock: Optional[Clock] = None,
                  log: Callable[[str, str], None] = lambda level, text: None) -> None:
+        check_participant_id(config.participant)
         self.cfg = config
         self.arm = arm
         self.judge = judge
@@ -107,6 +114,8 @@ class Session:
         self._last_message = ""
         self._outcomes: List[Optional[Outcome]] = [None, None]
         self._hits: dict = {}              # (trial, movement) -> bool, last mark wins
+        self._ran: dict = {}               # (trial, movement) -> seq of its completed first showing
+        self._speed_effective = 0.0        # the current pair's effective factor (0: no pair)
         self._resume_phase: Optional[Phase] = None
         self._resumed = False
         self._learners = learners
@@ -133,6 +142,7 @@ class Session:
             point = find_resume_point(self.journal.events, self.cfg.participant, int(self.cfg.group))
         learner = self._learners.from_json(self.journal.events[point.state_index]["state"])
         self._hits = dict(point.hits)
+        self._ran = executions_run(self.journal.events)
         self._trial = point.trial
         if point.exploration is not None:
             self._exploration = int(point.exploration)
@@ -156,6 +166,7 @@ class Session:
                     self._speed = float(value)
                     _, self._speed_note = learner.set_speed(self._speed)
             self._pair = learner.retime(pair)
+            self._speed_effective = min(float(getattr(tr, "speed", self._speed)) for tr in self._pair.trajectories)
         self._phase = Phase.PAUSED
         self._resume_phase = Phase.EXECUTING_1 if self._pair is not None else Phase.PROPOSING
         self._last_message = (f"resumed from journal at trial {self._trial} "
@@ -181,7 +192,16 @@ class Session:
                 n_fallbacks=self.learner.n_fallbacks(),
                 pair_id=self._pair.pair_id if self._pair is not None else -1,
                 outcomes=tuple(self._outcomes), hits=sum(1 for v in self._hits.values() if v),
-                simulated=self.judge is not None, resumed=self._resumed, waiting_for_arm=self._arm_waiting)
+                simulated=self.judge is not None, resumed=self._resumed, waiting_for_arm=self._arm_waiting,
+                speed_effective=self._speed_effective if self._pair is not None else 0.0,
+                marks=tuple(tuple(self._hits.get((k, m)) for m in (1, 2)) for k in range(1, self._trial + 1)),
+                shown=tuple((self._trial, m) in self._ran for m in (1, 2)), marks_missing=self._marks_missing())
+
+    def _marks_missing(self) -> Tuple[int, ...]:
+        """Movements of the current trial the submit waits for (caller may hold the lock)."""
+        if not self.cfg.submit_waits_for_marks or self._trial < 1:
+            return ()
+        return tuple(m for m in (1, 2) if (self._trial, m) not in self._hits)
 
     def _controls(self) -> Controls:
         return allowed_controls(self.cfg.group, self._phase, n_fallbacks=self.learner.n_fallbacks(),
@@ -343,6 +363,7 @@ class Session:
                                 completed_trials=self._completed())
                 except JournalError as exc:
                     return self._refuse(str(exc))
+            self._speed_note = ""
             self._set_phase(Phase.FINISHED)
         return self._accept("session stopped")
 
@@ -361,6 +382,10 @@ class Session:
                     why = self._check(name)
             if why:
                 return self._refuse(why)
+            missing = self._marks_missing()
+            if missing:
+                return self._refuse(text("marks_pending", trial=self._trial,
+                                         movements=" and ".join(str(m) for m in missing)))
             assert self._pair is not None
             try:
                 self.learner.feedback(self._pair.pair_id, pref, g, c, s)
@@ -383,6 +408,7 @@ class Session:
     def _finish(self) -> None:
         self._event("session_finished", reason="all trials done", completed_trials=self._completed())
         self._pair = None
+        self._speed_note = ""          # nothing left to show: no note on the end screen
         self._set_phase(Phase.FINISHED)
 
     def _completed(self) -> int:
@@ -444,13 +470,15 @@ class Session:
             except ValueError as exc:
                 return self._refuse(f"speed refused: {exc}")
             self._speed, self._speed_note = v, note   # the slider's value; the note tells the clamp
+            self._speed_effective = float(applied)
             if self._pair is not None:
                 self._pair = self.learner.retime(self._pair)
             try:
                 self._event("control", name="speed", value=v, applied=applied, note=note)
             except JournalError as exc:
                 return self._refuse(str(exc))
-        return self._accept(f"speed {applied:g}" + (f" ({note})" if note else ""))
+        return self._accept(text("speed_set", speed=f"{v:g}") if abs(applied - v) < 5e-3 or not note
+                            else text("speed_set_slowed", speed=f"{v:g}", effective=f"{applied:.2f}"))
 
     @_command
     def start_demonstration(self) -> Reply:
@@ -527,24 +555,48 @@ class Session:
         return self._accept("fallback loaded; new movements follow")
 
     @_command
-    def mark_hit(self, movement: Any, hit: Any) -> Reply:
-        """Experimenter's mark of a movement of the current pair (overrides the simulation's)."""
+    def mark_hit(self, movement: Any, hit: Any, trial: Any = 0) -> Reply:
+        """Experimenter's mark of movement 1|2 of ``trial`` (0 = the current one; overrides the
+        simulation's). Only a movement shown to the end can be marked; a mark of an earlier trial is
+        journaled as a ``hit_correction`` (the original stays) and counts from then on."""
         try:
             m = check_movement(movement)
             if not isinstance(hit, bool) and type(hit).__name__ != "bool_":
-                raise ArgumentError(f"hit must be true or false, got {hit!r}")
+                raise ArgumentError(text("mark_bad_hit", value=repr(hit)))
+            if isinstance(trial, bool) or not isinstance(trial, (int, np.integer)) or trial < 0 \
+                    or trial > self.cfg.n_trials:
+                raise ArgumentError(text("mark_bad_trial", n=self.cfg.n_trials, value=repr(trial)))
         except ArgumentError as exc:
             return self._refuse(str(exc))
+        verdict = "hit" if hit else "miss"
         with self._lock:
             why = self._check("mark_hit")
             if why:
                 return self._refuse(why)
-            prev = self._outcomes[m - 1]
-            dist = prev.distance if prev is not None else None
-            self._event("hit_mark", movement=m, hit=bool(hit), source="experimenter", distance=dist)
-            self._hits[(self._trial, m)] = bool(hit)
-            self._outcomes[m - 1] = Outcome(bool(hit), dist, prev.rest if prev else None, "experimenter")
-        return self._accept(f"movement {m} marked {'hit' if hit else 'miss'}")
+            k = int(trial) or self._trial
+            if k > self._trial or k < 1:
+                return self._refuse(text("mark_no_trial", trial=k, current=self._trial))
+            if (k, m) not in self._ran:
+                running = k == self._trial and self._playing == m
+                return self._refuse(text("mark_running" if running else "mark_not_run", trial=k, movement=m))
+            try:
+                if k == self._trial:
+                    prev = self._outcomes[m - 1]
+                    dist = prev.distance if prev is not None else None
+                    self._event("hit_mark", movement=m, hit=bool(hit), source="experimenter", distance=dist,
+                                execution=self._ran[(k, m)])
+                    self._outcomes[m - 1] = Outcome(bool(hit), dist, prev.rest if prev else None, "experimenter")
+                    msg = text("marked", trial=k, movement=m, verdict=verdict)
+                else:
+                    before = self._hits.get((k, m))
+                    self._event("hit_correction", of_trial=k, movement=m, hit=bool(hit), previous=before,
+                                source="experimenter", execution=self._ran[(k, m)])
+                    msg = text("corrected", trial=k, movement=m, verdict=verdict,
+                               previous="unmarked" if before is None else ("hit" if before else "miss"))
+            except JournalError as exc:
+                return self._refuse(str(exc))
+            self._hits[(k, m)] = bool(hit)
+        return self._accept(msg)
 
     @_command
     def record_control(self, name: Any, value: Any) -> Reply:
@@ -606,6 +658,7 @@ class Session:
                 self._outcomes = [None, None]
                 self._speed_note = "; ".join(f"movement {k + 1}: {tr.note}" for k, tr in
                                              enumerate(pair.trajectories) if getattr(tr, "note", ""))
+                self._speed_effective = min(float(getattr(tr, "speed", self._speed)) for tr in pair.trajectories)
                 self._event("pair_proposed", pair_id=pair.pair_id, weights=pair.weights.tolist())
                 self._set_phase(Phase.EXECUTING_1)
         self._publish()
@@ -671,7 +724,10 @@ class Session:
                 outcome = self.judge(res.t, res.q)
             with self._lock:
                 stale = gen != self._gen
-                fields = dict(movement=m, replay=replay, t_start=t0, t_end=t1, speed=speed, ok=res.ok)
+                # speed: the factor asked for; applied_speed: the one the movement ran at (lower where the
+                # joints' limits slowed it)
+                fields = dict(movement=m, replay=replay, t_start=t0, t_end=t1, speed=speed,
+                              applied_speed=float(getattr(traj, "speed", speed)), ok=res.ok)
                 if not res.ok:
                     fields["error"] = res.error
                 if res.held_back > 0.0:
@@ -680,7 +736,9 @@ class Session:
                     fields["outcome"] = {"hit": outcome.hit, "distance": outcome.distance,
                                          "rest": list(outcome.rest) if outcome.rest is not None else None,
                                          "contact": outcome.contact}
-                self._event("execution", **fields)
+                ev = self._event("execution", **fields)
+                if res.ok and not replay and not stale:
+                    self._ran[(self._trial, m)] = int(ev.get("seq", -1))
                 if outcome is not None and not stale:
                     self._outcomes[m - 1] = outcome
                     if not replay:

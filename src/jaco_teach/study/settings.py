@@ -18,6 +18,7 @@ class StudySettings:
     journal_dir: str = "jaco_teach/journals"
     export_on_finish: bool = True
     arm_recovery_timeout: float = 30.0
+    submit_waits_for_marks: str = "auto"
     arm: str = "sim"
     kinematic_time_scale: float = 1.0
     sim_tracking_tolerance_deg: float = 5.0
@@ -54,7 +55,8 @@ def study_settings_from_dict(d: Mapping[str, Any], where: str = "config/study.ya
     s = _section(d, "session", where)
     e = _section(d, "execution", where)
     m = _section(d, "demo", where)
-    reject_unknown(s, ("n_trials", "group", "lang", "seed", "journal_dir", "export_on_finish", "arm_recovery_timeout"),
+    reject_unknown(s, ("n_trials", "group", "lang", "seed", "journal_dir", "export_on_finish", "arm_recovery_timeout",
+                       "submit_waits_for_marks"),
                    where=f"{where}: session")
     reject_unknown(e, ("arm", "kinematic_time_scale", "sim_tracking_tolerance_deg", "real_time", "driver_ns",
                        "driver_timeout", "judge"), where=f"{where}: execution")
@@ -78,6 +80,7 @@ def study_settings_from_dict(d: Mapping[str, Any], where: str = "config/study.ya
         journal_dir=s.get("journal_dir", "jaco_teach/journals"),
         export_on_finish=s.get("export_on_finish", True),
         arm_recovery_timeout=require_number(s, "arm_recovery_timeout", where=ws, lo=0, hi=3600, default=30.0),
+        submit_waits_for_marks=_waits(s, ws),
         arm=require_choice(e, "arm", ("sim", "can", "driver", "kinematic"), where=we, default="sim"),
         kinematic_time_scale=require_number(e, "kinematic_time_scale", where=we, lo=0, hi=100, default=1.0),
         sim_tracking_tolerance_deg=require_number(e, "sim_tracking_tolerance_deg", where=we, lo=0.1, hi=90,
@@ -93,6 +96,20 @@ def study_settings_from_dict(d: Mapping[str, Any], where: str = "config/study.ya
         demo_call_timeout=require_number(m, "call_timeout", where=wm, lo=0, lo_open=True, default=30.0),
         demo_trial_timeout=require_number(m, "trial_timeout", where=wm, lo=0, lo_open=True, default=120.0),
     )
+
+
+def _waits(s: Mapping[str, Any], where: str) -> str:
+    v = s.get("submit_waits_for_marks", "auto")
+    if v is True or v is False:
+        return "true" if v else "false"
+    if v not in ("auto", "true", "false"):
+        raise ConfigError(f"{where}: 'submit_waits_for_marks' must be auto, true or false, got {v!r}")
+    return str(v)
+
+
+def submit_waits(setting: str, judged: bool) -> bool:
+    """Whether Absenden waits for both hit marks: ``auto`` waits when no judge marks them (real arm)."""
+    return setting == "true" or (setting == "auto" and not judged)
 
 
 def load_study_settings(path: Optional[str] = None) -> StudySettings:
