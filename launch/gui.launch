@@ -11,6 +11,9 @@
   <arg name="participant_window" default="true" doc="open the participant window" />
   <arg name="experimenter" default="true" doc="open the experimenter panel" />
   <arg name="timeout" default="10.0" doc="seconds a GUI call waits for a teach-node service" />
+  <arg name="participant_screen" default="-1" doc="screen number (0, 1, ...) of the participant window; -1 = the primary" />
+  <arg name="experimenter_screen" default="-1" doc="screen number of the experimenter panel; -1 = the primary" />
+  <arg name="fullscreen" default="false" doc="true = the participant window full screen (kiosk) on its screen" />
 
   <node if="$(arg participant_window)" pkg="jaco_teach" type="participant_gui" name="participant_gui"
         output="screen" required="false">
@@ -18,6 +21,8 @@
     <param name="lang" value="$(arg lang)" />
     <param name="ns" value="$(arg ns)" />
     <param name="timeout" value="$(arg timeout)" />
+    <param name="screen" value="$(arg participant_screen)" />
+    <param name="fullscreen" value="$(arg fullscreen)" />
   </node>
 
   <node if="$(arg experimenter)" pkg="jaco_teach" type="experimenter_panel" name="experimenter_panel"
@@ -25,5 +30,6 @@
     <param name="lang" value="$(arg lang)" />
     <param name="ns" value="$(arg ns)" />
     <param name="timeout" value="$(arg timeout)" />
+    <param name="screen" value="$(arg experimenter_screen)" />
   </node>
 </launch>

@@ -18,6 +18,9 @@
   <arg name="channel" default="can0" doc="bus channel of the arm"/>
   <arg name="rate" default="0" doc="control rate in Hz, 1..333; 0 = config/driver.yaml (100)"/>
   <arg name="payload" default="0.0" doc="kg held at the end effector (the putter), for gravity compensation"/>
+  <arg name="participant_screen" default="-1" doc="screen number (0, 1, ...) of the participant window; -1 = the primary"/>
+  <arg name="experimenter_screen" default="-1" doc="screen number of the experimenter panel; -1 = the primary"/>
+  <arg name="fullscreen" default="false" doc="true = the participant window full screen (kiosk) on its screen"/>
   <arg name="gui" default="true" doc="open the participant window and the experimenter panel"/>
   <arg name="export_on_finish" default="true" doc="write the bag and CSV beside the journal when the session ends"/>
 
@@ -51,5 +54,8 @@
   <include if="$(arg gui)" file="$(find jaco_teach)/launch/gui.launch">
     <arg name="group" value="$(arg group)"/>
     <arg name="lang" value="$(arg lang)"/>
+    <arg name="participant_screen" value="$(arg participant_screen)"/>
+    <arg name="experimenter_screen" value="$(arg experimenter_screen)"/>
+    <arg name="fullscreen" value="$(arg fullscreen)"/>
   </include>
 </launch>

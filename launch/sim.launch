@@ -16,6 +16,9 @@
   <arg name="seed" default="-1" doc="learner seed; -1 = derived from the participant id"/>
   <arg name="journal_dir" default="" doc="folder of the journals; empty = config/study.yaml (under ROS_HOME)"/>
   <arg name="arm" default="sim" doc="sim = fake arm + driver inside the teach node (tracking check widened to config/study.yaml sim_tracking_tolerance_deg); driver = the driver node (launch/driver.launch) on the fake arm, with the driver's own 5 deg tracking check; kinematic = ideal in-process arm, no driver (quick runs)"/>
+  <arg name="participant_screen" default="-1" doc="screen number (0, 1, ...) of the participant window; -1 = the primary"/>
+  <arg name="experimenter_screen" default="-1" doc="screen number of the experimenter panel; -1 = the primary"/>
+  <arg name="fullscreen" default="false" doc="true = the participant window full screen (kiosk) on its screen"/>
   <arg name="gui" default="false" doc="also open the participant window and experimenter panel (needs a display)"/>
   <arg name="kinematic_time_scale" default="1.0" doc="kinematic arm only: wall seconds per movement second (0 = instant)"/>
   <arg name="learner" default="real" doc="real = PIBB^2 learner; fake = toy learner (tests of the node only)"/>
@@ -66,5 +69,8 @@
   <include if="$(arg gui)" file="$(find jaco_teach)/launch/gui.launch">
     <arg name="group" value="$(arg group)"/>
     <arg name="lang" value="$(arg lang)"/>
+    <arg name="participant_screen" value="$(arg participant_screen)"/>
+    <arg name="experimenter_screen" value="$(arg experimenter_screen)"/>
+    <arg name="fullscreen" value="$(arg fullscreen)"/>
   </include>
 </launch>

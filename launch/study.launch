@@ -17,6 +17,9 @@
   <arg name="channel" default="can0" doc="lab only: CAN channel of the arm"/>
   <arg name="interface" default="socketcan" doc="lab only: python-can interface"/>
   <arg name="payload" default="0.0" doc="lab only: kg of the putter at the end effector"/>
+  <arg name="participant_screen" default="-1" doc="screen number (0, 1, ...) of the participant window; -1 = the primary"/>
+  <arg name="experimenter_screen" default="-1" doc="screen number of the experimenter panel; -1 = the primary"/>
+  <arg name="fullscreen" default="false" doc="true = the participant window full screen (kiosk) on its screen"/>
   <arg name="gui" default="true" doc="open the participant window and the experimenter panel"/>
 
   <group if="$(arg sim)">
@@ -29,6 +32,9 @@
       <arg name="journal_dir" value="$(arg journal_dir)"/>
       <arg name="respawn_teach" value="true"/>
       <arg name="gui" value="$(arg gui)"/>
+      <arg name="participant_screen" value="$(arg participant_screen)"/>
+      <arg name="experimenter_screen" value="$(arg experimenter_screen)"/>
+      <arg name="fullscreen" value="$(arg fullscreen)"/>
     </include>
   </group>
   <group unless="$(arg sim)">
@@ -47,6 +53,9 @@
       <arg name="interface" value="$(arg interface)"/>
       <arg name="payload" value="$(arg payload)"/>
       <arg name="gui" value="$(arg gui)"/>
+      <arg name="participant_screen" value="$(arg participant_screen)"/>
+      <arg name="experimenter_screen" value="$(arg experimenter_screen)"/>
+      <arg name="fullscreen" value="$(arg fullscreen)"/>
     </include>
   </group>
 </launch>

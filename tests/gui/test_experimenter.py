@@ -43,7 +43,9 @@ def test_session_controls_progress_and_journal(qtbot):
     qtbot.mouseClick(p.hit_buttons[0], Qt.LeftButton)
     qtbot.mouseClick(p.miss_buttons[1], Qt.LeftButton)
     qtbot.waitUntil(lambda: p.state.outcomes[1] is not None)
-    assert [a for n, a in fake.calls if n == "mark_hit"] == [(1, True), (2, False)]
+    # each mark names the trial its row shows
+    assert [a for n, a in fake.calls if n == "mark_hit"] == [(1, True, 1), (2, False, 1)]
+    assert p.marks_box.title() == "Treffer markieren: Durchgang 1"
     assert p.outcome_labels[0].text() == "Treffer (von Hand)"
     assert p.outcome_labels[1].text() == "daneben (von Hand)"
 
@@ -76,7 +78,7 @@ def test_simulated_outcome_and_hits_are_shown(qtbot):
     fake.start_session()
     fake.set_state(trial=5, hits=3, outcomes=(Outcome(True, 0.021, (1.2, 0.1), "sim"), None))
     p, _ = make_panel(qtbot, fake)
-    assert p.outcome_labels[0].text() == "Treffer (Simulation, 0.021 m vom Loch)"
+    assert p.outcome_labels[0].text() == "Treffer (Simulation, 0,021 m vom Loch)"   # German decimal comma
     assert p.outcome_labels[1].text() == "noch kein Ergebnis"
     assert p.hits_value.text() == "Treffer bisher: 3"
     assert p.progress.value() == 4
@@ -88,8 +90,9 @@ def test_refusal_is_logged_and_shown(qtbot):
     p, _ = make_panel(qtbot, fake)
     p._mark(1, True)     # not allowed before the session starts
     qtbot.waitUntil(lambda: p.error_label.isVisible())
-    assert "mark_hit abgelehnt: mark_hit is not possible in phase idle" in p.error_label.text()
-    assert "mark_hit abgelehnt" in p.log.toPlainText()
+    want = "Treffer markieren abgelehnt: „Treffer markieren“ ist jetzt nicht möglich (Phase: nicht gestartet)"
+    assert p.error_label.text() == want
+    assert want in p.log.toPlainText()
 
 
 class BlockingMarkClient(FakeTeachClient):
@@ -100,10 +103,10 @@ class BlockingMarkClient(FakeTeachClient):
         self.release = threading.Event()
         self.entered = threading.Event()
 
-    def mark_hit(self, movement, hit):
+    def mark_hit(self, movement, hit, trial=0):
         self.entered.set()
         assert self.release.wait(10)
-        return super().mark_hit(movement, hit)
+        return super().mark_hit(movement, hit, trial)
 
 
 def test_emergency_stop_is_not_queued_behind_a_hanging_call(qtbot):
@@ -143,3 +146,56 @@ def test_escape_triggers_the_emergency_stop(qtbot):
     qtbot.waitUntil(lambda: "emergency_stop" in names(fake))
     qtbot.waitUntil(lambda: p.state.phase == Phase.PAUSED)
     assert "NOT-HALT ausgelöst" in p.log.toPlainText()
+
+
+def test_mark_rows_only_for_movements_that_were_shown(qtbot):
+    fake = FakeTeachClient(group=2)
+    fake.start_session()
+    fake.set_state(phase=Phase.EXECUTING_1, playing=1, shown=(False, False))
+    p, _ = make_panel(qtbot, fake)
+    assert not p.hit_buttons[0].isEnabled() and not p.hit_buttons[1].isEnabled()
+    assert p.outcome_labels[1].text() == "noch nicht gezeigt"
+    fake.set_state(phase=Phase.EXECUTING_2, playing=2)       # movement 1 has been shown
+    qtbot.waitUntil(lambda: p.hit_buttons[0].isEnabled())
+    assert not p.hit_buttons[1].isEnabled()
+
+
+def test_a_past_trial_is_corrected_from_the_table(qtbot):
+    fake = FakeTeachClient(group=2)
+    fake.start_session()
+    fake.set_state(trial=3, marks=((True, False), (False, None), (None, None)))
+    p, _ = make_panel(qtbot, fake)
+    assert p.past.rowCount() == 2                            # trials 1 and 2; 3 is the current one
+    assert [p.past.item(0, c).text() for c in range(3)] == ["2", "daneben", "–"]
+    assert not p.fix_hit.isEnabled()
+    p.select_past(1, 2)
+    assert p.fix_label.text() == "Durchgang 1, Bewegung 2" and p.fix_hit.isEnabled()
+    with qtbot.waitSignal(p.reply_shown, timeout=5000) as sig:
+        qtbot.mouseClick(p.fix_hit, Qt.LeftButton)
+    assert [a for n, a in fake.calls if n == "mark_hit"] == [(2, True, 1)]
+    assert sig.args == ["Treffer markieren: Durchgang 1, Bewegung 2: korrigiert auf Treffer (vorher daneben)", True]
+    qtbot.waitUntil(lambda: p.past.item(1, 2).text() == "Treffer")
+
+
+def test_the_stop_question_is_german_with_german_buttons(qtbot):
+    from PyQt5.QtCore import QTimer
+    from PyQt5.QtWidgets import QApplication, QMessageBox
+    fake = FakeTeachClient(group=1)
+    fake.start_session()
+    p = ExperimenterPanel(fake)
+    qtbot.addWidget(p)
+    p.show()
+    seen = []
+
+    def answer():
+        box = QApplication.activeModalWidget()
+        if not isinstance(box, QMessageBox):
+            QTimer.singleShot(20, answer)
+            return
+        seen.extend(b.text() for b in box.buttons())
+        seen.append(box.text())
+        box.buttons()[[b.text() for b in box.buttons()].index("Nein, weiter")].click()
+    QTimer.singleShot(20, answer)
+    p._stop_clicked()
+    assert seen[:2] == ["Ja, beenden", "Nein, weiter"] and "wirklich beenden" in seen[2]
+    assert "stop_session" not in names(fake)

@@ -146,7 +146,7 @@ class RefusingClient(FakeTeachClient):
 
     def submit_feedback(self, *args, **kwargs):
         self.calls.append(("submit_feedback", args))
-        return Reply.refuse("journal write failed: disk full; feedback not taken")
+        return Reply.refuse("/data/P42.jsonl: cannot write the journal: [Errno 28] No space left on device")
 
 
 def test_refused_call_shows_its_message(qtbot, fake_factory, participant):
@@ -154,10 +154,13 @@ def test_refused_call_shows_its_message(qtbot, fake_factory, participant):
     w = participant(fake, 2)
     click(qtbot, w.panels[1].heart)
     with qtbot.waitSignal(w.reply_shown, timeout=5000,
-                          check_params_cb=lambda text, ok: not ok and "disk full" in text):
+                          check_params_cb=lambda text, ok: not ok and "Journal" in text):
         click(qtbot, w.submit)
     assert w.error_label.isVisible()
-    assert w.error_label.text() == "Nicht möglich: journal write failed: disk full; feedback not taken"
+    # In German, the technical detail (English, from the OS) in the tooltip only
+    assert w.error_label.text() == ("Nicht möglich: Das Journal konnte nicht geschrieben werden "
+                                    "(Einzelheiten im Protokoll)")
+    assert "No space left on device" in w.error_label.toolTip()
     # Nothing changed: still trial 1, the heart is kept so the participant can try again.
     assert w.trial_label.text() == "Durchgang 1 von 40" and w.panels[1].hearted
     # The next accepted command clears the message.
@@ -172,7 +175,7 @@ def test_phase_refusal_from_the_real_rules_is_shown(qtbot, fake_factory, partici
     fake.set_state(n_fallbacks=0)
     w._load_fallback_clicked()       # the button is disabled; call the handler as a stale click would
     qtbot.waitUntil(lambda: w.error_label.isVisible())
-    assert "load_fallback is not possible in phase awaiting_feedback" in w.error_label.text()
+    assert w.error_label.text() == "Nicht möglich: „Fallback laden“ ist jetzt nicht möglich (Phase: wartet auf Rückmeldung)"
 
 
 class BrokenClient(FakeTeachClient):
@@ -184,7 +187,8 @@ def test_exception_in_a_call_is_shown_not_swallowed(qtbot, fake_factory, partici
     w = participant(fake_factory(group=1, cls=BrokenClient), 1)
     click(qtbot, w.panels[0].replay)
     qtbot.waitUntil(lambda: w.error_label.isVisible())
-    assert "ConnectionError" in w.error_label.text() and "/teach/replay" in w.error_label.text()
+    assert w.error_label.text() == "Keine Antwort vom Lehrsystem. Bitte die Versuchsleitung rufen."
+    assert "ConnectionError" in w.error_label.toolTip() and "/teach/replay" in w.error_label.toolTip()
     assert w.runner.pending == 0 and w.submit.isEnabled()
 
 
@@ -214,8 +218,9 @@ def test_clamped_speed_shows_a_note_and_the_speed_in_force(qtbot, fake_factory, 
     qtbot.waitUntil(lambda: w.notice_label.isVisible())
     # Six quick presses are one request, sent when the keys rest (not six journaled ones).
     assert calls_named(fake, "set_speed") == [(pytest.approx(1.6),)]
-    # The learner's English note, said in German with German numbers.
-    assert w.notice_label.text() == "Geschwindigkeit angepasst: 1,60 × gewünscht, wegen Gelenk 2 auf 1,42 × begrenzt"
+    # One short sentence for the participant (the learner's English note is the experimenter's).
+    assert w.notice_label.text() == ("Der Roboter fährt langsamer als gewünscht: schneller geht es bei diesen "
+                                     "Bewegungen nicht.")
     assert w.central.speed_value.text() == "1,42 × Normaltempo"     # German number format
     # Back below the limit: the note goes away.
     for _ in range(6):
@@ -244,7 +249,7 @@ def test_a_refused_speed_puts_the_slider_back(qtbot, fake_factory, participant):
     fake.set_state(speed_max=1.5)            # the node now accepts less than the slider offers
     w._set_speed(1.8)
     qtbot.waitUntil(lambda: w.error_label.isVisible())
-    assert "outside the allowed range" in w.error_label.text()
+    assert w.error_label.text() == "Nicht möglich: Geschwindigkeit 1,8 liegt außerhalb von 0,5 bis 1,5"
     assert w.central.speed_value.text() == "1,00 × Normaltempo"
 
 

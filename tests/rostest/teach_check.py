@@ -152,7 +152,8 @@ class BadCalls(TeachCase):
             self.call("set_speed", S.SetSpeed, -1.0),
             self.call("set_exploration", S.SetExploration, 5),
             self.call("set_exploration", S.SetExploration, -3),
-            self.call("mark_hit", S.MarkHit, 7, True),
+            self.call("mark_hit", S.MarkHit, 7, True, 0),
+            self.call("mark_hit", S.MarkHit, 1, True, 999),     # a trial that has not started
             self.call("record_control", S.RecordControl, "self_destruct", "1"),
             self.call("load_fallback", S.TeachCommand),
             self.call("stop_demonstration", S.TeachCommand),

@@ -61,7 +61,8 @@ def wait_for_group(client: TeachClient, timeout: float, poll: float = 0.05) -> G
                        "(or pass the group explicitly)")
 
 
-def _run(app: QApplication, widget, should_quit: Optional[Callable[[], bool]]) -> int:
+def _run(app: QApplication, widget, should_quit: Optional[Callable[[], bool]], screen: Optional[int] = None,
+         fullscreen: bool = False) -> int:
     # Ctrl+C in the terminal and ROS shutdown both close the window; a timer lets Python run its
     # signal handlers while Qt's event loop holds the main thread.
     previous = signal.signal(signal.SIGINT, lambda *_: app.quit())
@@ -69,7 +70,10 @@ def _run(app: QApplication, widget, should_quit: Optional[Callable[[], bool]]) -
     timer.setInterval(200)
     timer.timeout.connect(lambda: app.quit() if should_quit is not None and should_quit() else None)
     timer.start()
-    widget.show()
+    from PyQt5.QtCore import QSize
+    from .fit import place
+    place(widget, screen, fullscreen, fit=widget.fit_to,
+          size=QSize(widget.settings.window_width, widget.settings.window_height))
     try:
         code = app.exec_()
     finally:
@@ -80,24 +84,29 @@ def _run(app: QApplication, widget, should_quit: Optional[Callable[[], bool]]) -
 
 
 def run_participant(client: TeachClient, group: Optional[Group | int], lang: str = "de",
-                    should_quit: Optional[Callable[[], bool]] = None, state_timeout: float = 30.0) -> int:
+                    should_quit: Optional[Callable[[], bool]] = None, state_timeout: float = 30.0,
+                    screen: Optional[int] = None, fullscreen: bool = False) -> int:
     """Show the participant window until it is closed; return the Qt exit code.
 
     ``group`` None takes the group from the session state (waits up to ``state_timeout`` s).
+    ``screen``: number of the screen (None = the primary); ``fullscreen``: kiosk mode on it. The text
+    is scaled to fit the screen (``gui.fit``).
     """
     from .participant import ParticipantWindow
     app = application()
     translator = set_language(app, lang)  # noqa: F841 (must stay alive)
     g = Group.parse(group) if group is not None else wait_for_group(client, state_timeout)
     window = ParticipantWindow(client, g)
-    return _run(app, window, should_quit)
+    return _run(app, window, should_quit, screen, fullscreen)
 
 
 def run_experimenter(client: TeachClient, lang: str = "de",
-                     should_quit: Optional[Callable[[], bool]] = None) -> int:
-    """Show the experimenter panel until it is closed; return the Qt exit code."""
+                     should_quit: Optional[Callable[[], bool]] = None, screen: Optional[int] = None,
+                     fullscreen: bool = False) -> int:
+    """Show the experimenter panel until it is closed (on screen number ``screen``, None = the
+    primary); return the Qt exit code."""
     from .experimenter import ExperimenterPanel
     app = application()
     translator = set_language(app, lang)  # noqa: F841
     panel = ExperimenterPanel(client)
-    return _run(app, panel, should_quit)
+    return _run(app, panel, should_quit, screen, fullscreen)

@@ -49,10 +49,15 @@ class CentralPanel(QFrame):
         self.speed.setTickPosition(QSlider.TicksBelow)
         self.speed_value = QLabel(self)
         self.speed_value.setAlignment(Qt.AlignCenter)
+        # what the arm actually runs at, when the joints' limits slow it below the slider's value
+        self.speed_effective = QLabel(self)
+        self.speed_effective.setObjectName("speedeffective")
+        self.speed_effective.setAlignment(Qt.AlignCenter)
+        self._effective = 0.0
         for w in (self.exploration_title, self.exploration, self.exploration_value):
             lay.addWidget(w)
         lay.addSpacing(24)
-        for w in (self.speed_title, self.speed, self.speed_value):
+        for w in (self.speed_title, self.speed, self.speed_value, self.speed_effective):
             lay.addWidget(w)
         lay.addStretch(1)
         self.set_speed_range(0.5, 2.0)   # until the node reports its range
@@ -97,6 +102,20 @@ class CentralPanel(QFrame):
         self.speed.setValue(max(0, min(self.speed.maximum(), pos)))
         self.speed.blockSignals(False)
         self._show_speed(factor)
+
+    def set_effective(self, factor: float) -> None:
+        """Show the factor the current pair runs at (0: none known); said only when it is lower than
+        the slider's."""
+        self._effective = float(factor)
+        self._show_effective()
+
+    def _show_effective(self) -> None:
+        f = self._effective
+        if f > 0 and f < self.speed_factor() - 0.005:
+            self.speed_effective.setText(self.tr("tatsächlich etwa {factor} ×").format(
+                factor=QLocale().toString(f, "f", 2)))
+        else:
+            self.speed_effective.setText("")
 
     def set_exploration(self, level: int) -> None:
         """Show exploration ``level`` (0..4) without sending it."""
@@ -149,6 +168,8 @@ class CentralPanel(QFrame):
     def _show_speed(self, factor: float) -> None:
         self.speed_value.setText(self.tr("{factor} × Normaltempo").format(
             factor=QLocale().toString(float(factor), "f", 2)))
+        if hasattr(self, "speed_effective"):
+            self._show_effective()
 
     def retranslate(self) -> None:
         """Set every text in the current language."""

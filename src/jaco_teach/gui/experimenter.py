@@ -1,34 +1,43 @@
 """The experimenter panel: who is taking part, start / pause / stop, hit marks, emergency stop.
 
-Participant id, group and language are fixed when the study is launched (``study.launch`` args), so
-the panel shows them rather than editing them. With the real arm the experimenter marks each
-movement hit or missed; in simulation the minigolf judge does and the panel shows its verdict (a
-mark by hand still overrides it). The emergency stop has its own worker thread, so it is sent at
-once even while another call (a replay) is still waiting for its answer, and it is never disabled.
+Participant id, group and language are fixed when the study is launched (the start dialog or the
+``study.launch`` args), so the panel shows them rather than editing them. With the real arm the
+experimenter marks each movement hit or missed; in simulation the minigolf judge does and the panel
+shows its verdict (a mark by hand still overrides it). Every mark names its trial: the two rows of the
+current trial are bound to the trial they show and are enabled only for a movement that has been
+shown; the table of earlier trials corrects a past mark (journaled as a correction).
+
+NOT-HALT sits above the scrolling part, so it is on screen whatever the screen's size, has its own
+worker thread (sent at once even while another call is still waiting for its answer) and is never
+disabled. Every message is shown in the panel's language (``gui.texts``).
 """
 from __future__ import annotations
 
 import time
 from typing import Any, Callable, Optional
 
-from PyQt5.QtCore import QEvent, Qt, pyqtSignal
-from PyQt5.QtWidgets import (QFormLayout, QGridLayout, QGroupBox, QHBoxLayout, QLabel, QMessageBox,
-                             QPlainTextEdit, QProgressBar, QPushButton, QVBoxLayout, QWidget)
+from PyQt5.QtCore import QEvent, QSize, Qt, pyqtSignal
+from PyQt5.QtWidgets import (QAbstractItemView, QFormLayout, QFrame, QGridLayout, QGroupBox, QHBoxLayout,
+                             QHeaderView, QLabel, QMessageBox, QPlainTextEdit, QProgressBar, QPushButton,
+                             QScrollArea, QTableWidget, QTableWidgetItem, QVBoxLayout, QWidget)
 
 from jaco_teach.study.interface import Outcome, Phase, Reply, SessionState, TeachClient
 
-from .calls import CallRunner
-from .settings import GuiSettings, load_settings
-from .state_bridge import StateBridge
 from . import keys
+from .calls import CallRunner
+from .fit import fit_scale, layout_problems
+from .settings import GuiSettings, load_settings
+from .speed_note import parse_speed_note
+from .state_bridge import StateBridge
 from .style import stylesheet
+from .texts import control_name, number, phase_name, say
 
 
 class ExperimenterPanel(QWidget):
     """Control panel for the experimenter, talking to ``client``.
 
-    ``confirm(question) -> bool`` asks before stopping the session (a QMessageBox by default; tests
-    replace it). ``reply_shown(text, ok)`` is emitted for every answer shown in the log.
+    ``confirm(question) -> bool`` asks before stopping the session (a German/English QMessageBox by
+    default; tests replace it). ``reply_shown(text, ok)`` is emitted for every answer shown in the log.
     """
 
     reply_shown = pyqtSignal(str, bool)
@@ -40,10 +49,12 @@ class ExperimenterPanel(QWidget):
         self.settings = settings or load_settings()
         self.confirm = confirm or self._ask
         self.setObjectName("experimenter")
+        self.scale = 1.0
         self.setStyleSheet(stylesheet(self.settings))
         self.runner = CallRunner(self)
         self.estop_runner = CallRunner(self)   # never queued behind another call
         self._state: Optional[SessionState] = None
+        self._marks_trial = 0                  # the trial the two mark rows are bound to
         self._build()
         self.retranslate()
         self.bridge = StateBridge(client, self)
@@ -53,62 +64,64 @@ class ExperimenterPanel(QWidget):
     # -- layout ---------------------------------------------------------------------------------
     def _build(self) -> None:
         root = QVBoxLayout(self)
-        root.setContentsMargins(20, 16, 20, 16)
-        root.setSpacing(12)
+        root.setContentsMargins(16, 12, 16, 12)
+        root.setSpacing(8)
 
-        self.who_box = QGroupBox(self)
-        form = QFormLayout(self.who_box)
-        self.participant_label, self.participant_value = QLabel(self), QLabel(self)
-        self.group_label, self.group_value = QLabel(self), QLabel(self)
-        self.mode_label, self.mode_value = QLabel(self), QLabel(self)
-        self.journal_label, self.journal_value = QLabel(self), QLabel(self)
-        self.participant_value.setObjectName("heading")
-        self.journal_value.setTextInteractionFlags(Qt.TextSelectableByMouse)
-        self.journal_value.setWordWrap(True)
-        for a, b in ((self.participant_label, self.participant_value), (self.group_label, self.group_value),
-                     (self.mode_label, self.mode_value), (self.journal_label, self.journal_value)):
-            form.addRow(a, b)
-        root.addWidget(self.who_box)
-
-        self.progress_box = QGroupBox(self)
-        pl = QVBoxLayout(self.progress_box)
+        # Always on screen: the emergency stop and where the session is.
+        self.estop = QPushButton(self)
+        self.estop.setObjectName("estop")
+        keys.bind(self.estop, "Esc", immediate=True)   # no 100 ms click animation
+        root.addWidget(self.estop)
         self.phase_value = QLabel(self)
         self.phase_value.setObjectName("trial")
-        self.progress = QProgressBar(self)
-        self.progress.setObjectName("progress")
-        self.hits_value = QLabel(self)
-        for w in (self.phase_value, self.progress, self.hits_value):
-            pl.addWidget(w)
-        root.addWidget(self.progress_box)
+        self.phase_value.setWordWrap(True)
+        root.addWidget(self.phase_value)
+        self.error_label = QLabel(self)
+        self.error_label.setObjectName("error")
+        self.error_label.setWordWrap(True)
+        self.error_label.setTextInteractionFlags(Qt.TextSelectableByMouse)
+        root.addWidget(self.error_label)
+
+        body = QWidget()
+        body.setObjectName("experimenterbody")
+        bl = QVBoxLayout(body)
+        bl.setContentsMargins(0, 0, 0, 0)
+        bl.setSpacing(8)
+        self.scroll = QScrollArea(self)
+        self.scroll.setWidgetResizable(True)
+        self.scroll.setFrameShape(QFrame.NoFrame)
+        self.scroll.setWidget(body)
+        root.addWidget(self.scroll, 1)
 
         session = QHBoxLayout()
-        self.start = QPushButton(self)
+        self.start = QPushButton(body)
         self.start.setObjectName("start")
-        keys.bind(self.start, "Ctrl+S")
-        self.pause = QPushButton(self)
+        keys.bind(self.start, "Ctrl+S", window=self)
+        self.pause = QPushButton(body)
         self.pause.setObjectName("pause")
-        keys.bind(self.pause, "Ctrl+P")
-        self.stop = QPushButton(self)
+        keys.bind(self.pause, "Ctrl+P", window=self)
+        self.stop = QPushButton(body)
         self.stop.setObjectName("stop")
-        keys.bind(self.stop, "Ctrl+Q")
+        keys.bind(self.stop, "Ctrl+Q", window=self)
         for w in (self.start, self.pause, self.stop):
             session.addWidget(w)
-        root.addLayout(session)
+        bl.addLayout(session)
 
-        self.marks_box = QGroupBox(self)
+        self.marks_box = QGroupBox(body)
         grid = QGridLayout(self.marks_box)
-        grid.setHorizontalSpacing(18)
+        grid.setHorizontalSpacing(14)
         self.movement_labels: list[QLabel] = []
         self.outcome_labels: list[QLabel] = []
         self.hit_buttons: list[QPushButton] = []
         self.miss_buttons: list[QPushButton] = []
         for i in range(2):
-            name, outcome = QLabel(self), QLabel(self)
-            hit, miss = QPushButton(self), QPushButton(self)
+            name, outcome = QLabel(self.marks_box), QLabel(self.marks_box)
+            outcome.setWordWrap(True)
+            hit, miss = QPushButton(self.marks_box), QPushButton(self.marks_box)
             hit.setObjectName("hit")
             miss.setObjectName("miss")
-            keys.bind(hit, f"Ctrl+{i + 1}")
-            keys.bind(miss, f"Alt+{i + 1}")
+            keys.bind(hit, f"Ctrl+{i + 1}", window=self)
+            keys.bind(miss, f"Alt+{i + 1}", window=self)
             hit.clicked.connect(lambda _=False, m=i + 1: self._mark(m, True))
             miss.clicked.connect(lambda _=False, m=i + 1: self._mark(m, False))
             grid.addWidget(name, i, 0)
@@ -120,24 +133,73 @@ class ExperimenterPanel(QWidget):
             self.outcome_labels.append(outcome)
             self.hit_buttons.append(hit)
             self.miss_buttons.append(miss)
-        root.addWidget(self.marks_box)
+        self.marks_wait = QLabel(self.marks_box)       # the participant's submit waits for these marks
+        self.marks_wait.setObjectName("notice")
+        self.marks_wait.setWordWrap(True)
+        grid.addWidget(self.marks_wait, 2, 0, 1, 4)
+        bl.addWidget(self.marks_box)
 
-        self.error_label = QLabel(self)
-        self.error_label.setObjectName("error")
-        self.error_label.setWordWrap(True)
-        self.error_label.setTextInteractionFlags(Qt.TextSelectableByMouse)
-        root.addWidget(self.error_label)
+        self.speed_label = QLabel(body)                # the speed note with its numbers
+        self.speed_label.setObjectName("notice")
+        self.speed_label.setWordWrap(True)
+        bl.addWidget(self.speed_label)
 
-        self.estop = QPushButton(self)
-        self.estop.setObjectName("estop")
-        keys.bind(self.estop, "Esc", immediate=True)   # no 100 ms click animation
-        root.addWidget(self.estop)
+        self.past_box = QGroupBox(body)
+        pl = QVBoxLayout(self.past_box)
+        self.past = QTableWidget(0, 3, self.past_box)
+        self.past.setObjectName("past_marks")
+        self.past.verticalHeader().setVisible(False)
+        self.past.setSelectionMode(QAbstractItemView.SingleSelection)
+        self.past.setSelectionBehavior(QAbstractItemView.SelectItems)
+        self.past.setEditTriggers(QAbstractItemView.NoEditTriggers)
+        self.past.horizontalHeader().setSectionResizeMode(QHeaderView.Stretch)
+        self.past.setMinimumHeight(120)
+        self.past.itemSelectionChanged.connect(self._past_selected)
+        pl.addWidget(self.past)
+        fix = QHBoxLayout()
+        self.fix_label = QLabel(self.past_box)
+        self.fix_label.setWordWrap(True)
+        self.fix_hit = QPushButton(self.past_box)
+        self.fix_hit.setObjectName("hit")
+        self.fix_miss = QPushButton(self.past_box)
+        self.fix_miss.setObjectName("miss")
+        self.fix_hit.clicked.connect(lambda: self._correct(True))
+        self.fix_miss.clicked.connect(lambda: self._correct(False))
+        fix.addWidget(self.fix_label, 1)
+        fix.addWidget(self.fix_hit)
+        fix.addWidget(self.fix_miss)
+        pl.addLayout(fix)
+        bl.addWidget(self.past_box)
 
-        self.log = QPlainTextEdit(self)
+        self.progress_box = QGroupBox(body)
+        prl = QVBoxLayout(self.progress_box)
+        self.progress = QProgressBar(self.progress_box)
+        self.progress.setObjectName("progress")
+        self.hits_value = QLabel(self.progress_box)
+        prl.addWidget(self.progress)
+        prl.addWidget(self.hits_value)
+        bl.addWidget(self.progress_box)
+
+        self.who_box = QGroupBox(body)
+        form = QFormLayout(self.who_box)
+        self.participant_label, self.participant_value = QLabel(self.who_box), QLabel(self.who_box)
+        self.group_label, self.group_value = QLabel(self.who_box), QLabel(self.who_box)
+        self.mode_label, self.mode_value = QLabel(self.who_box), QLabel(self.who_box)
+        self.journal_label, self.journal_value = QLabel(self.who_box), QLabel(self.who_box)
+        self.participant_value.setObjectName("heading")
+        self.journal_value.setTextInteractionFlags(Qt.TextSelectableByMouse)
+        self.journal_value.setWordWrap(True)
+        self.mode_value.setWordWrap(True)
+        for a, b in ((self.participant_label, self.participant_value), (self.group_label, self.group_value),
+                     (self.mode_label, self.mode_value), (self.journal_label, self.journal_value)):
+            form.addRow(a, b)
+        bl.addWidget(self.who_box)
+
+        self.log = QPlainTextEdit(body)
         self.log.setReadOnly(True)
         self.log.setMaximumBlockCount(500)
-        self.log.setMinimumHeight(120)
-        root.addWidget(self.log, 1)
+        self.log.setMinimumHeight(100)
+        bl.addWidget(self.log, 1)
 
         self.start.clicked.connect(lambda: self._call("start_session", self.client.start_session))
         self.pause.clicked.connect(lambda: self._call("pause_session", self.client.pause_session))
@@ -146,9 +208,23 @@ class ExperimenterPanel(QWidget):
         chain = [self.estop, self.start, self.pause, self.stop]
         for h, m in zip(self.hit_buttons, self.miss_buttons):
             chain += [h, m]
+        chain += [self.past, self.fix_hit, self.fix_miss]
         for a, b in zip(chain, chain[1:]):
             QWidget.setTabOrder(a, b)
         self.focus_chain = chain
+
+    # -- fitting the screen ---------------------------------------------------------------------
+    def apply_scale(self, scale: float) -> None:
+        """Text and control sizes ``scale`` times those of config/gui.yaml."""
+        self.scale = float(scale)
+        self.setStyleSheet(stylesheet(self.settings, self.scale))
+
+    def fit_to(self, size: QSize) -> float:
+        """Scale the text so that the panel fits ``size`` (px) where it can; the rest scrolls, NOT-HALT
+        stays on screen. Returns the scale chosen."""
+        must = [self.estop, self.start, self.pause, self.stop, *self.hit_buttons, *self.miss_buttons]
+        return fit_scale(self.apply_scale, self, size,
+                         ok=lambda: not layout_problems(self, scroll_ok=True, must_see=must))
 
     # -- texts ----------------------------------------------------------------------------------
     def retranslate(self) -> None:
@@ -164,7 +240,6 @@ class ExperimenterPanel(QWidget):
         self.pause.setToolTip(self.tr("Laufende Bewegung abbrechen und pausieren (Strg+P)"))
         self.stop.setText(self.tr("Sitzung beenden"))
         self.stop.setToolTip(self.tr("Sitzung vorzeitig beenden; das Journal bleibt erhalten (Strg+Q)"))
-        self.marks_box.setTitle(self.tr("Treffer markieren (aktuelles Paar)"))
         for i in range(2):
             self.movement_labels[i].setText(self.tr("Bewegung {n}:").format(n=i + 1))
             self.hit_buttons[i].setText(self.tr("Treffer"))
@@ -172,33 +247,49 @@ class ExperimenterPanel(QWidget):
             self.miss_buttons[i].setText(self.tr("Daneben"))
             self.miss_buttons[i].setToolTip(self.tr("Bewegung {n} hat nicht eingelocht (Alt+{n})")
                                             .format(n=i + 1))
+        self.past_box.setTitle(self.tr("Frühere Durchgänge (zum Korrigieren eine Zelle wählen)"))
+        self.past.setHorizontalHeaderLabels([self.tr("Durchgang"), self.tr("Bewegung 1"), self.tr("Bewegung 2")])
+        self.fix_hit.setText(self.tr("Korrektur: Treffer"))
+        self.fix_miss.setText(self.tr("Korrektur: daneben"))
         self.estop.setText(self.tr("NOT-HALT (Esc)"))
         self.estop.setToolTip(self.tr("Arm sofort anhalten und Sitzung pausieren"))
         self._apply_state(self._state)
 
-    def _phase_name(self, phase: Phase) -> str:
-        names = {
-            Phase.IDLE: self.tr("nicht gestartet"),
-            Phase.PROPOSING: self.tr("neues Paar wird erzeugt"),
-            Phase.EXECUTING_1: self.tr("Bewegung 1 läuft"),
-            Phase.EXECUTING_2: self.tr("Bewegung 2 läuft"),
-            Phase.AWAITING_FEEDBACK: self.tr("wartet auf Rückmeldung"),
-            Phase.UPDATING: self.tr("Lernschritt"),
-            Phase.DEMONSTRATING: self.tr("Demonstration läuft"),
-            Phase.PAUSED: self.tr("pausiert"),
-            Phase.FINISHED: self.tr("beendet"),
-        }
-        return names.get(phase, phase.value)
-
-    def _outcome_text(self, o: Optional[Outcome]) -> str:
+    def _outcome_text(self, o: Optional[Outcome], shown: bool) -> str:
         if o is None:
-            return self.tr("noch kein Ergebnis")
+            return self.tr("noch kein Ergebnis") if shown else self.tr("noch nicht gezeigt")
         verdict = self.tr("Treffer") if o.hit else self.tr("daneben")
         source = self.tr("Simulation") if o.source == "sim" else self.tr("von Hand")
         if o.distance is not None:
             return self.tr("{verdict} ({source}, {d} m vom Loch)").format(
-                verdict=verdict, source=source, d=f"{o.distance:.3f}")
+                verdict=verdict, source=source, d=number(o.distance, 3))
         return self.tr("{verdict} ({source})").format(verdict=verdict, source=source)
+
+    def _mark_word(self, v: Optional[bool]) -> str:
+        return "–" if v is None else (self.tr("Treffer") if v else self.tr("daneben"))
+
+    def speed_note_text(self, note: str) -> str:
+        """The learner's speed note with its numbers, in the panel's language ('' for none)."""
+        if not note:
+            return ""
+        parts = parse_speed_note(note)
+        if parts is None:
+            return self.tr("Geschwindigkeit angepasst (Einzelheiten im Protokoll)")
+        out = []
+        for p in parts:
+            if p.kind == "slowed":
+                text = self.tr("{a} × gewünscht, für {p} % der Bewegung an den Gelenkgrenzen langsamer "
+                               "(vor allem Gelenk {j}), im Mittel {e} ×").format(
+                    a=number(p.requested), p=number(p.share, 0), j=p.joint, e=number(p.factor))
+            elif p.joint is not None:
+                text = self.tr("{a} × gewünscht, wegen Gelenk {j} auf {b} × begrenzt").format(
+                    a=number(p.requested), j=p.joint, b=number(p.factor))
+            else:
+                text = self.tr("{a} × gewünscht, wegen der Gelenkgrenzen auf {b} × begrenzt").format(
+                    a=number(p.requested), b=number(p.factor))
+            out.append(self.tr("Bewegung {k}: {text}").format(k=p.movement, text=text)
+                       if p.movement is not None else text)
+        return self.tr("Geschwindigkeit angepasst: {note}").format(note="; ".join(out))
 
     def changeEvent(self, event: QEvent) -> None:  # noqa: N802
         if event.type() == QEvent.LanguageChange:
@@ -216,10 +307,15 @@ class ExperimenterPanel(QWidget):
             self.progress.setRange(0, 40)
             self.progress.setValue(0)
             self.hits_value.setText("")
-            for w in (self.start, self.pause, self.stop, *self.hit_buttons, *self.miss_buttons):
+            for w in (self.start, self.pause, self.stop, *self.hit_buttons, *self.miss_buttons,
+                      self.fix_hit, self.fix_miss):
                 w.setEnabled(False)
             self.start.setText(self.tr("Start"))
+            self.marks_box.setTitle(self.tr("Treffer markieren"))
+            self.marks_wait.setVisible(False)
+            self.speed_label.setVisible(False)
             self.error_label.setVisible(bool(self.error_label.text()))
+            self._fill_past(())
             return
         self.participant_value.setText(st.participant or self.tr("(keine ID)"))
         self.group_value.setText(self.tr("{g} (nur Präferenz)").format(g=1) if int(st.group) == 1
@@ -229,7 +325,7 @@ class ExperimenterPanel(QWidget):
         self.journal_value.setText(st.journal_path or self.tr("(unbekannt)"))
         k = min(max(st.trial, 0), st.n_trials)
         self.phase_value.setText(self.tr("Durchgang {k} von {n}: {phase}").format(
-            k=k, n=st.n_trials, phase=self._phase_name(st.phase)))
+            k=k, n=st.n_trials, phase=phase_name(st.phase.value)))
         self.progress.setRange(0, st.n_trials)
         # Trial k is complete only once its feedback is in: at the regular end (k = n, finished);
         # a session stopped early in trial k completed k - 1.
@@ -243,13 +339,68 @@ class ExperimenterPanel(QWidget):
         self.start.setEnabled(c.start_session)
         self.pause.setEnabled(c.pause_session)
         self.stop.setEnabled(c.stop_session)
+        # The two rows are bound to the trial they show: a click sends that trial's number.
+        self._marks_trial = st.trial
+        self.marks_box.setTitle(self.tr("Treffer markieren: Durchgang {k}").format(k=st.trial) if st.trial > 0
+                                else self.tr("Treffer markieren"))
         for i in range(2):
-            self.hit_buttons[i].setEnabled(c.mark_hit)
-            self.miss_buttons[i].setEnabled(c.mark_hit)
-            self.outcome_labels[i].setText(self._outcome_text(st.outcomes[i]))
+            shown = bool(st.shown[i]) if len(st.shown) > i else False
+            self.hit_buttons[i].setEnabled(c.mark_hit and st.trial > 0 and shown)
+            self.miss_buttons[i].setEnabled(c.mark_hit and st.trial > 0 and shown)
+            self.outcome_labels[i].setText(self._outcome_text(st.outcomes[i], shown))
+        missing = tuple(st.marks_missing)
+        self.marks_wait.setText(self.tr("„Absenden“ wartet auf die Markierung von Bewegung {m}.").format(
+            m=self.tr(" und ").join(str(m) for m in missing)) if missing and st.phase == Phase.AWAITING_FEEDBACK
+            else "")
+        self.marks_wait.setVisible(bool(self.marks_wait.text()))
+        speed = self.speed_note_text(st.speed_note) if st.pair_id >= 0 and st.phase != Phase.FINISHED else ""
+        self.speed_label.setText(speed)
+        self.speed_label.setToolTip(st.speed_note)
+        self.speed_label.setVisible(bool(speed))
+        self._fill_past(st.marks[:-1] if st.phase != Phase.FINISHED else st.marks)
         err = st.last_error
-        self.error_label.setText(self.tr("Letzter Fehler: {e}").format(e=err) if err else "")
+        text, detail = say(err)
+        self.error_label.setText(self.tr("Letzter Fehler: {e}").format(e=text) if err else "")
+        self.error_label.setToolTip(detail)
         self.error_label.setVisible(bool(err))
+
+    def _fill_past(self, marks) -> None:
+        """Table of earlier trials' marks (the last one on top), selection kept."""
+        sel = self._selected()
+        self.past.setRowCount(len(marks))
+        for row, k in enumerate(range(len(marks), 0, -1)):
+            cells = [str(k), self._mark_word(marks[k - 1][0]), self._mark_word(marks[k - 1][1])]
+            for col, t in enumerate(cells):
+                item = self.past.item(row, col)
+                if item is None:
+                    item = QTableWidgetItem()
+                    self.past.setItem(row, col, item)
+                item.setText(t)
+                item.setData(Qt.UserRole, (k, col))
+                flags = Qt.ItemIsEnabled | (Qt.ItemIsSelectable if col > 0 else Qt.NoItemFlags)
+                item.setFlags(flags)
+        if sel is not None and sel[0] <= len(marks):
+            self.past.setCurrentCell(len(marks) - sel[0], sel[1])
+        self._past_selected()
+
+    def _selected(self) -> Optional[tuple]:
+        items = self.past.selectedItems()
+        if not items:
+            return None
+        k, col = items[0].data(Qt.UserRole)
+        return (int(k), int(col)) if col in (1, 2) else None
+
+    def _past_selected(self) -> None:
+        sel = self._selected()
+        ok = sel is not None and self._state is not None and self._state.controls.mark_hit
+        self.fix_hit.setEnabled(bool(ok))
+        self.fix_miss.setEnabled(bool(ok))
+        self.fix_label.setText(self.tr("Durchgang {k}, Bewegung {m}").format(k=sel[0], m=sel[1]) if sel
+                               else self.tr("Keine Zelle gewählt"))
+
+    def select_past(self, trial: int, movement: int) -> None:
+        """Select trial ``trial``'s movement ``movement`` in the table of earlier trials (tests, keys)."""
+        self.past.setCurrentCell(self.past.rowCount() - trial, movement)
 
     @property
     def state(self) -> Optional[SessionState]:
@@ -261,17 +412,24 @@ class ExperimenterPanel(QWidget):
         self.log.appendPlainText(f"{time.strftime('%H:%M:%S')}  {text}")
 
     def _show_reply(self, name: str, result: Any, error: Any) -> None:
+        call = control_name(name)
+        detail = ""
         if error is not None:
-            text, ok = self.tr("{call}: keine Antwort: {error}").format(call=name, error=error), False
+            text, ok = self.tr("{call}: keine Antwort vom Lehrknoten").format(call=call), False
+            detail = str(error)
         elif not isinstance(result, Reply):
-            text, ok = self.tr("{call}: unerwartete Antwort {r}").format(call=name, r=repr(result)), False
+            text, ok = self.tr("{call}: unerwartete Antwort").format(call=call), False
+            detail = repr(result)
         elif not result.ok:
-            text, ok = self.tr("{call} abgelehnt: {reason}").format(call=name, reason=result.message), False
+            reason, detail = say(result.message)
+            text, ok = self.tr("{call} abgelehnt: {reason}").format(call=call, reason=reason), False
         else:
-            text, ok = f"{name}: {result.message}", True
+            said, detail = say(result.message)
+            text, ok = self.tr("{call}: {message}").format(call=call, message=said), True
         self._log(text)
         if not ok:
             self.error_label.setText(text)
+            self.error_label.setToolTip(detail)
             self.error_label.setVisible(True)
         self.reply_shown.emit(text, ok)
 
@@ -279,8 +437,15 @@ class ExperimenterPanel(QWidget):
         self.runner.call(name, fn, lambda r, e: self._show_reply(name, r, e))
 
     def _mark(self, movement: int, hit: bool) -> None:
+        client, trial = self.client, self._marks_trial
+        self._call("mark_hit", lambda: client.mark_hit(movement, hit, trial))
+
+    def _correct(self, hit: bool) -> None:
+        sel = self._selected()
+        if sel is None:
+            return
         client = self.client
-        self._call("mark_hit", lambda: client.mark_hit(movement, hit))
+        self._call("mark_hit", lambda: client.mark_hit(sel[1], hit, sel[0]))
 
     def _stop_clicked(self) -> None:
         if self.confirm(self.tr("Sitzung wirklich beenden? Die restlichen Durchgänge entfallen.")):
@@ -292,9 +457,14 @@ class ExperimenterPanel(QWidget):
                                lambda r, e: self._show_reply("emergency_stop", r, e))
 
     def _ask(self, question: str) -> bool:
-        answer = QMessageBox.question(self, self.windowTitle(), question,
-                                      QMessageBox.Yes | QMessageBox.No, QMessageBox.No)
-        return answer == QMessageBox.Yes
+        box = QMessageBox(QMessageBox.Question, self.windowTitle(), question, QMessageBox.NoButton, self)
+        yes = box.addButton(self.tr("Ja, beenden"), QMessageBox.YesRole)
+        no = box.addButton(self.tr("Nein, weiter"), QMessageBox.NoRole)
+        box.setDefaultButton(no)
+        box.setEscapeButton(no)
+        self.confirm_box = box          # reachable for tests while it is open
+        box.exec_()
+        return box.clickedButton() is yes
 
     def closeEvent(self, event) -> None:  # noqa: N802
         self.bridge.stop()

@@ -36,8 +36,8 @@ class MovementPanel(QFrame):
         self.setObjectName("movement")
         self.setProperty("playing", False)
         lay = QVBoxLayout(self)
-        lay.setContentsMargins(24, 18, 24, 18)
-        lay.setSpacing(14)
+        lay.setContentsMargins(20, 12, 20, 12)
+        lay.setSpacing(10)
 
         self.title = QLabel(self)
         self.title.setObjectName("heading")
@@ -56,6 +56,7 @@ class MovementPanel(QFrame):
             lay.addWidget(w)
 
         self.marks: dict[str, QCheckBox] = {}
+        self.hint: QLabel | None = None
         if meta:
             for name in MARKS:
                 cb = QCheckBox(self)
@@ -63,6 +64,11 @@ class MovementPanel(QFrame):
                 self.marks[name] = cb
                 lay.addWidget(cb)
                 cb.toggled.connect(lambda on, n=name: self._mark(n, on))
+            # Why a box is grey, on screen (a touch screen has no tooltips).
+            self.hint = QLabel(self)
+            self.hint.setObjectName("hint")
+            self.hint.setWordWrap(True)
+            lay.addWidget(self.hint)
         lay.addStretch(1)
 
         self.replay.clicked.connect(lambda: self.replay_requested.emit(self.movement))
@@ -149,6 +155,8 @@ class MovementPanel(QFrame):
         for name, cb in self.marks.items():
             cb.setText(texts[name][0])
             cb.setToolTip(texts[name][1])
+        if self.hint is not None:
+            self.hint.setText(self.tr("Führung und Fallback erst nach ♥, Korrektur nur ohne ♥."))
         self.set_playing(bool(self.property("playing")))
 
     def changeEvent(self, event: QEvent) -> None:  # noqa: N802 (Qt naming)

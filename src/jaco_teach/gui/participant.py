@@ -7,26 +7,33 @@ fallback" at the bottom right. Group 1's window does not contain the meta-modali
 
 The window is a view of the session: every enable/disable follows ``SessionState.controls``
 (nothing can be pressed while the arm moves), the panel being shown is framed, and every command
-goes to the :class:`TeachClient` on a worker thread; a refusal is shown with the node's reason.
+goes to the :class:`TeachClient` on a worker thread; a refusal is shown with the node's reason in
+the window's language (``gui.texts``). Before the session starts the window shows the instructions,
+after its end a full end screen. The trial screen scrolls where a small screen needs it, and
+:meth:`ParticipantWindow.fit_to` scales its text to the screen. Esc stops the arm from here too.
 """
 from __future__ import annotations
 
 from typing import Any, Optional
 
-from PyQt5.QtCore import QEvent, QLocale, Qt, pyqtSignal
-from PyQt5.QtWidgets import (QGridLayout, QHBoxLayout, QLabel, QPushButton, QSizePolicy,
-                             QVBoxLayout, QWidget)
+from PyQt5.QtCore import QEvent, QSize, Qt, pyqtSignal
+from PyQt5.QtGui import QKeySequence
+from PyQt5.QtWidgets import (QFrame, QGridLayout, QHBoxLayout, QLabel, QPushButton, QScrollArea, QShortcut,
+                             QSizePolicy, QStackedWidget, QVBoxLayout, QWidget)
 
 from jaco_teach.study.interface import Group, Phase, Reply, SessionState, TeachClient
 
 from .calls import CallRunner
 from .central_panel import CentralPanel
+from .fit import fit_scale
 from .movement_panel import MARKS, MovementPanel
+from .pages import EndPage, InstructionPage
 from .settings import GuiSettings, load_settings
 from .speed_note import parse_speed_note
 from .state_bridge import StateBridge
 from . import keys
 from .style import stylesheet
+from .texts import code_of, say
 
 
 def preference_of(first: bool, second: bool) -> str:
@@ -51,18 +58,20 @@ class ParticipantWindow(QWidget):
         self.meta = self.group == Group.META_MODALITIES
         self.settings = settings or load_settings()
         self.setObjectName("participant")
+        self.scale = 1.0
         self.setStyleSheet(stylesheet(self.settings))
         self.runner = CallRunner(self)
+        self.estop_runner = CallRunner(self)   # never queued behind another call
         self._commands_pending = 0
         self._state: Optional[SessionState] = None
         self._pair_key: Any = None
         self._error_text = ""
+        self._error_detail = ""
+        self._info_code = ""                   # a participant notice from the last reply (demonstration)
         self._build()
         self.retranslate()
         self._apply_state(None)
-        # Group 1's window has little in it: no taller than its content needs.
-        self.resize(self.settings.window_width,
-                    min(self.settings.window_height, max(self.sizeHint().height() + 40, 560)))
+        self.resize(self.settings.window_width, self.settings.window_height)
         self.bridge = StateBridge(client, self)
         self.bridge.state_changed.connect(self._on_state)
         self.bridge.start()
@@ -70,8 +79,8 @@ class ParticipantWindow(QWidget):
     # -- layout ---------------------------------------------------------------------------------
     def _build(self) -> None:
         root = QVBoxLayout(self)
-        root.setContentsMargins(28, 20, 28, 20)
-        root.setSpacing(14)
+        root.setContentsMargins(20, 14, 20, 14)
+        root.setSpacing(10)
 
         top = QHBoxLayout()
         self.trial_label = QLabel(self)
@@ -88,48 +97,78 @@ class ParticipantWindow(QWidget):
         self.error_label.setObjectName("error")
         self.error_label.setWordWrap(True)
         self.error_label.setTextInteractionFlags(Qt.TextSelectableByMouse)
-        self.notice_label = QLabel(self)
+        self.notice_label = QLabel(self)      # the speed note, one short sentence
         self.notice_label.setObjectName("notice")
         self.notice_label.setWordWrap(True)
-        root.addWidget(self.error_label)
-        root.addWidget(self.notice_label)
+        self.info_label = QLabel(self)        # demonstration not used, waiting for the marks, pause
+        self.info_label.setObjectName("info")
+        self.info_label.setWordWrap(True)
+        for w in (self.error_label, self.notice_label, self.info_label):
+            root.addWidget(w)
 
-        self.panels = [MovementPanel(1, self.meta, self), MovementPanel(2, self.meta, self)]
+        # Pages: instructions (before the start), the trial screen, the end screen.
+        self.pages = QStackedWidget(self)
+        self.instructions = InstructionPage(self.meta)
+        self.end_page = EndPage()
+        trial_page = QWidget()
+        trial_page.setObjectName("trialpage")
+        tl = QVBoxLayout(trial_page)
+        tl.setContentsMargins(0, 0, 0, 0)
+        self.panels = [MovementPanel(1, self.meta, trial_page), MovementPanel(2, self.meta, trial_page)]
         middle = QHBoxLayout()
-        middle.setSpacing(24)
+        middle.setSpacing(18)
         middle.addWidget(self.panels[0], 3)
         self.central: Optional[CentralPanel] = None
         if self.meta:
-            self.central = CentralPanel(self.settings, self)
+            self.central = CentralPanel(self.settings, trial_page)
             middle.addWidget(self.central, 2)
         middle.addWidget(self.panels[1], 3)
-        root.addLayout(middle, 1)
+        tl.addLayout(middle, 1)
+        self.scroll_areas = []
+        for page in (self.instructions, trial_page, self.end_page):
+            area = QScrollArea(self.pages)
+            area.setWidgetResizable(True)
+            area.setFrameShape(QFrame.NoFrame)
+            area.setWidget(page)
+            self.pages.addWidget(area)
+            self.scroll_areas.append(area)
+        root.addWidget(self.pages, 1)
 
         self.submit = QPushButton(self)
         self.submit.setObjectName("submit")
         keys.bind(self.submit, "Ctrl+Return")
         self.submit.setSizePolicy(QSizePolicy.Preferred, QSizePolicy.Fixed)
-        self.submit.setMinimumWidth(420)
         keys.bind(self.submit, "Ctrl+Enter")   # keypad Enter
         bottom = QGridLayout()
         bottom.setColumnStretch(0, 1)
         bottom.setColumnStretch(1, 1)
         bottom.setColumnStretch(2, 1)
-        bottom.addWidget(self.submit, 0, 1, Qt.AlignCenter)
         self.demonstration: Optional[QPushButton] = None
         self.load_fallback: Optional[QPushButton] = None
         if self.meta:
+            # one row: demonstration, submit, load fallback (left to right as in the study's GUI)
             self.demonstration = QPushButton(self)
             self.demonstration.setObjectName("demonstration")
             keys.bind(self.demonstration, "Ctrl+D")
             self.load_fallback = QPushButton(self)
             self.load_fallback.setObjectName("load_fallback")
             keys.bind(self.load_fallback, "Ctrl+L")
-            bottom.addWidget(self.demonstration, 1, 1)
-            bottom.addWidget(self.load_fallback, 1, 2, Qt.AlignRight)
+            bottom.addWidget(self.demonstration, 0, 0)
+            bottom.addWidget(self.submit, 0, 1)
+            bottom.addWidget(self.load_fallback, 0, 2)
             self.demonstration.clicked.connect(self._demonstration_clicked)
             self.load_fallback.clicked.connect(self._load_fallback_clicked)
-        root.addLayout(bottom)
+        else:
+            bottom.addWidget(self.submit, 0, 1)
+        self.bottom_bar = QWidget(self)
+        self.bottom_bar.setLayout(bottom)
+        bottom.setContentsMargins(0, 0, 0, 0)
+        root.addWidget(self.bottom_bar)
+
+        # Emergency stop from this window too (the experimenter's panel may not have the focus).
+        self.estop_shortcut = QShortcut(QKeySequence("Esc"), self)
+        self.estop_shortcut.setContext(Qt.WindowShortcut)
+        self.estop_shortcut.activated.connect(self.emergency_stop)
 
         for p in self.panels:
             p.replay_requested.connect(self._replay)
@@ -142,6 +181,39 @@ class ParticipantWindow(QWidget):
             self.central.exploration_chosen.connect(self._set_exploration)
             self.central.speed_chosen.connect(self._set_speed)
         self._set_focus_order()
+
+    # -- fitting the screen ---------------------------------------------------------------------
+    def apply_scale(self, scale: float) -> None:
+        """Text and control sizes ``scale`` times those of config/gui.yaml."""
+        self.scale = float(scale)
+        self.setStyleSheet(stylesheet(self.settings, self.scale))
+
+    def fit_to(self, size: QSize) -> float:
+        """Scale the text so that the trial screen fits ``size`` (px) without scrolling where it can;
+        returns the scale chosen (see ``gui.fit``)."""
+        # Fit the worst case: every notice shown with its longest text, so that none appearing later
+        # makes the screen scroll.
+        labels = (self.error_label, self.notice_label, self.info_label)
+        saved = [(w.text(), w.isVisibleTo(self)) for w in labels]
+        worst = (self.tr("Nicht möglich: {reason}").format(reason=say(
+                     "load_fallback is not possible in phase awaiting_feedback")[0]),
+                 self._speed_sentence("speed 2.00 limited to 1.50: joint 4 velocity limit"),
+                 self.tr("Einen Moment bitte: die Versuchsleitung trägt noch ein, ob der Ball eingelocht "
+                         "wurde. Danach können Sie absenden."))
+        for w, t in zip(labels, worst):
+            w.setText(t)
+            w.setVisible(True)
+        shown, bar = self.pages.currentIndex(), self.bottom_bar.isVisibleTo(self)
+        self.pages.setCurrentIndex(1)        # the trial screen is the largest page
+        self.bottom_bar.setVisible(True)
+        try:
+            return fit_scale(self.apply_scale, self, size)
+        finally:
+            self.pages.setCurrentIndex(shown)
+            self.bottom_bar.setVisible(bar)
+            for w, (t, vis) in zip(labels, saved):
+                w.setText(t)
+                w.setVisible(vis)
 
     def _set_focus_order(self) -> None:
         chain: list[QWidget] = []
@@ -182,7 +254,7 @@ class ParticipantWindow(QWidget):
         if p == Phase.EXECUTING_2:
             return self.tr("Bewegung 2 wird gezeigt. Bitte zuschauen.")
         if p == Phase.AWAITING_FEEDBACK:
-            return self.tr("Welche Bewegung gefällt Ihnen? Wählen Sie und drücken Sie „Absenden“.")
+            return self.tr("Keine, eine oder beide Bewegungen mit ♥ markieren, dann „Absenden“.")
         if p == Phase.UPDATING:
             return self.tr("Der Roboter lernt aus Ihrer Rückmeldung …")
         if p == Phase.DEMONSTRATING:
@@ -191,27 +263,28 @@ class ParticipantWindow(QWidget):
             return self.tr("Pause. Bitte warten.")
         return self.tr("Geschafft! Vielen Dank für Ihre Teilnahme.")
 
-    def _speed_note(self, note: str) -> str:
-        """The learner's speed note in the window's language (a note it does not know: as it is)."""
+    def _speed_sentence(self, note: str) -> str:
+        """The speed note as one short sentence for the participant (the numbers are the
+        experimenter's, on the panel)."""
         parts = parse_speed_note(note)
-        if parts is None:
-            return note
-        num = lambda v: QLocale().toString(float(v), "f", 2)  # noqa: E731
-        out = []
-        for p in parts:
-            if p.kind == "slowed":
-                text = self.tr("{a} × gewünscht, für {p} % der Bewegung an den Gelenkgrenzen langsamer "
-                               "(vor allem Gelenk {j}), im Mittel {e} ×").format(
-                    a=num(p.requested), p=QLocale().toString(float(p.share), "f", 0), j=p.joint, e=num(p.factor))
-            elif p.joint is not None:
-                text = self.tr("{a} × gewünscht, wegen Gelenk {j} auf {b} × begrenzt").format(
-                    a=num(p.requested), j=p.joint, b=num(p.factor))
-            else:
-                text = self.tr("{a} × gewünscht, wegen der Gelenkgrenzen auf {b} × begrenzt").format(
-                    a=num(p.requested), b=num(p.factor))
-            out.append(self.tr("Bewegung {k}: {text}").format(k=p.movement, text=text)
-                       if p.movement is not None else text)
-        return "; ".join(out)
+        if parts is not None and parts and all(p.kind == "limited" for p in parts):
+            return self.tr("Der Roboter fährt langsamer als gewünscht: schneller geht es bei diesen Bewegungen nicht.")
+        return self.tr("Der Roboter fährt an manchen Stellen langsamer als gewünscht.")
+
+    def _info_text(self, st: Optional[SessionState]) -> str:
+        if st is None:
+            return ""
+        if st.phase == Phase.PAUSED:
+            if st.waiting_for_arm:
+                return self.tr("Der Roboter wird gerade geprüft. Es geht gleich weiter.")
+            return self.tr("Kurze Pause: die Versuchsleitung macht gleich weiter.")
+        if st.phase == Phase.AWAITING_FEEDBACK and st.marks_missing:
+            return self.tr("Einen Moment bitte: die Versuchsleitung trägt noch ein, ob der Ball eingelocht "
+                           "wurde. Danach können Sie absenden.")
+        if self._info_code in ("demonstration_not_used", "demonstration_lost"):
+            return self.tr("Ihre Vorführung wurde nicht übernommen. Sie können es noch einmal versuchen "
+                           "oder die beiden Bewegungen bewerten.")
+        return ""
 
     def changeEvent(self, event: QEvent) -> None:  # noqa: N802
         if event.type() == QEvent.LanguageChange:
@@ -240,9 +313,14 @@ class ParticipantWindow(QWidget):
             if key != self._pair_key:
                 if self._pair_key is not None:
                     self._error_text = ""     # a refusal about the previous pair is stale now
+                    self._info_code = ""
                 self._pair_key = key
                 for p in self.panels:
                     p.reset()
+            self.instructions.set_trials(st.n_trials)
+        page = 0 if st is None or st.phase == Phase.IDLE else (2 if st.phase == Phase.FINISHED else 1)
+        self.pages.setCurrentIndex(page)
+        self.bottom_bar.setVisible(page == 1)
         if st is None or st.trial <= 0:
             self.trial_label.setText(self.tr("Noch kein Durchgang"))
         else:
@@ -264,10 +342,12 @@ class ParticipantWindow(QWidget):
         for p in self.panels:
             p.apply_allowed({"feedback": allowed("feedback"), "replay": allowed("replay") and free,
                              **{m: allowed(m) for m in MARKS}})
-        self.submit.setEnabled(allowed("feedback") and free)
+        waiting = bool(st is not None and st.marks_missing)
+        self.submit.setEnabled(allowed("feedback") and free and not waiting)
         if self.central is not None:
             self.central.exploration.setEnabled(allowed("exploration"))
             self.central.speed.setEnabled(allowed("speed"))
+            self.central.set_effective(st.speed_effective if st is not None else 0.0)
         if self.demonstration is not None:
             demonstrating = st is not None and st.phase == Phase.DEMONSTRATING
             self.demonstration.setText(self.tr("Demonstration beenden") if demonstrating
@@ -278,16 +358,22 @@ class ParticipantWindow(QWidget):
         if self.load_fallback is not None:
             self.load_fallback.setEnabled(allowed("load_fallback") and free)
 
-        note = st.speed_note if st is not None else ""
-        self.notice_label.setText(self.tr("Geschwindigkeit angepasst: {note}").format(note=self._speed_note(note))
-                                  if note else "")
+        # The speed note belongs to the pair being shown or judged; not before, not on the end screen.
+        note = st.speed_note if st is not None and st.pair_id >= 0 and st.phase in (
+            Phase.EXECUTING_1, Phase.EXECUTING_2, Phase.AWAITING_FEEDBACK) else ""
+        self.notice_label.setText(self._speed_sentence(note) if note else "")
+        self.notice_label.setToolTip(note)
         self.notice_label.setVisible(bool(note))
+        info = self._info_text(st)
+        self.info_label.setText(info)
+        self.info_label.setVisible(bool(info))
         mismatch = ""
         if st is not None and st.group != self.group:
             mismatch = self.tr("Diese Oberfläche ist für Gruppe {a}, die Sitzung läuft aber mit Gruppe {b}. "
                                "Bitte die Versuchsleitung rufen.").format(a=int(self.group), b=int(st.group))
         text = "\n".join(t for t in (mismatch, self._error_text) if t)
         self.error_label.setText(text)
+        self.error_label.setToolTip(self._error_detail)
         self.error_label.setVisible(bool(text))
 
     @property
@@ -307,19 +393,22 @@ class ParticipantWindow(QWidget):
 
     def _show_reply(self, name: str, result: Any, error: Any) -> None:
         if error is not None:
-            self._error_text = self.tr("Keine Antwort vom Lehrsystem ({call}): {error}").format(call=name, error=error)
+            self._error_text = self.tr("Keine Antwort vom Lehrsystem. Bitte die Versuchsleitung rufen.")
+            self._error_detail = f"{name}: {error}"
             self.reply_shown.emit(self._error_text, False)
         elif not isinstance(result, Reply):
-            self._error_text = self.tr("Unerwartete Antwort vom Lehrsystem ({call}): {result}").format(
-                call=name, result=repr(result))
+            self._error_text = self.tr("Unerwartete Antwort vom Lehrsystem. Bitte die Versuchsleitung rufen.")
+            self._error_detail = f"{name}: {result!r}"
             self.reply_shown.emit(self._error_text, False)
         elif not result.ok:
+            reason, self._error_detail = say(result.message)
             self._error_text = self.tr("Nicht möglich: {reason}").format(
-                reason=result.message or self.tr("(kein Grund angegeben)"))
+                reason=reason or self.tr("(kein Grund angegeben)"))
             self.reply_shown.emit(self._error_text, False)
-
         else:
-            self._error_text = ""
+            self._error_text, self._error_detail = "", ""
+            if name != "record_control":
+                self._info_code = code_of(result.message)
             self.reply_shown.emit(result.message, True)
         if self._error_text and name in ("set_speed", "set_exploration"):
             self._sync_sliders(self._state)   # back to what is in force
@@ -364,8 +453,14 @@ class ParticipantWindow(QWidget):
     def _load_fallback_clicked(self) -> None:
         self._command("load_fallback", self.client.load_fallback)
 
+    def emergency_stop(self) -> None:
+        """Stop the arm now (Esc in this window); on a runner of its own, never behind another call."""
+        self.estop_runner.call("emergency_stop", self.client.emergency_stop,
+                               lambda r, e: self._show_reply("emergency_stop", r, e) if (e or not r) else None)
+
     # -- lifetime -------------------------------------------------------------------------------
     def closeEvent(self, event) -> None:  # noqa: N802
         self.bridge.stop()
         self.runner.wait(3000)
+        self.estop_runner.wait(3000)
         super().closeEvent(event)

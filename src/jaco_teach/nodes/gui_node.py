@@ -10,6 +10,8 @@ Parameters (private):
   ~lang     de | en (default de, as in the study)
   ~timeout  seconds a service call may wait for the teach node (default 10)
   ~state_timeout  seconds the participant window waits for the first state when ~group is unset
+  ~screen   number of the screen to open on (0, 1, ...; -1 = the primary)
+  ~fullscreen  true: full screen on that screen (the participant window as a kiosk)
 """
 from __future__ import annotations
 
@@ -44,6 +46,16 @@ def _group() -> Optional[int]:
     return int(g)
 
 
+def _screen() -> Optional[int]:
+    v = int(_param("screen", -1))
+    return None if v < 0 else v
+
+
+def _fullscreen() -> bool:
+    v = _param("fullscreen", False)
+    return v is True or str(v).lower() in ("true", "1")
+
+
 def main_participant(argv: Optional[list] = None) -> int:
     """rosrun jaco_teach participant_gui _group:=2 _lang:=de"""
     rospy.init_node("participant_gui", argv=argv, disable_signals=True)
@@ -52,7 +64,8 @@ def main_participant(argv: Optional[list] = None) -> int:
         lang, group = _lang(), _group()
         client = _client()
         return run_participant(client, group, lang, should_quit=rospy.is_shutdown,
-                               state_timeout=float(_param("state_timeout", 30.0)))
+                               state_timeout=float(_param("state_timeout", 30.0)), screen=_screen(),
+                               fullscreen=_fullscreen())
     except Exception as exc:   # a sentence in the log, not a Qt abort
         rospy.logfatal(f"participant_gui: cannot start: {exc}")
         return 1
@@ -66,7 +79,8 @@ def main_experimenter(argv: Optional[list] = None) -> int:
     from jaco_teach.gui.app import run_experimenter
     try:
         client = _client()
-        return run_experimenter(client, _lang(), should_quit=rospy.is_shutdown)
+        return run_experimenter(client, _lang(), should_quit=rospy.is_shutdown, screen=_screen(),
+                                fullscreen=_fullscreen())
     except Exception as exc:
         rospy.logfatal(f"experimenter_panel: cannot start: {exc}")
         return 1

@@ -38,7 +38,7 @@ CATALOGUE: Dict[str, str] = {
     "movement_not_completed": "movement {movement} not completed: {reason}",
     "internal_error": "internal error: {reason}",
     "no_safe_pair": "no safe movement pair could be drawn: {reason}",
-    "journal_error": "the journal could not be written: {reason}",
+    "journal_write": "{path}: cannot write the journal: {reason}",
     # participant commands
     "feedback_accepted": "feedback accepted",
     "feedback_accepted_finished": "feedback accepted; session finished",
