@@ -302,6 +302,9 @@ def test_finished_session(qtbot, fake_factory, participant):
     w = participant(fake, 1)
     click(qtbot, w.submit)
     qtbot.waitUntil(lambda: w.state.phase == Phase.FINISHED)
-    assert w.status_label.text() == "Geschafft! Vielen Dank für Ihre Teilnahme."
+    assert w.status_label.text() == "Die Sitzung ist zu Ende."
     assert w.trial_label.text() == "Durchgang 1 von 1"
-    assert not w.submit.isEnabled()
+    # the end screen fills the window: no greyed-out trial screen behind a small line
+    assert w.pages.currentWidget().widget() is w.end_page and w.end_page.isVisible()
+    assert w.end_page.title.text() == "Geschafft! Vielen Dank für Ihre Teilnahme."
+    assert not w.submit.isVisible()

@@ -29,7 +29,7 @@ def test_english_loads_and_changes_labels_then_back_to_german(qtbot, qapp, fake_
     assert w.load_fallback.text() == "Load fallback"
     assert w.demonstration.text() == "Start demonstration"
     assert w.trial_label.text() == "Trial 1 of 40"
-    assert w.status_label.text() == "Which movement do you like? Choose, then press “Submit”."
+    assert w.status_label.text() == "Mark none, one or both movements with ♥, then “Submit”."
     set_language(qapp, "de")
     qtbot.waitUntil(lambda: w.submit.text() == "Absenden")
     assert w.trial_label.text() == "Durchgang 1 von 40"

@@ -63,11 +63,15 @@ def test_group2_trial_lands_in_the_journal(qtbot, session_client, participant):
         qtbot.keyClick(w.central.speed, Qt.Key_Right)
     qtbot.waitUntil(lambda: w.runner.pending == 0, timeout=10000)
     qtbot.waitUntil(lambda: w.notice_label.isVisible(), timeout=10000)
-    assert "auf 1,50 × begrenzt" in w.notice_label.text()
-    # The slider shows the speed the session reports (here the participant's request; the note
-    # says what is in force).
+    # One short sentence for the participant; the numbers are on the experimenter's panel.
+    assert w.notice_label.text() == ("Der Roboter fährt langsamer als gewünscht: schneller geht es bei "
+                                     "diesen Bewegungen nicht.")
+    qtbot.waitUntil(lambda: panel.speed_label.isVisible(), timeout=10000)
+    assert "auf 1,50 × begrenzt" in panel.speed_label.text()
+    # The slider shows the speed asked for, and beside it the speed in effect.
     shown = f"{session.state().speed:.2f}".replace(".", ",") + " × Normaltempo"
     assert w.central.speed_value.text() == shown
+    assert w.central.speed_effective.text() == "tatsächlich etwa 1,50 ×"
     qtbot.mouseClick(w.submit, Qt.LeftButton)
     qtbot.waitUntil(awaiting(w, 2), timeout=10000)
     assert not p1.hearted and not p1.mark("guidance")
@@ -91,7 +95,7 @@ def test_group1_trial_and_a_refusal_from_the_session(qtbot, session_client, part
     qtbot.waitUntil(lambda: w.runner.pending == 0, timeout=10000)
     with qtbot.waitSignal(w.reply_shown, timeout=10000, check_params_cb=lambda text, ok: not ok) as sig:
         w._set_speed(1.2)  # Group 1 has no slider; the session must refuse a speed anyway
-    assert sig.args[0] == "Nicht möglich: speed is not available to group 1 (preference only)"
+    assert sig.args[0] == "Nicht möglich: „Geschwindigkeit“ gibt es in Gruppe 1 nicht (nur Präferenz)"
     qtbot.waitUntil(awaiting(w, 2), timeout=10000)
     ev = read_events(session.journal.path)
     assert [e["preference"] for e in ev if e["type"] == "feedback"] == ["second"]

@@ -14,7 +14,7 @@ from typing import Callable, List, Optional, Sequence, Tuple
 
 from PyQt5.QtCore import QPoint, QRect, QSize
 from PyQt5.QtWidgets import (QAbstractButton, QAbstractScrollArea, QApplication, QComboBox, QLabel, QLineEdit,
-                             QPlainTextEdit, QProgressBar, QSlider, QTableWidget, QWidget)
+                             QPlainTextEdit, QProgressBar, QScrollArea, QSlider, QTableWidget, QWidget)
 
 SCALES: Sequence[float] = (1.0, 0.92, 0.85, 0.78, 0.72, 0.66, 0.6)
 """Text scales tried, largest first."""
@@ -58,7 +58,8 @@ def layout_problems(win: QWidget, scroll_ok: bool = False, must_see: Sequence[QW
 
     Two visible controls overlapping; a control outside the window, cut by a parent or smaller than
     its minimum size hint (text cut off); a control that needs horizontal scrolling; a control a
-    scroll area shows only by scrolling, unless ``scroll_ok`` (still reported for ``must_see``).
+    scroll area shows only by scrolling, unless ``scroll_ok`` (still reported for ``must_see``); a
+    scroll area that can scroll at all, unless ``scroll_ok``; one that scrolls sideways, always.
     """
     found: List[str] = []
     must = set(id(w) for w in must_see)
@@ -96,6 +97,13 @@ def layout_problems(win: QWidget, scroll_ok: bool = False, must_see: Sequence[QW
                 if vis.intersects(rb):
                     found.append(f"{describe(a)} {vis.getRect()} overlaps {describe(b)} {rb.getRect()}")
             seen.append((a, vis))
+    for area in win.findChildren(QScrollArea):
+        if not area.isVisibleTo(win):
+            continue
+        if area.horizontalScrollBar().maximum() > 0:
+            found.append(f"{describe(area)} scrolls sideways")
+        if not scroll_ok and area.verticalScrollBar().maximum() > 0:
+            found.append(f"{describe(area)} needs scrolling ({area.verticalScrollBar().maximum()} px)")
     return found
 
 

@@ -261,7 +261,7 @@ class ParticipantWindow(QWidget):
             return self.tr("Führen Sie den Arm mit der Hand. Danach „Demonstration beenden“ drücken.")
         if p == Phase.PAUSED:
             return self.tr("Pause. Bitte warten.")
-        return self.tr("Geschafft! Vielen Dank für Ihre Teilnahme.")
+        return self.tr("Die Sitzung ist zu Ende.")      # the end page says the rest
 
     def _speed_sentence(self, note: str) -> str:
         """The speed note as one short sentence for the participant (the numbers are the

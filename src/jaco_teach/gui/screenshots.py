@@ -1,8 +1,13 @@
-"""Pictures of the participant window (both groups) and the experimenter panel, German and English.
+"""Pictures of every state of the participant window (both groups) and of the experimenter panel, in
+German and English, at 1366x768 and 1920x1080.
 
-Rendered offscreen from the real widgets against the in-process fake teach client, in a
-representative moment of a session (trial 7 of 40, awaiting feedback, movement 1 hearted).
-``scripts/gui_screenshots [OUT_DIR]`` writes them (default ``docs/screenshots/``).
+Rendered offscreen from the real widgets against the in-process fake teach client, each window fitted
+to the screen size as ``gui.app`` fits it (``fit_to``). Every picture is checked with
+``gui.fit.layout_problems`` before it is written; a picture with overlapping or cut controls is an
+error, not a file. ``scripts/gui_screenshots [--out DIR]`` writes them (default ``docs/screenshots/``):
+``states/participant_g{1,2}_{de,en}_{WxH}_{state}.png``, ``states/experimenter_{de,en}_{WxH}.png``, and
+the overview pictures the README shows (``participant_g{1,2}_{de,en}.png``, ``..._playing.png``,
+``experimenter_{de,en}.png``, at 1366x768).
 """
 from __future__ import annotations
 
@@ -10,67 +15,124 @@ import argparse
 import os
 import sys
 from pathlib import Path
-from typing import List, Optional
+from typing import Callable, Dict, List, Optional, Tuple
 
 from jaco_teach.config import package_path
 
+SIZES: Tuple[Tuple[int, int], ...] = ((1366, 768), (1920, 1080))
+NOTE = ("movement 1: speed 1.80 slowed at the velocity limits for 31 % of the movement (mostly joint 2): 1.52 on "
+        "average")
+STATES = ("instructions", "playing", "feedback", "notices", "demonstration_not_used", "paused", "end")
+"""The participant window's states pictured."""
 
-def render(out_dir: Path) -> List[Path]:
-    """Write participant_g{1,2}_{de,en}.png, participant_g2_{de,en}_playing.png (movement 1 being
-    shown, speed clamped) and experimenter_{de,en}.png into ``out_dir``; return the paths."""
+
+class LayoutError(RuntimeError):
+    """A window to be pictured has overlapping, cut or squeezed controls."""
+
+
+def _participant_state(fake, w, state: str, group: int) -> None:
+    """Put ``w`` (and its fake client) into ``state``."""
+    from jaco_teach.study.interface import Phase
+    base = dict(trial=7, pair_id=6, n_fallbacks=1 if group == 2 else 0, exploration=2, speed=1.2,
+                speed_note="", speed_effective=1.2, marks_missing=(), playing=0, waiting_for_arm=False)
+    if state == "instructions":
+        fake.set_state(**dict(base, phase=Phase.IDLE, trial=0, pair_id=-1))
+    elif state == "playing":
+        fake.set_state(**dict(base, phase=Phase.EXECUTING_1, playing=1, speed=1.8, speed_note=NOTE,
+                              speed_effective=1.52))
+    elif state in ("feedback", "notices", "demonstration_not_used"):
+        fake.set_state(**dict(base, phase=Phase.AWAITING_FEEDBACK,
+                              **({"speed": 1.8, "speed_note": NOTE, "speed_effective": 1.52,
+                                  "marks_missing": (2,)} if state == "notices" else {})))
+        w.panels[0].heart.click()
+        if group == 2:
+            w.panels[0].marks["guidance"].click()
+            w.panels[1].marks["correction"].click()
+        w.runner.wait(3000)
+        if state == "notices":
+            w._set_speed(5.0 if group == 2 else 1.2)    # refused (out of range / group 1): a refusal shown
+        if state == "demonstration_not_used":
+            from jaco_teach.study.interface import Reply
+            w._show_reply("stop_demonstration", Reply.accept(
+                "demonstration stopped but not used: a recording needs at least 3 samples, got 1"), None)
+    elif state == "paused":
+        fake.set_state(**dict(base, phase=Phase.PAUSED))
+    elif state == "end":
+        fake.set_state(**dict(base, phase=Phase.FINISHED, trial=40))
+    w.runner.wait(3000)
+
+
+def render(out_dir: Path, sizes: Tuple[Tuple[int, int], ...] = SIZES,
+           progress: Optional[Callable[[str], None]] = None) -> List[Path]:
+    """Write every picture into ``out_dir`` (and ``out_dir/states``); return the paths. Raises
+    :class:`LayoutError` when a window's geometry has a problem."""
     os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+    from PyQt5.QtCore import QSize
     from PyQt5.QtWidgets import QApplication
 
     from jaco_teach.study.interface import FakeTeachClient, Outcome, Phase
 
     from .app import application, set_language
     from .experimenter import ExperimenterPanel
+    from .fit import layout_problems
     from .participant import ParticipantWindow
 
     app = application()
-    out_dir.mkdir(parents=True, exist_ok=True)
+    states_dir = out_dir / "states"
+    states_dir.mkdir(parents=True, exist_ok=True)
     written: List[Path] = []
+    overview: Dict[str, str] = {}
 
-    def shoot(widget, name: str) -> None:
+    def shoot(widget, path: Path, scroll_ok: bool = False, must_see=()) -> None:
         app.processEvents()
-        path = out_dir / name
+        found = layout_problems(widget, scroll_ok=scroll_ok, must_see=must_see)
+        if found:
+            raise LayoutError(f"{path.name}: " + "; ".join(found[:5]))
         widget.grab().save(str(path))
         written.append(path)
-        widget.close()
+        if progress is not None:
+            progress(str(path))
+
     for lang in ("de", "en"):
         set_language(app, lang)
-        for group in (1, 2):
-            fake = FakeTeachClient(participant="P07", group=group, lang=lang)
+        for (wd, ht) in sizes:
+            size = QSize(wd, ht)
+            tag = f"{wd}x{ht}"
+            for group in (1, 2):
+                for state in STATES:
+                    fake = FakeTeachClient(participant="P07", group=group, lang=lang)
+                    fake.start_session()
+                    w = ParticipantWindow(fake, group)
+                    w.show()
+                    w.fit_to(size)
+                    _participant_state(fake, w, state, group)
+                    path = states_dir / f"participant_g{group}_{lang}_{tag}_{state}.png"
+                    shoot(w, path)
+                    if (wd, ht) == (1366, 768) and state in ("feedback", "playing"):
+                        overview[str(path)] = (f"participant_g{group}_{lang}.png" if state == "feedback"
+                                               else f"participant_g{group}_{lang}_playing.png")
+                    w.close()
+            fake = FakeTeachClient(participant="P07", group=2, lang=lang)
             fake.start_session()
-            fake.set_state(trial=7, pair_id=6, n_fallbacks=1 if group == 2 else 0, exploration=2, speed=1.2)
-            w = ParticipantWindow(fake, group)
-            w.show()
-            app.processEvents()
-            w.panels[0].heart.click()
-            if group == 2:
-                w.panels[0].marks["guidance"].click()
-                w.panels[1].marks["correction"].click()
-            w.runner.wait(3000)
-            shoot(w, f"participant_g{group}_{lang}.png")
-        # While the arm shows movement 1, with a speed slowed at a joint limit: everything disabled, the
-        # note shown (the learner's wording, which the window translates).
-        fake = FakeTeachClient(participant="P07", group=2, lang=lang)
-        fake.start_session()
-        fake.set_state(trial=7, pair_id=6, phase=Phase.EXECUTING_1, playing=1, speed=1.8,
-                       speed_note="movement 1: speed 1.80 slowed at the velocity limits for 31 % of the "
-                                  "movement (mostly joint 2): 1.52 on average")
-        w = ParticipantWindow(fake, 2)
-        w.show()
-        shoot(w, f"participant_g2_{lang}_playing.png")
-        fake = FakeTeachClient(participant="P07", group=2, lang=lang)
-        fake.start_session()
-        fake.set_state(trial=7, pair_id=6, hits=2, phase=Phase.EXECUTING_2, playing=2,
-                       outcomes=(Outcome(False, 0.184, (1.31, 0.12), "sim"), None),
-                       journal_path="/home/lab/jaco_teach/journals/P07.jsonl")
-        p = ExperimenterPanel(fake, confirm=lambda q: False)
-        p.resize(1100, p.sizeHint().height())
-        p.show()
-        shoot(p, f"experimenter_{lang}.png")
+            fake.set_state(trial=7, pair_id=6, hits=2, phase=Phase.EXECUTING_2, playing=2, shown=(True, False),
+                           outcomes=(Outcome(False, 0.184, (1.31, 0.12), "sim"), None), speed=1.8, speed_note=NOTE,
+                           marks=((True, False), (False, False), (False, True), (False, False), (True, True),
+                                  (False, False), (None, None)),
+                           journal_path="/home/lab/.ros/jaco_teach/journals/P07.jsonl")
+            p = ExperimenterPanel(fake, confirm=lambda q: False)
+            p.show()
+            p.fit_to(size)
+            p.select_past(5, 1)
+            p._log(p.tr("{call}: {message}").format(call=p.tr("Start"), message=p.tr("Sitzung gestartet")))
+            path = states_dir / f"experimenter_{lang}_{tag}.png"
+            shoot(p, path, scroll_ok=True, must_see=[p.estop, p.start, p.pause, p.stop, *p.hit_buttons])
+            if (wd, ht) == (1366, 768):
+                overview[str(path)] = f"experimenter_{lang}.png"
+            p.close()
+    for src, name in overview.items():
+        dst = out_dir / name
+        dst.write_bytes(Path(src).read_bytes())
+        written.append(dst)
     set_language(app, "de")
     QApplication.processEvents()
     return written
@@ -82,8 +144,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--out", type=Path, default=package_path("docs", "screenshots"),
                     help="folder for the PNGs (default: docs/screenshots in the package)")
     args = ap.parse_args(argv)
-    for p in render(args.out):
-        print(p)
+    try:
+        render(args.out, progress=print)
+    except LayoutError as exc:
+        print(f"gui_screenshots: {exc}", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -592,7 +592,7 @@ class FakeTeachClient(TeachClient):
             r = self._guard("start_demonstration")
             if r is not None:
                 return self._refused(r)
-            return self._done("demonstration started", phase=Phase.DEMONSTRATING)
+            return self._done(text_of("demonstration_started"), phase=Phase.DEMONSTRATING)
 
     def stop_demonstration(self) -> Reply:
         with self._lock:
@@ -602,8 +602,9 @@ class FakeTeachClient(TeachClient):
                 return self._refused(r)
             st = self._state
             if st.trial >= st.n_trials:
-                return self._done("demonstration taken; session finished", phase=Phase.FINISHED)
-            return self._done("demonstration taken", phase=Phase.AWAITING_FEEDBACK, trial=st.trial + 1)
+                return self._done(text_of("demonstration_taken", seconds="2.0"), phase=Phase.FINISHED)
+            return self._done(text_of("demonstration_taken", seconds="2.0"), phase=Phase.AWAITING_FEEDBACK,
+                              trial=st.trial + 1)
 
     def load_fallback(self) -> Reply:
         with self._lock:
@@ -613,8 +614,8 @@ class FakeTeachClient(TeachClient):
                 return self._refused(r)
             st = self._state
             if st.trial >= st.n_trials:
-                return self._done("fallback loaded; session finished", phase=Phase.FINISHED)
-            return self._done("fallback loaded", trial=st.trial + 1)
+                return self._done(text_of("fallback_loaded"), phase=Phase.FINISHED)
+            return self._done(text_of("fallback_loaded"), trial=st.trial + 1)
 
     def mark_hit(self, movement, hit, trial=0) -> Reply:
         with self._lock:

@@ -1,0 +1,189 @@
+"""Every visible string of the German windows is German: it comes from the German catalogue (the
+source texts of the .ts, placeholders filled) or is data (the id, the journal's path, a number), and
+holds no English fragment and no decimal point. Walked over the participant window in every state
+(both groups), the experimenter panel with its log after a real session's refusals and replies, the
+stop question and the start dialog."""
+import re
+import xml.etree.ElementTree as ET
+
+import pytest
+from PyQt5.QtCore import QTimer
+from PyQt5.QtWidgets import (QAbstractButton, QApplication, QComboBox, QGroupBox, QLabel, QLineEdit,
+                             QMessageBox, QPlainTextEdit, QProgressBar, QTableWidget, QWidget)
+
+from jaco_teach.gui.experimenter import ExperimenterPanel
+from jaco_teach.gui.i18n import TS_DIR
+from jaco_teach.gui.participant import ParticipantWindow
+from jaco_teach.gui.screenshots import STATES, _participant_state
+from jaco_teach.gui.start_dialog import StartDialog
+from jaco_teach.study.fakes import FakeLearnerFactory
+from jaco_teach.study.interface import FakeTeachClient, Group, Outcome, Phase
+from jaco_teach.study.journal import Journal
+from jaco_teach.study.local_client import LocalTeachClient
+from jaco_teach.study.ports import KinematicArm
+from jaco_teach.study.session import Session, SessionConfig
+
+PATH = "/home/lab/.ros/jaco_teach/journals/P07.jsonl"
+DATA = {"P07", "P12", PATH, "–", "", "offscreen"}
+ENGLISH = re.compile(r"\b(the|is|not|movement|trial|session|refused|started|stopped|marked|missed|miss|hit|"
+                     r"speed|phase|possible|available|feedback|of|and|to|has|been|yet|limited|slowed|waiting|"
+                     r"accepted|cancelled|error|recorded|replaying|arm|with|no)\b|\b(Yes|No|The|Movement|Trial|"
+                     r"Session|Speed|Submit|Replay|Cancel)\b")
+DECIMAL_POINT = re.compile(r"\d\.\d")
+
+
+def catalogue():
+    """Regexes of the German source texts in the .ts ({placeholders} match any text)."""
+    pats = []
+    for m in ET.parse(TS_DIR / "jaco_teach_en.ts").getroot().iter("message"):
+        src = m.find("source").text or ""
+        parts = re.split(r"\{\w+\}", src)
+        pats.append(re.compile("(?s)" + "(.+?)".join(re.escape(p) for p in parts)))
+    return pats
+
+
+CATALOGUE = catalogue()
+
+
+def strings(win: QWidget):
+    """Every visible string of ``win`` (one per line of text)."""
+    out = [win.windowTitle()]
+    for w in [win] + win.findChildren(QWidget):
+        if not w.isVisibleTo(win) and w is not win:
+            continue
+        if isinstance(w, QGroupBox):
+            out.append(w.title())
+        if isinstance(w, QLabel):
+            t = w.text()
+            if "<li>" in t:
+                out += [re.sub(r"<[^>]+>", "", x) for x in re.findall(r"<li>(.*?)</li>", t)]
+            else:
+                out.append(t)
+        elif isinstance(w, QAbstractButton):
+            out.append(w.text())
+        elif isinstance(w, QProgressBar):
+            out.append(w.text())
+        elif isinstance(w, QLineEdit):
+            out.append(w.placeholderText())     # what was typed is the user's, not the program's
+        elif isinstance(w, QComboBox):
+            out += [w.itemText(i) for i in range(w.count())]
+        elif isinstance(w, QTableWidget):
+            out += [w.horizontalHeaderItem(c).text() for c in range(w.columnCount())]
+            out += [w.item(r, c).text() for r in range(w.rowCount()) for c in range(w.columnCount())
+                    if w.item(r, c) is not None]
+        elif isinstance(w, QPlainTextEdit):
+            out += [re.sub(r"^\d\d:\d\d:\d\d  ", "", ln) for ln in w.toPlainText().splitlines()]
+    return [line for s in out for line in s.split("\n")]
+
+
+def german_problems(texts, data=()):
+    bad = []
+    for t in texts:
+        t = t.strip()
+        if t in DATA or t in data or re.fullmatch(r"[0-9 ]+", t):
+            continue
+        if ENGLISH.search(t) or DECIMAL_POINT.search(t):
+            bad.append(f"English in {t!r}")
+        elif not any(p.fullmatch(t) for p in CATALOGUE):
+            bad.append(f"not from the German catalogue: {t!r}")
+    return bad
+
+
+def test_the_checker_finds_english_and_foreign_text():
+    assert german_problems(["Nicht möglich: demonstration refused by the arm: joint 3 moving"])
+    assert german_problems(["Treffer (Simulation, 0.184 m vom Loch)"])           # decimal point
+    assert german_problems(["Ein Satz, den es im Katalog nicht gibt"])
+    assert german_problems(["Yes"]) and german_problems(["start_session: session started"])
+    assert german_problems(["Treffer (Simulation, 0,184 m vom Loch)", "Durchgang 3 von 40"]) == []
+
+
+@pytest.mark.parametrize("group", [1, 2])
+def test_participant_window_in_every_state(qtbot, settings, group):
+    seen = []
+    for state in STATES:
+        fake = FakeTeachClient(participant="P07", group=group)
+        fake.start_session()
+        w = ParticipantWindow(fake, group, settings=settings)
+        qtbot.addWidget(w)
+        w.show()
+        _participant_state(fake, w, state, group)
+        qtbot.waitUntil(lambda: w.runner.pending == 0)
+        texts = strings(w)
+        seen += texts
+        assert german_problems(texts) == [], state
+        w.close()
+    assert any(t.startswith("Nicht möglich: ") for t in seen)       # a refusal was among them
+    assert "Ihre Vorführung wurde nicht übernommen." in " ".join(seen)
+
+
+def test_experimenter_panel_and_a_real_session_in_german(qtbot, settings, tmp_path):
+    """A real session's replies and refusals, as the German panel and window show and log them."""
+    cfg = SessionConfig(participant="P12", group=Group(1), n_trials=2, seed=4)
+    s = Session(cfg, FakeLearnerFactory(), KinematicArm(), Journal(tmp_path / "P12.jsonl"),
+                judge=lambda t, q: Outcome(hit=False, distance=0.184, rest=(1.0, 0.0)))
+    try:
+        client = LocalTeachClient(s)
+        p = ExperimenterPanel(client, settings=settings, confirm=lambda q: False)
+        w = ParticipantWindow(client, 1, settings=settings)
+        for x in (p, w):
+            qtbot.addWidget(x)
+            x.show()
+        p._mark(1, True)                                   # refused: idle
+        p._call("start_session", client.start_session)
+        qtbot.waitUntil(lambda: p.state is not None and p.state.phase == Phase.AWAITING_FEEDBACK, timeout=10000)
+        p._mark(2, True)
+        p._call("mark_hit", lambda: client.mark_hit(1, True, 2))          # refused: a trial not started
+        w._set_speed(1.2)                                                   # refused: group 1
+        w._load_fallback_clicked()                                          # refused: group 1
+        p._call("pause_session", client.pause_session)
+        p._call("start_session", client.start_session)
+        p._estop_clicked()
+        qtbot.waitUntil(lambda: p.runner.pending == 0 and p.estop_runner.pending == 0 and w.runner.pending == 0,
+                        timeout=10000)
+        qtbot.waitUntil(lambda: "NOT-HALT: Arm angehalten, Sitzung pausiert" in p.log.toPlainText(), timeout=10000)
+        log = p.log.toPlainText()
+        assert "abgelehnt" in log and "korrigiert" not in log
+        assert "Treffer markieren: Durchgang 1, Bewegung 2: Treffer markiert" in log
+        assert "daneben (Simulation, 0,184 m vom Loch)" in p.outcome_labels[0].text()
+        for x in (p, w):
+            assert german_problems(strings(x), data=[str(s.journal.path)]) == []
+    finally:
+        s.close()
+
+
+def test_experimenter_panel_with_an_arm_error_and_the_stop_question(qtbot, settings):
+    fake = FakeTeachClient(participant="P07", group=2)
+    fake.start_session()
+    fake.set_state(trial=9, pair_id=8, journal_path=PATH, marks=((True, None),) * 9,
+                   last_error="movement 1 not completed: tracking error 6.1 deg on joint 2",
+                   speed_note="movement 2: speed 1.80 limited to 1.42: joint 5 velocity limit")
+    p = ExperimenterPanel(fake, settings=settings)
+    qtbot.addWidget(p)
+    p.show()
+    p.select_past(3, 2)
+    assert german_problems(strings(p)) == []
+    assert p.error_label.text() == ("Letzter Fehler: Bewegung 1 wurde nicht zu Ende ausgeführt "
+                                    "(Einzelheiten im Protokoll)")
+    assert "tracking error" in p.error_label.toolTip()      # the English detail, off the screen
+    seen = []
+
+    def answer():
+        box = QApplication.activeModalWidget()
+        if not isinstance(box, QMessageBox):
+            QTimer.singleShot(20, answer)
+            return
+        seen.extend(strings(box))
+        [b for b in box.buttons() if b.text() == "Nein, weiter"][0].click()
+    QTimer.singleShot(20, answer)
+    p._stop_clicked()
+    assert "Ja, beenden" in seen and "Nein, weiter" in seen
+    assert german_problems(seen) == []
+
+
+def test_start_dialog_in_german(qtbot, settings, tmp_path):
+    d = StartDialog(tmp_path, settings=settings)
+    qtbot.addWidget(d)
+    d.show()
+    for pid in ("", "-rf", "P07"):
+        d.pid.setText(pid)
+        assert german_problems(strings(d)) == [], pid
