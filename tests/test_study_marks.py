@@ -191,3 +191,20 @@ def test_participant_id_rule_refuses(pid, tmp_path):
 def test_participant_id_rule_accepts(pid, tmp_path):
     assert check_participant_id(pid) == pid
     assert journal_path(tmp_path, pid).name == f"{pid}.jsonl"
+
+
+def test_the_csv_export_counts_the_corrected_mark(tmp_path):
+    from jaco_teach.study.export import export_bag, trial_rows
+    judge = lambda t, q: Outcome(hit=False, distance=0.3)  # noqa: E731
+    s = make(tmp_path, judge=judge)
+    s.start_session()
+    s.wait_for(AWAIT, 10)
+    assert s.submit_feedback("first").ok
+    s.wait_for(lambda st: AWAIT(st) and st.trial == 2, 10)
+    assert s.mark_hit(1, True, trial=1).ok
+    s.close()
+    rows = trial_rows(read_events(s.journal.path))
+    assert rows[0]["trial"] == 1 and rows[0]["hit_1"] == 1 and rows[0]["hit_source_1"] == "correction"
+    assert rows[0]["hit_2"] == 0
+    counts = export_bag(s.journal.path, tmp_path / "P03.bag")
+    assert counts["/teach/hit_mark"] == 5            # 2 + 2 judged, 1 corrected

@@ -166,7 +166,7 @@ def test_a_past_trial_is_corrected_from_the_table(qtbot):
     fake.set_state(trial=3, marks=((True, False), (False, None), (None, None)))
     p, _ = make_panel(qtbot, fake)
     assert p.past.rowCount() == 2                            # trials 1 and 2; 3 is the current one
-    assert [p.past.item(0, c).text() for c in range(3)] == ["2", "daneben", "–"]
+    assert [p.past.item(0, c).text() for c in range(3)] == ["2", "Daneben", "–"]
     assert not p.fix_hit.isEnabled()
     p.select_past(1, 2)
     assert p.fix_label.text() == "Durchgang 1, Bewegung 2" and p.fix_hit.isEnabled()

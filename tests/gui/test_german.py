@@ -14,7 +14,7 @@ from PyQt5.QtWidgets import (QAbstractButton, QApplication, QComboBox, QGroupBox
 from jaco_teach.gui.experimenter import ExperimenterPanel
 from jaco_teach.gui.i18n import TS_DIR
 from jaco_teach.gui.participant import ParticipantWindow
-from jaco_teach.gui.screenshots import STATES, _participant_state
+from jaco_teach.gui.screenshots import _participant_state, states_of
 from jaco_teach.gui.start_dialog import StartDialog
 from jaco_teach.study.fakes import FakeLearnerFactory
 from jaco_teach.study.interface import FakeTeachClient, Group, Outcome, Phase
@@ -100,7 +100,7 @@ def test_the_checker_finds_english_and_foreign_text():
 @pytest.mark.parametrize("group", [1, 2])
 def test_participant_window_in_every_state(qtbot, settings, group):
     seen = []
-    for state in STATES:
+    for state in states_of(group):
         fake = FakeTeachClient(participant="P07", group=group)
         fake.start_session()
         w = ParticipantWindow(fake, group, settings=settings)
@@ -113,7 +113,7 @@ def test_participant_window_in_every_state(qtbot, settings, group):
         assert german_problems(texts) == [], state
         w.close()
     assert any(t.startswith("Nicht möglich: ") for t in seen)       # a refusal was among them
-    assert "Ihre Vorführung wurde nicht übernommen." in " ".join(seen)
+    assert ("Ihre Vorführung wurde nicht übernommen." in " ".join(seen)) == (group == 2)
 
 
 def test_experimenter_panel_and_a_real_session_in_german(qtbot, settings, tmp_path):

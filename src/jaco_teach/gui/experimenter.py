@@ -266,7 +266,7 @@ class ExperimenterPanel(QWidget):
         return self.tr("{verdict} ({source})").format(verdict=verdict, source=source)
 
     def _mark_word(self, v: Optional[bool]) -> str:
-        return "–" if v is None else (self.tr("Treffer") if v else self.tr("daneben"))
+        return "–" if v is None else (self.tr("Treffer") if v else self.tr("Daneben"))
 
     def speed_note_text(self, note: str) -> str:
         """The learner's speed note with its numbers, in the panel's language ('' for none)."""

@@ -23,7 +23,12 @@ SIZES: Tuple[Tuple[int, int], ...] = ((1366, 768), (1920, 1080))
 NOTE = ("movement 1: speed 1.80 slowed at the velocity limits for 31 % of the movement (mostly joint 2): 1.52 on "
         "average")
 STATES = ("instructions", "playing", "feedback", "notices", "demonstration_not_used", "paused", "end")
-"""The participant window's states pictured."""
+"""The participant window's states pictured (Group 1 has no demonstration)."""
+
+
+def states_of(group: int) -> Tuple[str, ...]:
+    """The states pictured for ``group``."""
+    return tuple(s for s in STATES if group == 2 or s != "demonstration_not_used")
 
 
 class LayoutError(RuntimeError):
@@ -99,7 +104,7 @@ def render(out_dir: Path, sizes: Tuple[Tuple[int, int], ...] = SIZES,
             size = QSize(wd, ht)
             tag = f"{wd}x{ht}"
             for group in (1, 2):
-                for state in STATES:
+                for state in states_of(group):
                     fake = FakeTeachClient(participant="P07", group=group, lang=lang)
                     fake.start_session()
                     w = ParticipantWindow(fake, group)

@@ -146,6 +146,10 @@ def export_bag(journal: os.PathLike | str, bag: os.PathLike | str, *, compressio
                 put("/teach/hit_mark", _outcome(store, e["trial"], e["movement"], False,
                                                 {"hit": e["hit"], "distance": e.get("distance")},
                                                 e["source"]), t)
+            elif e["type"] == "hit_correction":
+                # the corrected mark on the same topic, naming the trial it is about
+                put("/teach/hit_mark", _outcome(store, e["of_trial"], e["movement"], False, {"hit": e["hit"]},
+                                                "correction"), t)
     return counts
 
 
@@ -199,6 +203,11 @@ def trial_rows(events: List[dict]) -> List[dict]:
             row[f"hit_source_{m}"] = e["source"]
             if e.get("distance") is not None:
                 row[f"distance_{m}"] = e["distance"]
+        elif e["type"] == "hit_correction" and e.get("of_trial") in rows:
+            # an earlier trial's mark corrected by the experimenter (the original stays in the journal)
+            m = e["movement"]
+            rows[e["of_trial"]][f"hit_{m}"] = int(bool(e["hit"]))
+            rows[e["of_trial"]][f"hit_source_{m}"] = "correction"
         elif e["type"] == "feedback":
             row.update(pair_id=e["pair_id"], preference=e["preference"], t_feedback=e["t"])
             for name in ("guidance", "correction", "save_fallback"):

@@ -145,7 +145,7 @@
         <translation>Movement {n} holed the ball (Ctrl+{n})</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="247" />
+        <location filename="../experimenter.py" line="269" />
         <source>Daneben</source>
         <translation>Missed</translation>
     </message>
@@ -165,7 +165,7 @@
         <translation>no result yet</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="269" />
+        <location filename="../experimenter.py" line="261" />
         <source>daneben</source>
         <translation>missed</translation>
     </message>
@@ -1288,17 +1288,17 @@
 <context>
     <name>p</name>
     <message>
-        <location filename="../screenshots.py" line="126" />
+        <location filename="../screenshots.py" line="131" />
         <source>{call}: {message}</source>
         <translation>{call}: {message}</translation>
     </message>
     <message>
-        <location filename="../screenshots.py" line="126" />
+        <location filename="../screenshots.py" line="131" />
         <source>Start</source>
         <translation>Start</translation>
     </message>
     <message>
-        <location filename="../screenshots.py" line="126" />
+        <location filename="../screenshots.py" line="131" />
         <source>Sitzung gestartet</source>
         <translation>Session started</translation>
     </message>
