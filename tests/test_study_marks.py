@@ -208,3 +208,31 @@ def test_the_csv_export_counts_the_corrected_mark(tmp_path):
     assert rows[0]["hit_2"] == 0
     counts = export_bag(s.journal.path, tmp_path / "P03.bag")
     assert counts["/teach/hit_mark"] == 5            # 2 + 2 judged, 1 corrected
+
+
+def test_the_submit_wait_setting_is_checked():
+    from jaco_teach.config import ConfigError
+    from jaco_teach.study.settings import study_settings_from_dict, submit_waits
+    assert study_settings_from_dict({}).submit_waits_for_marks == "auto"
+    assert study_settings_from_dict({"session": {"submit_waits_for_marks": False}}).submit_waits_for_marks == "false"
+    with pytest.raises(ConfigError, match="submit_waits_for_marks"):
+        study_settings_from_dict({"session": {"submit_waits_for_marks": "sometimes"}})
+    assert submit_waits("auto", judged=False) and not submit_waits("auto", judged=True)
+    assert submit_waits("true", judged=True) and not submit_waits("false", judged=False)
+
+
+def test_feedback_and_replay_name_their_pair(tmp_path):
+    """A submit or replay meant for the pair that was on screen cannot act on a newer one."""
+    s = make(tmp_path)
+    s.start_session()
+    st = s.wait_for(AWAIT, 10)
+    first = st.pair_id
+    assert s.submit_feedback("first", pair_id=first).ok
+    st = s.wait_for(lambda x: AWAIT(x) and x.trial == 2, 10)
+    again = s.submit_feedback("first", pair_id=first)         # a double click that arrives late
+    assert not again.ok and again.code == "stale_pair"
+    assert again.message == f"submit_feedback is about pair {first}, but pair {st.pair_id} of trial 2 is shown"
+    assert not s.replay(1, pair_id=first).ok
+    assert s.replay(1, pair_id=st.pair_id).ok
+    s.close()
+    assert [e["type"] for e in read_events(s.journal.path)].count("feedback") == 1

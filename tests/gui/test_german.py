@@ -137,6 +137,7 @@ def test_experimenter_panel_and_a_real_session_in_german(qtbot, settings, tmp_pa
         w._load_fallback_clicked()                                          # refused: group 1
         p._call("pause_session", client.pause_session)
         p._call("start_session", client.start_session)
+        qtbot.waitUntil(lambda: p.runner.pending == 0, timeout=10000)
         p._estop_clicked()
         qtbot.waitUntil(lambda: p.runner.pending == 0 and p.estop_runner.pending == 0 and w.runner.pending == 0,
                         timeout=10000)

@@ -179,7 +179,7 @@ def test_phase_refusal_from_the_real_rules_is_shown(qtbot, fake_factory, partici
 
 
 class BrokenClient(FakeTeachClient):
-    def replay(self, movement):
+    def replay(self, movement, pair_id=-1):
         raise ConnectionError("service /teach/replay is not available")
 
 

@@ -139,13 +139,15 @@ class BadCalls(TeachCase):
         n = len(self.events())
         S = srv
         bad = [
-            self.call("submit_feedback", S.SubmitFeedback, "maybe", [], [], []),
-            self.call("submit_feedback", S.SubmitFeedback, "", [], [], []),
-            self.call("submit_feedback", S.SubmitFeedback, "first", [True], [], []),
-            self.call("submit_feedback", S.SubmitFeedback, "first", [True, False, True], [], []),
-            self.call("submit_feedback", S.SubmitFeedback, "second", [True, False], [], []),
-            self.call("replay", S.Replay, 3),
-            self.call("replay", S.Replay, -1),
+            self.call("submit_feedback", S.SubmitFeedback, "maybe", [], [], [], -1),
+            self.call("submit_feedback", S.SubmitFeedback, "", [], [], [], -1),
+            self.call("submit_feedback", S.SubmitFeedback, "first", [True], [], [], -1),
+            self.call("submit_feedback", S.SubmitFeedback, "first", [True, False, True], [], [], -1),
+            self.call("submit_feedback", S.SubmitFeedback, "second", [True, False], [], [], -1),
+            self.call("submit_feedback", S.SubmitFeedback, "first", [], [], [], 999),   # another pair
+            self.call("replay", S.Replay, 3, -1),
+            self.call("replay", S.Replay, -1, -1),
+            self.call("replay", S.Replay, 1, 999),
             self.call("set_speed", S.SetSpeed, float("nan")),
             self.call("set_speed", S.SetSpeed, float("inf")),
             self.call("set_speed", S.SetSpeed, 100.0),
@@ -180,7 +182,7 @@ class Rapid(TeachCase):
         proxy = rospy.ServiceProxy("/teach/submit_feedback", srv.SubmitFeedback, persistent=True)
         accepted = 0
         for i in range(1000):
-            resp = proxy(["first", "second", "both", "none"][i % 4], [], [], [])
+            resp = proxy(["first", "second", "both", "none"][i % 4], [], [], [], -1)
             accepted += resp.ok
         proxy.close()
         self.assertGreaterEqual(accepted, 1)

@@ -427,13 +427,15 @@ class ParticipantWindow(QWidget):
         pref = preference_of(p1.hearted, p2.hearted)
         flags = {m: (p1.mark(m), p2.mark(m)) for m in MARKS}
         client = self.client
+        pair = self._state.pair_id if self._state is not None else -1   # the pair on screen
         self._command("submit_feedback",
                       lambda: client.submit_feedback(pref, flags["guidance"], flags["correction"],
-                                                     flags["save_fallback"]))
+                                                     flags["save_fallback"], pair))
 
     def _replay(self, movement: int) -> None:
         client = self.client
-        self._command("replay", lambda: client.replay(movement))
+        pair = self._state.pair_id if self._state is not None else -1
+        self._command("replay", lambda: client.replay(movement, pair))
 
     def _set_exploration(self, level: int) -> None:
         client = self.client

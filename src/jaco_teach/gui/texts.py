@@ -107,7 +107,7 @@ def _templates() -> Dict[str, str]:
         "session_paused": _translate("Messages", "Sitzung pausiert"),
         "session_stopped": _translate("Messages", "Sitzung beendet"),
         "arm_stopped": _translate("Messages", "Arm angehalten"),
-        "estop_paused": _translate("Messages", "NOT-HALT: Arm angehalten, Sitzung pausiert"),
+        "estop_paused": _translate("Messages", "Arm angehalten, Sitzung pausiert"),
         "resumed_from_journal": _translate("Messages", "Aus dem Journal wiederhergestellt bei Durchgang {trial}; zum "
                                               "Weitermachen „Start“ drücken"),
         "arm_back": _translate("Messages", "Der Arm ist wieder bereit; „Start“ zeigt die Bewegung noch einmal"),
@@ -133,6 +133,8 @@ def _templates() -> Dict[str, str]:
         "demonstration_taken": _translate("Messages", "Demonstration von {seconds} s übernommen; neue Bewegungen folgen"),
         "fallback_refused": _translate("Messages", "Fallback abgelehnt ({reason})"),
         "fallback_loaded": _translate("Messages", "Fallback geladen; neue Bewegungen folgen"),
+        "stale_pair": _translate("Messages", "„{command}“ galt einem früheren Bewegungspaar; jetzt wird Durchgang "
+                                             "{trial} gezeigt"),
         "recorded": _translate("Messages", "protokolliert"),
         "no_click_in_phase": _translate("Messages", "In der Phase „{phase}“ wird kein Klick protokolliert"),
         "marked": _translate("Messages", "Durchgang {trial}, Bewegung {movement}: {verdict} markiert"),
@@ -165,7 +167,7 @@ def _templates() -> Dict[str, str]:
 
 
 _NUMERIC = ("seconds", "speed", "effective", "lo", "hi", "level", "trial", "current", "movement", "n", "need",
-            "got")
+            "got", "asked")
 
 
 def _render(code: str, params: Dict[str, Any], details: list) -> Optional[str]:
@@ -184,7 +186,7 @@ def _render(code: str, params: Dict[str, Any], details: list) -> Optional[str]:
         elif key == "detail":
             details.append(str(raw))
             vals[key] = ""
-        elif key == "control":
+        elif key in ("control", "command"):
             vals[key] = control_name(str(raw))
         elif key == "phase":
             vals[key] = phase_name(str(raw))

@@ -10,7 +10,9 @@ Parameters (defaults from config/study.yaml): ~participant (required), ~group (1
 ~n_trials, ~seed (-1 = from the participant id), ~journal_dir, ~arm (sim|can|driver|kinematic),
 ~can_interface, ~can_channel (arm can),
 ~kinematic_time_scale, ~driver_ns, ~judge (sim|none), ~learner (real|fake; fake only for tests),
-~real_time (arm sim: pace the simulation at wall-clock speed, for a person at the GUI).
+~real_time (arm sim: pace the simulation at wall-clock speed, for a person at the GUI),
+~submit_waits_for_marks (auto|true|false: submit_feedback refused until both movements of the trial are
+marked; auto = when ~judge is none).
 On start it resumes the participant's journal if there is one.
 
 Time: with ``~arm: sim`` the fake arm, the driver and the session run in lockstep on one simulated clock
@@ -180,8 +182,8 @@ class TeachNode:
         self._services = [
             self._serve("submit_feedback", srv.SubmitFeedback,
                         lambda r: s.submit_feedback(r.preference, _flags(r.guidance), _flags(r.correction),
-                                                    _flags(r.save_fallback))),
-            self._serve("replay", srv.Replay, lambda r: s.replay(r.movement)),
+                                                    _flags(r.save_fallback), r.pair_id)),
+            self._serve("replay", srv.Replay, lambda r: s.replay(r.movement, r.pair_id)),
             self._serve("set_exploration", srv.SetExploration, lambda r: s.set_exploration(r.level)),
             self._serve("set_speed", srv.SetSpeed, lambda r: s.set_speed(r.factor),
                         extra=lambda resp: setattr(resp, "applied", s.state().speed)),

@@ -360,13 +360,15 @@ class TeachClient(ABC):
     @abstractmethod
     def submit_feedback(self, preference: str, guidance: Sequence[bool] = (False, False),
                         correction: Sequence[bool] = (False, False),
-                        save_fallback: Sequence[bool] = (False, False)) -> Reply:
+                        save_fallback: Sequence[bool] = (False, False), pair_id: int = -1) -> Reply:
         """Feedback for the current pair. ``preference`` in PREFERENCES; flag pairs are
-        (movement 1, movement 2). Guidance must mark a preferred movement, correction a rejected one."""
+        (movement 1, movement 2). Guidance must mark a preferred movement, correction a rejected one.
+        ``pair_id``: the pair the feedback is about (refused when another pair is shown); -1 = the current."""
 
     @abstractmethod
-    def replay(self, movement: int) -> Reply:
-        """Execute movement 1 or 2 of the current pair again (returns once started)."""
+    def replay(self, movement: int, pair_id: int = -1) -> Reply:
+        """Execute movement 1 or 2 of the current pair again (returns once started); ``pair_id`` as in
+        :meth:`submit_feedback`."""
 
     @abstractmethod
     def set_exploration(self, level: int) -> Reply:
@@ -520,15 +522,21 @@ class FakeTeachClient(TeachClient):
         self.calls.append((name, args))
 
     # -- commands -------------------------------------------------------------------------------
+    def _stale(self, command: str, pair_id: Any) -> Optional[Reply]:
+        st = self._state
+        if isinstance(pair_id, int) and pair_id >= 0 and pair_id != st.pair_id:
+            return Reply.of(False, "stale_pair", command=command, asked=pair_id, current=st.pair_id, trial=st.trial)
+        return None
+
     def submit_feedback(self, preference, guidance=(False, False), correction=(False, False),
-                        save_fallback=(False, False)) -> Reply:
+                        save_fallback=(False, False), pair_id=-1) -> Reply:
         with self._lock:
             self._call("submit_feedback", preference, guidance, correction, save_fallback)
             try:
                 pref, g, c, s = check_feedback(preference, guidance, correction, save_fallback)
             except ArgumentError as exc:
                 return self._refused(Reply.refuse(str(exc)))
-            r = self._guard("feedback")
+            r = self._guard("feedback") or self._stale("submit_feedback", pair_id)
             for name, flags in (("guidance", g), ("correction", c), ("save_fallback", s)):
                 if r is None and any(flags):
                     r = self._guard(name)
@@ -549,14 +557,14 @@ class FakeTeachClient(TeachClient):
             return self._done("feedback accepted", trial=st.trial + 1, phase=Phase.AWAITING_FEEDBACK,
                               n_fallbacks=self._fallbacks, pair_id=st.pair_id + 1, outcomes=(None, None))
 
-    def replay(self, movement) -> Reply:
+    def replay(self, movement, pair_id=-1) -> Reply:
         with self._lock:
             self._call("replay", movement)
             try:
                 m = check_movement(movement)
             except ArgumentError as exc:
                 return self._refused(Reply.refuse(str(exc)))
-            r = self._guard("replay")
+            r = self._guard("replay") or self._stale("replay", pair_id)
             if r is not None:
                 return self._refused(r)
             return self._done(f"replaying movement {m}")

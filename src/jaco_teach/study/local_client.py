@@ -20,11 +20,11 @@ class LocalTeachClient(TeachClient):
 
     def submit_feedback(self, preference: str, guidance: Sequence[bool] = (False, False),
                         correction: Sequence[bool] = (False, False),
-                        save_fallback: Sequence[bool] = (False, False)) -> Reply:
-        return self.session.submit_feedback(preference, guidance, correction, save_fallback)
+                        save_fallback: Sequence[bool] = (False, False), pair_id: int = -1) -> Reply:
+        return self.session.submit_feedback(preference, guidance, correction, save_fallback, pair_id)
 
-    def replay(self, movement: int) -> Reply:
-        return self.session.replay(movement)
+    def replay(self, movement: int, pair_id: int = -1) -> Reply:
+        return self.session.replay(movement, pair_id)
 
     def set_exploration(self, level: int) -> Reply:
         return self.session.set_exploration(level)

@@ -56,6 +56,7 @@ CATALOGUE: Dict[str, str] = {
     "demonstration_taken": "demonstration of {seconds} s taken; new movements follow",
     "fallback_refused": "fallback refused: {reason}",
     "fallback_loaded": "fallback loaded; new movements follow",
+    "stale_pair": "{command} is about pair {asked}, but pair {current} of trial {trial} is shown",
     "recorded": "recorded",
     "no_click_in_phase": "no click is recorded in phase {phase}",
     # hit marks

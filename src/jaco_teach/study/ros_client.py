@@ -131,11 +131,12 @@ class RosTeachClient(TeachClient):
 
     def submit_feedback(self, preference: str, guidance: Sequence[bool] = (False, False),
                         correction: Sequence[bool] = (False, False),
-                        save_fallback: Sequence[bool] = (False, False)) -> Reply:
-        return self._call("submit_feedback", str(preference), list(guidance), list(correction), list(save_fallback))
+                        save_fallback: Sequence[bool] = (False, False), pair_id: int = -1) -> Reply:
+        return self._call("submit_feedback", str(preference), list(guidance), list(correction), list(save_fallback),
+                          int(pair_id))
 
-    def replay(self, movement: int) -> Reply:
-        return self._call("replay", int(movement))
+    def replay(self, movement: int, pair_id: int = -1) -> Reply:
+        return self._call("replay", int(movement), int(pair_id))
 
     def set_exploration(self, level: int) -> Reply:
         return self._call("set_exploration", int(level))

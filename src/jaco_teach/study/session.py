@@ -369,8 +369,9 @@ class Session:
 
     @_command
     def submit_feedback(self, preference: Any, guidance: Any = (False, False), correction: Any = (False, False),
-                        save_fallback: Any = (False, False)) -> Reply:
-        """Feedback on the current pair; starts the next trial (or finishes the session)."""
+                        save_fallback: Any = (False, False), pair_id: Any = -1) -> Reply:
+        """Feedback on the current pair (``pair_id`` >= 0: refused unless that pair is the one shown);
+        starts the next trial (or finishes the session)."""
         try:
             pref, g, c, s = check_feedback(preference, guidance, correction, save_fallback)
         except ArgumentError as exc:
@@ -382,6 +383,9 @@ class Session:
                     why = self._check(name)
             if why:
                 return self._refuse(why)
+            stale = self._stale("submit_feedback", pair_id)
+            if stale:
+                return self._refuse(stale)
             missing = self._marks_missing()
             if missing:
                 return self._refuse(text("marks_pending", trial=self._trial,
@@ -414,15 +418,24 @@ class Session:
     def _completed(self) -> int:
         return sum(1 for e in self.journal.events if e["type"] == "feedback")
 
+    def _stale(self, command: str, pair_id: Any) -> str:
+        """Why a command about pair ``pair_id`` does not fit the pair shown ('' when it does or -1)."""
+        if isinstance(pair_id, (int, np.integer)) and not isinstance(pair_id, bool) and pair_id >= 0 \
+                and (self._pair is None or int(pair_id) != self._pair.pair_id):
+            return text("stale_pair", command=command, asked=int(pair_id), trial=self._trial,
+                        current=self._pair.pair_id if self._pair is not None else -1)
+        return ""
+
     @_command
-    def replay(self, movement: Any) -> Reply:
-        """Show movement 1 or 2 of the current pair again (returns once queued)."""
+    def replay(self, movement: Any, pair_id: Any = -1) -> Reply:
+        """Show movement 1 or 2 of the current pair again (returns once queued); ``pair_id`` as in
+        :meth:`submit_feedback`."""
         try:
             m = check_movement(movement)
         except ArgumentError as exc:
             return self._refuse(str(exc))
         with self._lock:
-            why = self._check("replay")
+            why = self._check("replay") or self._stale("replay", pair_id)
             if why:
                 return self._refuse(why)
             try:

@@ -661,11 +661,6 @@
         <translation>Arm stopped</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="110" />
-        <source>NOT-HALT: Arm angehalten, Sitzung pausiert</source>
-        <translation>EMERGENCY STOP: arm stopped, session paused</translation>
-    </message>
-    <message>
         <location filename="../texts.py" line="111" />
         <source>Aus dem Journal wiederhergestellt bei Durchgang {trial}; zum Weitermachen „Start“ drücken</source>
         <translation>Restored from the journal at trial {trial}; press “Start” to go on</translation>
@@ -781,134 +776,144 @@
         <translation>Fallback loaded; new movements follow</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="136" />
+        <location filename="../texts.py" line="138" />
         <source>protokolliert</source>
         <translation>recorded</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="137" />
+        <location filename="../texts.py" line="139" />
         <source>In der Phase „{phase}“ wird kein Klick protokolliert</source>
         <translation>No click is recorded in the phase “{phase}”</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="138" />
+        <location filename="../texts.py" line="140" />
         <source>Durchgang {trial}, Bewegung {movement}: {verdict} markiert</source>
         <translation>Trial {trial}, movement {movement}: marked {verdict}</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="139" />
+        <location filename="../texts.py" line="141" />
         <source>Durchgang {trial}, Bewegung {movement}: korrigiert auf {verdict} (vorher {previous})</source>
         <translation>Trial {trial}, movement {movement}: corrected to {verdict} (was {previous})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="141" />
+        <location filename="../texts.py" line="143" />
         <source>Bewegung {movement} von Durchgang {trial} ist noch nicht gelaufen</source>
         <translation>Movement {movement} of trial {trial} has not run yet</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="142" />
+        <location filename="../texts.py" line="144" />
         <source>Bewegung {movement} von Durchgang {trial} läuft noch</source>
         <translation>Movement {movement} of trial {trial} is still running</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="143" />
+        <location filename="../texts.py" line="145" />
         <source>Durchgang {trial} hat noch nicht begonnen (die Sitzung ist bei Durchgang {current})</source>
         <translation>Trial {trial} has not started yet (the session is at trial {current})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="145" />
+        <location filename="../texts.py" line="147" />
         <source>Der Durchgang muss eine ganze Zahl von 1 bis {n} sein</source>
         <translation>The trial must be a whole number from 1 to {n}</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="146" />
+        <location filename="../texts.py" line="148" />
         <source>Treffer muss ja oder nein sein</source>
         <translation>Hit must be yes or no</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="147" />
+        <location filename="../texts.py" line="149" />
         <source>Durchgang {trial}, Bewegung {movement} ist schon als {verdict} markiert</source>
         <translation>Trial {trial}, movement {movement} is already marked {verdict}</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="148" />
+        <location filename="../texts.py" line="150" />
         <source>Die Bewegung muss 1 oder 2 sein</source>
         <translation>The movement must be 1 or 2</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="149" />
+        <location filename="../texts.py" line="151" />
         <source>Geschwindigkeit {speed} liegt außerhalb von {lo} bis {hi}</source>
         <translation>Speed {speed} is outside {lo} to {hi}</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="150" />
+        <location filename="../texts.py" line="152" />
         <source>Führung bei Bewegung {movement} passt nicht zur Auswahl der Herzen</source>
         <translation>Guidance on movement {movement} does not fit the hearts chosen</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="151" />
+        <location filename="../texts.py" line="153" />
         <source>Korrektur bei Bewegung {movement} passt nicht zur Auswahl der Herzen</source>
         <translation>Correction on movement {movement} does not fit the hearts chosen</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="153" />
+        <location filename="../texts.py" line="155" />
         <source>Fallback bei Bewegung {movement} braucht ein Herz</source>
         <translation>A fallback of movement {movement} needs a heart</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="154" />
+        <location filename="../texts.py" line="156" />
         <source>Es ist noch kein Fallback gespeichert</source>
         <translation>No fallback has been saved yet</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="155" />
+        <location filename="../texts.py" line="157" />
         <source>Die Aufzeichnung ist zu kurz ({got} von mindestens {need} Messpunkten)</source>
         <translation>The recording is too short ({got} of at least {need} samples)</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="157" />
+        <location filename="../texts.py" line="159" />
         <source>Die Aufzeichnung enthält ungültige Werte</source>
         <translation>The recording holds invalid values</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="158" />
+        <location filename="../texts.py" line="160" />
         <source>Die Zeitstempel der Aufzeichnung sind nicht aufsteigend</source>
         <translation>The recording’s time stamps do not increase</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="159" />
+        <location filename="../texts.py" line="161" />
         <source>Die vorgeführte Bewegung ist nicht sicher nachzufahren</source>
         <translation>The demonstrated movement is not safe to replay</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="160" />
+        <location filename="../texts.py" line="162" />
         <source>Dieser Arm kann keine Demonstration aufzeichnen</source>
         <translation>This arm cannot record a demonstration</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="161" />
+        <location filename="../texts.py" line="163" />
         <source>Es läuft keine Demonstration</source>
         <translation>No demonstration is running</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="162" />
+        <location filename="../texts.py" line="164" />
         <source>Der Lehrknoten ist nicht erreichbar ({service})</source>
         <translation>The teach node cannot be reached ({service})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="163" />
+        <location filename="../texts.py" line="165" />
         <source>Der Aufruf {service} ist fehlgeschlagen</source>
         <translation>The call {service} failed</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="183" />
+        <location filename="../texts.py" line="185" />
         <source>Einzelheiten im Protokoll</source>
         <translation>details in the log</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="218" />
+        <location filename="../texts.py" line="220" />
         <source>Meldung des Lehrsystems (Einzelheiten im Protokoll)</source>
         <translation>Message from the teaching system (details in the log)</translation>
+    </message>
+    <message>
+        <location filename="../texts.py" line="136" />
+        <source>„{command}“ galt einem früheren Bewegungspaar; jetzt wird Durchgang {trial} gezeigt</source>
+        <translation>“{command}” was meant for an earlier pair of movements; trial {trial} is shown now</translation>
+    </message>
+    <message>
+        <location filename="../texts.py" line="110" />
+        <source>Arm angehalten, Sitzung pausiert</source>
+        <translation>Arm stopped, session paused</translation>
     </message>
 </context>
 <context>
