@@ -17,15 +17,15 @@ import time
 from typing import Any, Callable, Optional
 
 from PyQt5.QtCore import QEvent, QSize, Qt, pyqtSignal
-from PyQt5.QtWidgets import (QAbstractItemView, QFormLayout, QFrame, QGridLayout, QGroupBox, QHBoxLayout,
-                             QHeaderView, QLabel, QMessageBox, QPlainTextEdit, QProgressBar, QPushButton,
-                             QScrollArea, QTableWidget, QTableWidgetItem, QVBoxLayout, QWidget)
+from PyQt5.QtWidgets import (QFormLayout, QFrame, QGridLayout, QGroupBox, QHBoxLayout, QLabel, QMessageBox,
+                             QPlainTextEdit, QProgressBar, QPushButton, QScrollArea, QVBoxLayout, QWidget)
 
 from jaco_teach.study.interface import Outcome, Phase, Reply, SessionState, TeachClient
 
 from . import keys
 from .calls import CallRunner
 from .fit import fit_scale, layout_problems
+from .past_marks import PastMarks
 from .settings import GuiSettings, load_settings
 from .speed_note import parse_speed_note
 from .state_bridge import StateBridge
@@ -144,31 +144,11 @@ class ExperimenterPanel(QWidget):
         self.speed_label.setWordWrap(True)
         bl.addWidget(self.speed_label)
 
-        self.past_box = QGroupBox(body)
-        pl = QVBoxLayout(self.past_box)
-        self.past = QTableWidget(0, 3, self.past_box)
-        self.past.setObjectName("past_marks")
-        self.past.verticalHeader().setVisible(False)
-        self.past.setSelectionMode(QAbstractItemView.SingleSelection)
-        self.past.setSelectionBehavior(QAbstractItemView.SelectItems)
-        self.past.setEditTriggers(QAbstractItemView.NoEditTriggers)
-        self.past.horizontalHeader().setSectionResizeMode(QHeaderView.Stretch)
-        self.past.setMinimumHeight(120)
-        self.past.itemSelectionChanged.connect(self._past_selected)
-        pl.addWidget(self.past)
-        fix = QHBoxLayout()
-        self.fix_label = QLabel(self.past_box)
-        self.fix_label.setWordWrap(True)
-        self.fix_hit = QPushButton(self.past_box)
-        self.fix_hit.setObjectName("hit")
-        self.fix_miss = QPushButton(self.past_box)
-        self.fix_miss.setObjectName("miss")
-        self.fix_hit.clicked.connect(lambda: self._correct(True))
-        self.fix_miss.clicked.connect(lambda: self._correct(False))
-        fix.addWidget(self.fix_label, 1)
-        fix.addWidget(self.fix_hit)
-        fix.addWidget(self.fix_miss)
-        pl.addLayout(fix)
+        self.past_box = PastMarks(body)
+        self.past_box.correct.connect(self._correct)
+        # the table and its buttons by their old names (tests, focus chain)
+        self.past, self.fix_hit, self.fix_miss, self.fix_label = (self.past_box.table, self.past_box.hit,
+                                                                  self.past_box.miss, self.past_box.label)
         bl.addWidget(self.past_box)
 
         self.progress_box = QGroupBox(body)
@@ -247,10 +227,6 @@ class ExperimenterPanel(QWidget):
             self.miss_buttons[i].setText(self.tr("Daneben"))
             self.miss_buttons[i].setToolTip(self.tr("Bewegung {n} hat nicht eingelocht (Alt+{n})")
                                             .format(n=i + 1))
-        self.past_box.setTitle(self.tr("Frühere Durchgänge (zum Korrigieren eine Zelle wählen)"))
-        self.past.setHorizontalHeaderLabels([self.tr("Durchgang"), self.tr("Bewegung 1"), self.tr("Bewegung 2")])
-        self.fix_hit.setText(self.tr("Korrektur: Treffer"))
-        self.fix_miss.setText(self.tr("Korrektur: daneben"))
         self.estop.setText(self.tr("NOT-HALT (Esc)"))
         self.estop.setToolTip(self.tr("Arm sofort anhalten und Sitzung pausieren"))
         self._apply_state(self._state)
@@ -264,9 +240,6 @@ class ExperimenterPanel(QWidget):
             return self.tr("{verdict} ({source}, {d} m vom Loch)").format(
                 verdict=verdict, source=source, d=number(o.distance, 3))
         return self.tr("{verdict} ({source})").format(verdict=verdict, source=source)
-
-    def _mark_word(self, v: Optional[bool]) -> str:
-        return "–" if v is None else (self.tr("Treffer") if v else self.tr("Daneben"))
 
     def speed_note_text(self, note: str) -> str:
         """The learner's speed note with its numbers, in the panel's language ('' for none)."""
@@ -315,7 +288,7 @@ class ExperimenterPanel(QWidget):
             self.marks_wait.setVisible(False)
             self.speed_label.setVisible(False)
             self.error_label.setVisible(bool(self.error_label.text()))
-            self._fill_past(())
+            self.past_box.fill((), False)
             return
         self.participant_value.setText(st.participant or self.tr("(keine ID)"))
         self.group_value.setText(self.tr("{g} (nur Präferenz)").format(g=1) if int(st.group) == 1
@@ -357,50 +330,16 @@ class ExperimenterPanel(QWidget):
         self.speed_label.setText(speed)
         self.speed_label.setToolTip(st.speed_note)
         self.speed_label.setVisible(bool(speed))
-        self._fill_past(st.marks[:-1] if st.phase != Phase.FINISHED else st.marks)
+        self.past_box.fill(st.marks[:-1] if st.phase != Phase.FINISHED else st.marks, c.mark_hit)
         err = st.last_error
         text, detail = say(err)
         self.error_label.setText(self.tr("Letzter Fehler: {e}").format(e=text) if err else "")
         self.error_label.setToolTip(detail)
         self.error_label.setVisible(bool(err))
 
-    def _fill_past(self, marks) -> None:
-        """Table of earlier trials' marks (the last one on top), selection kept."""
-        sel = self._selected()
-        self.past.setRowCount(len(marks))
-        for row, k in enumerate(range(len(marks), 0, -1)):
-            cells = [str(k), self._mark_word(marks[k - 1][0]), self._mark_word(marks[k - 1][1])]
-            for col, t in enumerate(cells):
-                item = self.past.item(row, col)
-                if item is None:
-                    item = QTableWidgetItem()
-                    self.past.setItem(row, col, item)
-                item.setText(t)
-                item.setData(Qt.UserRole, (k, col))
-                flags = Qt.ItemIsEnabled | (Qt.ItemIsSelectable if col > 0 else Qt.NoItemFlags)
-                item.setFlags(flags)
-        if sel is not None and sel[0] <= len(marks):
-            self.past.setCurrentCell(len(marks) - sel[0], sel[1])
-        self._past_selected()
-
-    def _selected(self) -> Optional[tuple]:
-        items = self.past.selectedItems()
-        if not items:
-            return None
-        k, col = items[0].data(Qt.UserRole)
-        return (int(k), int(col)) if col in (1, 2) else None
-
-    def _past_selected(self) -> None:
-        sel = self._selected()
-        ok = sel is not None and self._state is not None and self._state.controls.mark_hit
-        self.fix_hit.setEnabled(bool(ok))
-        self.fix_miss.setEnabled(bool(ok))
-        self.fix_label.setText(self.tr("Durchgang {k}, Bewegung {m}").format(k=sel[0], m=sel[1]) if sel
-                               else self.tr("Keine Zelle gewählt"))
-
     def select_past(self, trial: int, movement: int) -> None:
-        """Select trial ``trial``'s movement ``movement`` in the table of earlier trials (tests, keys)."""
-        self.past.setCurrentCell(self.past.rowCount() - trial, movement)
+        """Choose trial ``trial``'s movement ``movement`` in the table of earlier trials (tests, keys)."""
+        self.past_box.select(trial, movement)
 
     @property
     def state(self) -> Optional[SessionState]:
@@ -440,12 +379,9 @@ class ExperimenterPanel(QWidget):
         client, trial = self.client, self._marks_trial
         self._call("mark_hit", lambda: client.mark_hit(movement, hit, trial))
 
-    def _correct(self, hit: bool) -> None:
-        sel = self._selected()
-        if sel is None:
-            return
+    def _correct(self, trial: int, movement: int, hit: bool) -> None:
         client = self.client
-        self._call("mark_hit", lambda: client.mark_hit(sel[1], hit, sel[0]))
+        self._call("mark_hit", lambda: client.mark_hit(movement, hit, trial))
 
     def _stop_clicked(self) -> None:
         if self.confirm(self.tr("Sitzung wirklich beenden? Die restlichen Durchgänge entfallen.")):

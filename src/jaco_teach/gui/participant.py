@@ -29,7 +29,7 @@ from .fit import fit_scale
 from .movement_panel import MARKS, MovementPanel
 from .pages import EndPage, InstructionPage
 from .settings import GuiSettings, load_settings
-from .speed_note import parse_speed_note
+from .notices import info_text, longest_notices, phase_text, speed_note_in_force, speed_sentence
 from .state_bridge import StateBridge
 from . import keys
 from .style import stylesheet
@@ -195,11 +195,8 @@ class ParticipantWindow(QWidget):
         # makes the screen scroll.
         labels = (self.error_label, self.notice_label, self.info_label)
         saved = [(w.text(), w.isVisibleTo(self)) for w in labels]
-        worst = (self.tr("Nicht möglich: {reason}").format(reason=say(
-                     "load_fallback is not possible in phase awaiting_feedback")[0]),
-                 self._speed_sentence("speed 2.00 limited to 1.50: joint 4 velocity limit"),
-                 self.tr("Einen Moment bitte: die Versuchsleitung trägt noch ein, ob der Ball eingelocht "
-                         "wurde. Danach können Sie absenden."))
+        worst = longest_notices(self.tr("Nicht möglich: {reason}").format(reason=say(
+            "load_fallback is not possible in phase awaiting_feedback")[0]))
         for w, t in zip(labels, worst):
             w.setText(t)
             w.setVisible(True)
@@ -241,51 +238,6 @@ class ParticipantWindow(QWidget):
             self.load_fallback.setToolTip(self.tr("Zur gespeicherten Fallback-Bewegung zurückkehren (Strg+L)"))
         self._apply_state(self._state)
 
-    def _phase_text(self, st: Optional[SessionState]) -> str:
-        if st is None:
-            return self.tr("Verbinde mit dem Roboter …")
-        p = st.phase
-        if p == Phase.IDLE:
-            return self.tr("Bitte warten: die Sitzung hat noch nicht begonnen.")
-        if p == Phase.PROPOSING:
-            return self.tr("Der Roboter bereitet zwei neue Bewegungen vor …")
-        if p == Phase.EXECUTING_1:
-            return self.tr("Bewegung 1 wird gezeigt. Bitte zuschauen.")
-        if p == Phase.EXECUTING_2:
-            return self.tr("Bewegung 2 wird gezeigt. Bitte zuschauen.")
-        if p == Phase.AWAITING_FEEDBACK:
-            return self.tr("Keine, eine oder beide Bewegungen mit ♥ markieren, dann „Absenden“.")
-        if p == Phase.UPDATING:
-            return self.tr("Der Roboter lernt aus Ihrer Rückmeldung …")
-        if p == Phase.DEMONSTRATING:
-            return self.tr("Führen Sie den Arm mit der Hand. Danach „Demonstration beenden“ drücken.")
-        if p == Phase.PAUSED:
-            return self.tr("Pause. Bitte warten.")
-        return self.tr("Die Sitzung ist zu Ende.")      # the end page says the rest
-
-    def _speed_sentence(self, note: str) -> str:
-        """The speed note as one short sentence for the participant (the numbers are the
-        experimenter's, on the panel)."""
-        parts = parse_speed_note(note)
-        if parts is not None and parts and all(p.kind == "limited" for p in parts):
-            return self.tr("Der Roboter fährt langsamer als gewünscht: schneller geht es bei diesen Bewegungen nicht.")
-        return self.tr("Der Roboter fährt an manchen Stellen langsamer als gewünscht.")
-
-    def _info_text(self, st: Optional[SessionState]) -> str:
-        if st is None:
-            return ""
-        if st.phase == Phase.PAUSED:
-            if st.waiting_for_arm:
-                return self.tr("Der Roboter wird gerade geprüft. Es geht gleich weiter.")
-            return self.tr("Kurze Pause: die Versuchsleitung macht gleich weiter.")
-        if st.phase == Phase.AWAITING_FEEDBACK and st.marks_missing:
-            return self.tr("Einen Moment bitte: die Versuchsleitung trägt noch ein, ob der Ball eingelocht "
-                           "wurde. Danach können Sie absenden.")
-        if self._info_code in ("demonstration_not_used", "demonstration_lost"):
-            return self.tr("Ihre Vorführung wurde nicht übernommen. Sie können es noch einmal versuchen "
-                           "oder die beiden Bewegungen bewerten.")
-        return ""
-
     def changeEvent(self, event: QEvent) -> None:  # noqa: N802
         if event.type() == QEvent.LanguageChange:
             self.retranslate()
@@ -326,7 +278,7 @@ class ParticipantWindow(QWidget):
         else:
             self.trial_label.setText(self.tr("Durchgang {k} von {n}").format(
                 k=min(st.trial, st.n_trials), n=st.n_trials))
-        self.status_label.setText(self._phase_text(st))
+        self.status_label.setText(phase_text(st))
         playing = 0
         if st is not None:
             playing = st.playing or {Phase.EXECUTING_1: 1, Phase.EXECUTING_2: 2}.get(st.phase, 0)
@@ -359,12 +311,11 @@ class ParticipantWindow(QWidget):
             self.load_fallback.setEnabled(allowed("load_fallback") and free)
 
         # The speed note belongs to the pair being shown or judged; not before, not on the end screen.
-        note = st.speed_note if st is not None and st.pair_id >= 0 and st.phase in (
-            Phase.EXECUTING_1, Phase.EXECUTING_2, Phase.AWAITING_FEEDBACK) else ""
-        self.notice_label.setText(self._speed_sentence(note) if note else "")
+        note = speed_note_in_force(st)
+        self.notice_label.setText(speed_sentence(note))
         self.notice_label.setToolTip(note)
         self.notice_label.setVisible(bool(note))
-        info = self._info_text(st)
+        info = info_text(st, self._info_code)
         self.info_label.setText(info)
         self.info_label.setVisible(bool(info))
         mismatch = ""

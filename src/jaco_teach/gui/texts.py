@@ -111,9 +111,11 @@ def _templates() -> Dict[str, str]:
         "resumed_from_journal": _translate("Messages", "Aus dem Journal wiederhergestellt bei Durchgang {trial}; zum "
                                               "Weitermachen „Start“ drücken"),
         "arm_back": _translate("Messages", "Der Arm ist wieder bereit; „Start“ zeigt die Bewegung noch einmal"),
-        "arm_not_back_timeout": _translate("Messages", "Der Arm hat sich nicht innerhalb von {seconds} s zurückgemeldet "
+        "arm_not_back_timeout": _translate("Messages", "Der Arm hat sich nicht innerhalb von {seconds} s "
+                                                       "zurückgemeldet "
                                               "({reason}); bitte prüfen, dann „Start“ drücken"),
-        "movement_not_completed": _translate("Messages", "Bewegung {movement} wurde nicht zu Ende ausgeführt ({reason})"),
+        "movement_not_completed": _translate("Messages", "Bewegung {movement} wurde nicht zu Ende ausgeführt "
+                                                         "({reason})"),
         "internal_error": _translate("Messages", "Interner Fehler ({reason})"),
         "no_safe_pair": _translate("Messages", "Es ließ sich kein sicheres Bewegungspaar erzeugen ({reason})"),
         "journal_write": _translate("Messages", "Das Journal konnte nicht geschrieben werden ({reason})"),
@@ -124,13 +126,16 @@ def _templates() -> Dict[str, str]:
         "exploration_set": _translate("Messages", "Erkundung auf Stufe {level}"),
         "exploration_refused": _translate("Messages", "Erkundung abgelehnt ({reason})"),
         "speed_set": _translate("Messages", "Geschwindigkeit {speed} ×"),
-        "speed_set_slowed": _translate("Messages", "Geschwindigkeit {speed} × gewünscht, tatsächlich {effective} ×"),
+        "speed_set_slowed": _translate("Messages", "Geschwindigkeit {speed} × gewünscht, "
+                                                   "tatsächlich {effective} ×"),
         "speed_refused": _translate("Messages", "Geschwindigkeit abgelehnt ({reason})"),
-        "demonstration_started": _translate("Messages", "Demonstration läuft: Arm führen, dann „Demonstration beenden“"),
+        "demonstration_started": _translate("Messages", "Demonstration läuft: Arm führen, dann „Demonstration "
+                                                        "beenden“"),
         "demonstration_refused_arm": _translate("Messages", "Der Arm hat die Demonstration abgelehnt ({reason})"),
         "demonstration_lost": _translate("Messages", "Die Demonstration ging verloren ({reason})"),
         "demonstration_not_used": _translate("Messages", "Demonstration beendet, aber nicht übernommen ({reason})"),
-        "demonstration_taken": _translate("Messages", "Demonstration von {seconds} s übernommen; neue Bewegungen folgen"),
+        "demonstration_taken": _translate("Messages", "Demonstration von {seconds} s übernommen; neue Bewegungen "
+                                                      "folgen"),
         "fallback_refused": _translate("Messages", "Fallback abgelehnt ({reason})"),
         "fallback_loaded": _translate("Messages", "Fallback geladen; neue Bewegungen folgen"),
         "stale_pair": _translate("Messages", "„{command}“ galt einem früheren Bewegungspaar; jetzt wird Durchgang "
@@ -146,11 +151,14 @@ def _templates() -> Dict[str, str]:
                                        "Durchgang {current})"),
         "mark_bad_trial": _translate("Messages", "Der Durchgang muss eine ganze Zahl von 1 bis {n} sein"),
         "mark_bad_hit": _translate("Messages", "Treffer muss ja oder nein sein"),
-        "mark_unchanged": _translate("Messages", "Durchgang {trial}, Bewegung {movement} ist schon als {verdict} markiert"),
+        "mark_unchanged": _translate("Messages", "Durchgang {trial}, Bewegung {movement} ist schon als {verdict} "
+                                                 "markiert"),
         "bad_movement": _translate("Messages", "Die Bewegung muss 1 oder 2 sein"),
         "speed_out_of_range": _translate("Messages", "Geschwindigkeit {speed} liegt außerhalb von {lo} bis {hi}"),
-        "guidance_contradicts": _translate("Messages", "Führung bei Bewegung {movement} passt nicht zur Auswahl der Herzen"),
-        "correction_contradicts": _translate("Messages", "Korrektur bei Bewegung {movement} passt nicht zur Auswahl der "
+        "guidance_contradicts": _translate("Messages", "Führung bei Bewegung {movement} passt nicht zur Auswahl der "
+                                                       "Herzen"),
+        "correction_contradicts": _translate("Messages", "Korrektur bei Bewegung {movement} passt nicht zur "
+                                                         "Auswahl der "
                                                 "Herzen"),
         "fallback_contradicts": _translate("Messages", "Fallback bei Bewegung {movement} braucht ein Herz"),
         "fallback_none": _translate("Messages", "Es ist noch kein Fallback gespeichert"),

@@ -80,327 +80,287 @@
 <context>
     <name>ExperimenterPanel</name>
     <message>
-        <location filename="../experimenter.py" line="232" />
+        <location filename="../experimenter.py" line="212" />
         <source>Versuchsleitung: Roboter-Minigolf</source>
         <translation>Experimenter: robot minigolf</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="233" />
+        <location filename="../experimenter.py" line="213" />
         <source>Sitzung</source>
         <translation>Session</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="234" />
+        <location filename="../experimenter.py" line="214" />
         <source>Teilnehmer-ID:</source>
         <translation>Participant ID:</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="235" />
+        <location filename="../experimenter.py" line="215" />
         <source>Gruppe:</source>
         <translation>Group:</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="236" />
+        <location filename="../experimenter.py" line="216" />
         <source>Arm:</source>
         <translation>Arm:</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="237" />
+        <location filename="../experimenter.py" line="217" />
         <source>Journal:</source>
         <translation>Journal:</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="238" />
+        <location filename="../experimenter.py" line="218" />
         <source>Fortschritt</source>
         <translation>Progress</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="239" />
+        <location filename="../experimenter.py" line="219" />
         <source>Pause</source>
         <translation>Pause</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="240" />
+        <location filename="../experimenter.py" line="220" />
         <source>Laufende Bewegung abbrechen und pausieren (Strg+P)</source>
         <translation>Cancel the running movement and pause (Ctrl+P)</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="241" />
+        <location filename="../experimenter.py" line="221" />
         <source>Sitzung beenden</source>
         <translation>End session</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="242" />
+        <location filename="../experimenter.py" line="222" />
         <source>Sitzung vorzeitig beenden; das Journal bleibt erhalten (Strg+Q)</source>
         <translation>End the session early; the journal is kept (Ctrl+Q)</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="269" />
+        <location filename="../experimenter.py" line="237" />
         <source>Treffer</source>
         <translation>Hit</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="246" />
+        <location filename="../experimenter.py" line="226" />
         <source>Bewegung {n} hat eingelocht (Strg+{n})</source>
         <translation>Movement {n} holed the ball (Ctrl+{n})</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="269" />
+        <location filename="../experimenter.py" line="227" />
         <source>Daneben</source>
         <translation>Missed</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="254" />
+        <location filename="../experimenter.py" line="230" />
         <source>NOT-HALT (Esc)</source>
         <translation>EMERGENCY STOP (Esc)</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="255" />
+        <location filename="../experimenter.py" line="231" />
         <source>Arm sofort anhalten und Sitzung pausieren</source>
         <translation>Stop the arm at once and pause the session</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="260" />
+        <location filename="../experimenter.py" line="236" />
         <source>noch kein Ergebnis</source>
         <translation>no result yet</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="261" />
+        <location filename="../experimenter.py" line="237" />
         <source>daneben</source>
         <translation>missed</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="262" />
+        <location filename="../experimenter.py" line="238" />
         <source>Simulation</source>
         <translation>simulation</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="262" />
+        <location filename="../experimenter.py" line="238" />
         <source>von Hand</source>
         <translation>by hand</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="264" />
+        <location filename="../experimenter.py" line="240" />
         <source>{verdict} ({source}, {d} m vom Loch)</source>
         <translation>{verdict} ({source}, {d} m from the hole)</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="266" />
+        <location filename="../experimenter.py" line="242" />
         <source>{verdict} ({source})</source>
         <translation>{verdict} ({source})</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="306" />
+        <location filename="../experimenter.py" line="279" />
         <source>Warte auf den Lehrknoten …</source>
         <translation>Waiting for the teach node …</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="337" />
+        <location filename="../experimenter.py" line="310" />
         <source>Start</source>
         <translation>Start</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="320" />
+        <location filename="../experimenter.py" line="293" />
         <source>(keine ID)</source>
         <translation>(no ID)</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="321" />
+        <location filename="../experimenter.py" line="294" />
         <source>{g} (nur Präferenz)</source>
         <translation>{g} (preference only)</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="321" />
+        <location filename="../experimenter.py" line="294" />
         <source>{g} (alle Meta-Modalitäten)</source>
         <translation>{g} (all meta-modalities)</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="323" />
+        <location filename="../experimenter.py" line="296" />
         <source>simuliert (Minigolf-Modell bewertet)</source>
         <translation>simulated (minigolf model judges)</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="323" />
+        <location filename="../experimenter.py" line="296" />
         <source>echter Arm (Treffer von Hand markieren)</source>
         <translation>real arm (mark hits by hand)</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="325" />
+        <location filename="../experimenter.py" line="298" />
         <source>(unbekannt)</source>
         <translation>(unknown)</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="327" />
+        <location filename="../experimenter.py" line="300" />
         <source>Durchgang {k} von {n}: {phase}</source>
         <translation>Trial {k} of {n}: {phase}</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="334" />
+        <location filename="../experimenter.py" line="307" />
         <source>{done} von {n} Durchgängen abgeschlossen</source>
         <translation>{done} of {n} trials completed</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="335" />
+        <location filename="../experimenter.py" line="308" />
         <source>Treffer bisher: {h}</source>
         <translation>Hits so far: {h}</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="337" />
+        <location filename="../experimenter.py" line="310" />
         <source>Fortsetzen</source>
         <translation>Resume</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="338" />
+        <location filename="../experimenter.py" line="311" />
         <source>Sitzung starten oder fortsetzen (Strg+S)</source>
         <translation>Start or resume the session (Ctrl+S)</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="363" />
+        <location filename="../experimenter.py" line="336" />
         <source>Letzter Fehler: {e}</source>
         <translation>Last error: {e}</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="425" />
+        <location filename="../experimenter.py" line="364" />
         <source>{call} abgelehnt: {reason}</source>
         <translation>{call} refused: {reason}</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="451" />
+        <location filename="../experimenter.py" line="387" />
         <source>Sitzung wirklich beenden? Die restlichen Durchgänge entfallen.</source>
         <translation>Really end the session? The remaining trials will be skipped.</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="455" />
+        <location filename="../experimenter.py" line="391" />
         <source>NOT-HALT ausgelöst</source>
         <translation>EMERGENCY STOP triggered</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="248" />
+        <location filename="../experimenter.py" line="228" />
         <source>Bewegung {n} hat nicht eingelocht (Alt+{n})</source>
         <translation>Movement {n} missed the hole (Alt+{n})</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="244" />
+        <location filename="../experimenter.py" line="224" />
         <source>Bewegung {n}:</source>
         <translation>Movement {n}:</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="250" />
-        <source>Frühere Durchgänge (zum Korrigieren eine Zelle wählen)</source>
-        <translation>Earlier trials (choose a cell to correct it)</translation>
-    </message>
-    <message>
-        <location filename="../experimenter.py" line="251" />
-        <source>Durchgang</source>
-        <translation>Trial</translation>
-    </message>
-    <message>
-        <location filename="../experimenter.py" line="251" />
-        <source>Bewegung 1</source>
-        <translation>Movement 1</translation>
-    </message>
-    <message>
-        <location filename="../experimenter.py" line="251" />
-        <source>Bewegung 2</source>
-        <translation>Movement 2</translation>
-    </message>
-    <message>
-        <location filename="../experimenter.py" line="252" />
-        <source>Korrektur: Treffer</source>
-        <translation>Correct to: hit</translation>
-    </message>
-    <message>
-        <location filename="../experimenter.py" line="253" />
-        <source>Korrektur: daneben</source>
-        <translation>Correct to: missed</translation>
-    </message>
-    <message>
-        <location filename="../experimenter.py" line="260" />
+        <location filename="../experimenter.py" line="236" />
         <source>noch nicht gezeigt</source>
         <translation>not shown yet</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="277" />
+        <location filename="../experimenter.py" line="250" />
         <source>Geschwindigkeit angepasst (Einzelheiten im Protokoll)</source>
         <translation>Speed adjusted (details in the log)</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="281" />
+        <location filename="../experimenter.py" line="254" />
         <source>{a} × gewünscht, für {p} % der Bewegung an den Gelenkgrenzen langsamer (vor allem Gelenk {j}), im Mittel {e} ×</source>
         <translation>{a} × asked, slower at the joint limits for {p} % of the movement (mostly joint {j}), {e} × on average</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="285" />
+        <location filename="../experimenter.py" line="258" />
         <source>{a} × gewünscht, wegen Gelenk {j} auf {b} × begrenzt</source>
         <translation>{a} × asked, limited to {b} × by joint {j}</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="288" />
+        <location filename="../experimenter.py" line="261" />
         <source>{a} × gewünscht, wegen der Gelenkgrenzen auf {b} × begrenzt</source>
         <translation>{a} × asked, limited to {b} × by the joint limits</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="290" />
+        <location filename="../experimenter.py" line="263" />
         <source>Bewegung {k}: {text}</source>
         <translation>Movement {k}: {text}</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="292" />
+        <location filename="../experimenter.py" line="265" />
         <source>Geschwindigkeit angepasst: {note}</source>
         <translation>Speed adjusted: {note}</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="344" />
+        <location filename="../experimenter.py" line="317" />
         <source>Treffer markieren</source>
         <translation>Mark hits</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="344" />
+        <location filename="../experimenter.py" line="317" />
         <source>Treffer markieren: Durchgang {k}</source>
         <translation>Mark hits: trial {k}</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="352" />
+        <location filename="../experimenter.py" line="325" />
         <source>„Absenden“ wartet auf die Markierung von Bewegung {m}.</source>
         <translation>“Submit” waits for the mark of movement {m}.</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="352" />
+        <location filename="../experimenter.py" line="325" />
         <source> und </source>
         <translation> and </translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="398" />
-        <source>Durchgang {k}, Bewegung {m}</source>
-        <translation>Trial {k}, movement {m}</translation>
-    </message>
-    <message>
-        <location filename="../experimenter.py" line="398" />
-        <source>Keine Zelle gewählt</source>
-        <translation>No cell chosen</translation>
-    </message>
-    <message>
-        <location filename="../experimenter.py" line="418" />
+        <location filename="../experimenter.py" line="357" />
         <source>{call}: keine Antwort vom Lehrknoten</source>
         <translation>{call}: no answer from the teach node</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="421" />
+        <location filename="../experimenter.py" line="360" />
         <source>{call}: unerwartete Antwort</source>
         <translation>{call}: unexpected answer</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="428" />
+        <location filename="../experimenter.py" line="367" />
         <source>{call}: {message}</source>
         <translation>{call}: {message}</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="461" />
+        <location filename="../experimenter.py" line="397" />
         <source>Ja, beenden</source>
         <translation>Yes, end it</translation>
     </message>
     <message>
-        <location filename="../experimenter.py" line="462" />
+        <location filename="../experimenter.py" line="398" />
         <source>Nein, weiter</source>
         <translation>No, go on</translation>
     </message>
@@ -676,237 +636,237 @@
         <translation>The arm did not report back within {seconds} s ({reason}); please check it, then press “Start”</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="116" />
+        <location filename="../texts.py" line="117" />
         <source>Bewegung {movement} wurde nicht zu Ende ausgeführt ({reason})</source>
         <translation>Movement {movement} was not completed ({reason})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="117" />
+        <location filename="../texts.py" line="119" />
         <source>Interner Fehler ({reason})</source>
         <translation>Internal error ({reason})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="118" />
+        <location filename="../texts.py" line="120" />
         <source>Es ließ sich kein sicheres Bewegungspaar erzeugen ({reason})</source>
         <translation>No safe movement pair could be drawn ({reason})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="119" />
+        <location filename="../texts.py" line="121" />
         <source>Das Journal konnte nicht geschrieben werden ({reason})</source>
         <translation>The journal could not be written ({reason})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="120" />
+        <location filename="../texts.py" line="122" />
         <source>Rückmeldung angenommen</source>
         <translation>Feedback accepted</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="121" />
+        <location filename="../texts.py" line="123" />
         <source>Rückmeldung angenommen; Sitzung beendet</source>
         <translation>Feedback accepted; session finished</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="122" />
+        <location filename="../texts.py" line="124" />
         <source>Rückmeldung abgelehnt ({reason})</source>
         <translation>Feedback refused ({reason})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="123" />
+        <location filename="../texts.py" line="125" />
         <source>Bewegung {movement} wird wiederholt</source>
         <translation>Replaying movement {movement}</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="124" />
+        <location filename="../texts.py" line="126" />
         <source>Erkundung auf Stufe {level}</source>
         <translation>Exploration at level {level}</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="125" />
+        <location filename="../texts.py" line="127" />
         <source>Erkundung abgelehnt ({reason})</source>
         <translation>Exploration refused ({reason})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="126" />
+        <location filename="../texts.py" line="128" />
         <source>Geschwindigkeit {speed} ×</source>
         <translation>Speed {speed} ×</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="127" />
+        <location filename="../texts.py" line="129" />
         <source>Geschwindigkeit {speed} × gewünscht, tatsächlich {effective} ×</source>
         <translation>Speed {speed} × asked, {effective} × in effect</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="128" />
+        <location filename="../texts.py" line="131" />
         <source>Geschwindigkeit abgelehnt ({reason})</source>
         <translation>Speed refused ({reason})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="129" />
+        <location filename="../texts.py" line="132" />
         <source>Demonstration läuft: Arm führen, dann „Demonstration beenden“</source>
         <translation>Demonstration running: guide the arm, then “End demonstration”</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="130" />
+        <location filename="../texts.py" line="134" />
         <source>Der Arm hat die Demonstration abgelehnt ({reason})</source>
         <translation>The arm refused the demonstration ({reason})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="131" />
+        <location filename="../texts.py" line="135" />
         <source>Die Demonstration ging verloren ({reason})</source>
         <translation>The demonstration was lost ({reason})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="132" />
+        <location filename="../texts.py" line="136" />
         <source>Demonstration beendet, aber nicht übernommen ({reason})</source>
         <translation>Demonstration ended but not used ({reason})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="133" />
+        <location filename="../texts.py" line="137" />
         <source>Demonstration von {seconds} s übernommen; neue Bewegungen folgen</source>
         <translation>Demonstration of {seconds} s taken; new movements follow</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="134" />
+        <location filename="../texts.py" line="139" />
         <source>Fallback abgelehnt ({reason})</source>
         <translation>Fallback refused ({reason})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="135" />
+        <location filename="../texts.py" line="140" />
         <source>Fallback geladen; neue Bewegungen folgen</source>
         <translation>Fallback loaded; new movements follow</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="138" />
+        <location filename="../texts.py" line="143" />
         <source>protokolliert</source>
         <translation>recorded</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="139" />
+        <location filename="../texts.py" line="144" />
         <source>In der Phase „{phase}“ wird kein Klick protokolliert</source>
         <translation>No click is recorded in the phase “{phase}”</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="140" />
+        <location filename="../texts.py" line="145" />
         <source>Durchgang {trial}, Bewegung {movement}: {verdict} markiert</source>
         <translation>Trial {trial}, movement {movement}: marked {verdict}</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="141" />
+        <location filename="../texts.py" line="146" />
         <source>Durchgang {trial}, Bewegung {movement}: korrigiert auf {verdict} (vorher {previous})</source>
         <translation>Trial {trial}, movement {movement}: corrected to {verdict} (was {previous})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="143" />
+        <location filename="../texts.py" line="148" />
         <source>Bewegung {movement} von Durchgang {trial} ist noch nicht gelaufen</source>
         <translation>Movement {movement} of trial {trial} has not run yet</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="144" />
+        <location filename="../texts.py" line="149" />
         <source>Bewegung {movement} von Durchgang {trial} läuft noch</source>
         <translation>Movement {movement} of trial {trial} is still running</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="145" />
+        <location filename="../texts.py" line="150" />
         <source>Durchgang {trial} hat noch nicht begonnen (die Sitzung ist bei Durchgang {current})</source>
         <translation>Trial {trial} has not started yet (the session is at trial {current})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="147" />
+        <location filename="../texts.py" line="152" />
         <source>Der Durchgang muss eine ganze Zahl von 1 bis {n} sein</source>
         <translation>The trial must be a whole number from 1 to {n}</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="148" />
+        <location filename="../texts.py" line="153" />
         <source>Treffer muss ja oder nein sein</source>
         <translation>Hit must be yes or no</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="149" />
+        <location filename="../texts.py" line="154" />
         <source>Durchgang {trial}, Bewegung {movement} ist schon als {verdict} markiert</source>
         <translation>Trial {trial}, movement {movement} is already marked {verdict}</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="150" />
+        <location filename="../texts.py" line="156" />
         <source>Die Bewegung muss 1 oder 2 sein</source>
         <translation>The movement must be 1 or 2</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="151" />
+        <location filename="../texts.py" line="157" />
         <source>Geschwindigkeit {speed} liegt außerhalb von {lo} bis {hi}</source>
         <translation>Speed {speed} is outside {lo} to {hi}</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="152" />
+        <location filename="../texts.py" line="158" />
         <source>Führung bei Bewegung {movement} passt nicht zur Auswahl der Herzen</source>
         <translation>Guidance on movement {movement} does not fit the hearts chosen</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="153" />
+        <location filename="../texts.py" line="160" />
         <source>Korrektur bei Bewegung {movement} passt nicht zur Auswahl der Herzen</source>
         <translation>Correction on movement {movement} does not fit the hearts chosen</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="155" />
+        <location filename="../texts.py" line="163" />
         <source>Fallback bei Bewegung {movement} braucht ein Herz</source>
         <translation>A fallback of movement {movement} needs a heart</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="156" />
+        <location filename="../texts.py" line="164" />
         <source>Es ist noch kein Fallback gespeichert</source>
         <translation>No fallback has been saved yet</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="157" />
+        <location filename="../texts.py" line="165" />
         <source>Die Aufzeichnung ist zu kurz ({got} von mindestens {need} Messpunkten)</source>
         <translation>The recording is too short ({got} of at least {need} samples)</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="159" />
+        <location filename="../texts.py" line="167" />
         <source>Die Aufzeichnung enthält ungültige Werte</source>
         <translation>The recording holds invalid values</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="160" />
+        <location filename="../texts.py" line="168" />
         <source>Die Zeitstempel der Aufzeichnung sind nicht aufsteigend</source>
         <translation>The recording’s time stamps do not increase</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="161" />
+        <location filename="../texts.py" line="169" />
         <source>Die vorgeführte Bewegung ist nicht sicher nachzufahren</source>
         <translation>The demonstrated movement is not safe to replay</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="162" />
+        <location filename="../texts.py" line="170" />
         <source>Dieser Arm kann keine Demonstration aufzeichnen</source>
         <translation>This arm cannot record a demonstration</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="163" />
+        <location filename="../texts.py" line="171" />
         <source>Es läuft keine Demonstration</source>
         <translation>No demonstration is running</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="164" />
+        <location filename="../texts.py" line="172" />
         <source>Der Lehrknoten ist nicht erreichbar ({service})</source>
         <translation>The teach node cannot be reached ({service})</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="165" />
+        <location filename="../texts.py" line="173" />
         <source>Der Aufruf {service} ist fehlgeschlagen</source>
         <translation>The call {service} failed</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="185" />
+        <location filename="../texts.py" line="193" />
         <source>Einzelheiten im Protokoll</source>
         <translation>details in the log</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="220" />
+        <location filename="../texts.py" line="228" />
         <source>Meldung des Lehrsystems (Einzelheiten im Protokoll)</source>
         <translation>Message from the teaching system (details in the log)</translation>
     </message>
     <message>
-        <location filename="../texts.py" line="136" />
+        <location filename="../texts.py" line="141" />
         <source>„{command}“ galt einem früheren Bewegungspaar; jetzt wird Durchgang {trial} gezeigt</source>
         <translation>“{command}” was meant for an earlier pair of movements; trial {trial} is shown now</translation>
     </message>
@@ -990,161 +950,217 @@
     </message>
 </context>
 <context>
-    <name>ParticipantWindow</name>
+    <name>Notices</name>
     <message>
-        <location filename="../participant.py" line="236" />
-        <source>Roboter-Minigolf: Bewertung der Bewegungen</source>
-        <translation>Robot minigolf: rate the movements</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="237" />
-        <source>Absenden</source>
-        <translation>Submit</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="238" />
-        <source>Rückmeldung abschicken (Strg+Eingabe)</source>
-        <translation>Send your feedback (Ctrl+Enter)</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="240" />
-        <source>Fallback laden</source>
-        <translation>Load fallback</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="241" />
-        <source>Zur gespeicherten Fallback-Bewegung zurückkehren (Strg+L)</source>
-        <translation>Return to the saved fallback movement (Ctrl+L)</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="246" />
+        <location filename="../notices.py" line="27" />
         <source>Verbinde mit dem Roboter …</source>
         <translation>Connecting to the robot …</translation>
     </message>
     <message>
-        <location filename="../participant.py" line="249" />
+        <location filename="../notices.py" line="30" />
         <source>Bitte warten: die Sitzung hat noch nicht begonnen.</source>
         <translation>Please wait: the session has not started yet.</translation>
     </message>
     <message>
-        <location filename="../participant.py" line="251" />
+        <location filename="../notices.py" line="32" />
         <source>Der Roboter bereitet zwei neue Bewegungen vor …</source>
         <translation>The robot is preparing two new movements …</translation>
     </message>
     <message>
-        <location filename="../participant.py" line="253" />
+        <location filename="../notices.py" line="34" />
         <source>Bewegung 1 wird gezeigt. Bitte zuschauen.</source>
         <translation>Showing movement 1. Please watch.</translation>
     </message>
     <message>
-        <location filename="../participant.py" line="255" />
+        <location filename="../notices.py" line="36" />
         <source>Bewegung 2 wird gezeigt. Bitte zuschauen.</source>
         <translation>Showing movement 2. Please watch.</translation>
     </message>
     <message>
-        <location filename="../participant.py" line="259" />
-        <source>Der Roboter lernt aus Ihrer Rückmeldung …</source>
-        <translation>The robot is learning from your feedback …</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="261" />
-        <source>Führen Sie den Arm mit der Hand. Danach „Demonstration beenden“ drücken.</source>
-        <translation>Guide the arm by hand. Then press “End demonstration”.</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="263" />
-        <source>Pause. Bitte warten.</source>
-        <translation>Paused. Please wait.</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="325" />
-        <source>Noch kein Durchgang</source>
-        <translation>No trial yet</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="327" />
-        <source>Durchgang {k} von {n}</source>
-        <translation>Trial {k} of {n}</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="353" />
-        <source>Demonstration beenden</source>
-        <translation>End demonstration</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="353" />
-        <source>Demonstration starten</source>
-        <translation>Start demonstration</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="355" />
-        <source>Den Arm selbst führen und die Bewegung vormachen (Strg+D)</source>
-        <translation>Guide the arm yourself and show the movement (Ctrl+D)</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="372" />
-        <source>Diese Oberfläche ist für Gruppe {a}, die Sitzung läuft aber mit Gruppe {b}. Bitte die Versuchsleitung rufen.</source>
-        <translation>This screen is for group {a}, but the session runs with group {b}. Please call the experimenter.</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="405" />
-        <source>Nicht möglich: {reason}</source>
-        <translation>Not possible: {reason}</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="405" />
-        <source>(kein Grund angegeben)</source>
-        <translation>(no reason given)</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="257" />
+        <location filename="../notices.py" line="38" />
         <source>Keine, eine oder beide Bewegungen mit ♥ markieren, dann „Absenden“.</source>
         <translation>Mark none, one or both movements with ♥, then “Submit”.</translation>
     </message>
     <message>
-        <location filename="../participant.py" line="271" />
+        <location filename="../notices.py" line="40" />
+        <source>Der Roboter lernt aus Ihrer Rückmeldung …</source>
+        <translation>The robot is learning from your feedback …</translation>
+    </message>
+    <message>
+        <location filename="../notices.py" line="42" />
+        <source>Führen Sie den Arm mit der Hand. Danach „Demonstration beenden“ drücken.</source>
+        <translation>Guide the arm by hand. Then press “End demonstration”.</translation>
+    </message>
+    <message>
+        <location filename="../notices.py" line="44" />
+        <source>Pause. Bitte warten.</source>
+        <translation>Paused. Please wait.</translation>
+    </message>
+    <message>
+        <location filename="../notices.py" line="45" />
+        <source>Die Sitzung ist zu Ende.</source>
+        <translation>The session is over.</translation>
+    </message>
+    <message>
+        <location filename="../notices.py" line="54" />
         <source>Der Roboter fährt langsamer als gewünscht: schneller geht es bei diesen Bewegungen nicht.</source>
         <translation>The robot moves slower than asked: these movements cannot go faster.</translation>
     </message>
     <message>
-        <location filename="../participant.py" line="272" />
+        <location filename="../notices.py" line="56" />
         <source>Der Roboter fährt an manchen Stellen langsamer als gewünscht.</source>
         <translation>The robot moves slower than asked in places.</translation>
     </message>
     <message>
-        <location filename="../participant.py" line="279" />
-        <source>Der Roboter wird gerade geprüft. Es geht gleich weiter.</source>
-        <translation>The robot is being checked. It will go on in a moment.</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="280" />
-        <source>Kurze Pause: die Versuchsleitung macht gleich weiter.</source>
-        <translation>A short pause: the experimenter will go on in a moment.</translation>
-    </message>
-    <message>
-        <location filename="../participant.py" line="282" />
+        <location filename="../notices.py" line="69" />
         <source>Einen Moment bitte: die Versuchsleitung trägt noch ein, ob der Ball eingelocht wurde. Danach können Sie absenden.</source>
         <translation>One moment please: the experimenter is noting whether the ball went in. Then you can submit.</translation>
     </message>
     <message>
-        <location filename="../participant.py" line="285" />
+        <location filename="../notices.py" line="79" />
+        <source>Der Roboter wird gerade geprüft. Es geht gleich weiter.</source>
+        <translation>The robot is being checked. It will go on in a moment.</translation>
+    </message>
+    <message>
+        <location filename="../notices.py" line="80" />
+        <source>Kurze Pause: die Versuchsleitung macht gleich weiter.</source>
+        <translation>A short pause: the experimenter will go on in a moment.</translation>
+    </message>
+    <message>
+        <location filename="../notices.py" line="84" />
         <source>Ihre Vorführung wurde nicht übernommen. Sie können es noch einmal versuchen oder die beiden Bewegungen bewerten.</source>
         <translation>Your demonstration was not used. You can try again or rate the two movements.</translation>
     </message>
+</context>
+<context>
+    <name>ParticipantWindow</name>
     <message>
-        <location filename="../participant.py" line="396" />
+        <location filename="../participant.py" line="233" />
+        <source>Roboter-Minigolf: Bewertung der Bewegungen</source>
+        <translation>Robot minigolf: rate the movements</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="234" />
+        <source>Absenden</source>
+        <translation>Submit</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="235" />
+        <source>Rückmeldung abschicken (Strg+Eingabe)</source>
+        <translation>Send your feedback (Ctrl+Enter)</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="237" />
+        <source>Fallback laden</source>
+        <translation>Load fallback</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="238" />
+        <source>Zur gespeicherten Fallback-Bewegung zurückkehren (Strg+L)</source>
+        <translation>Return to the saved fallback movement (Ctrl+L)</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="277" />
+        <source>Noch kein Durchgang</source>
+        <translation>No trial yet</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="279" />
+        <source>Durchgang {k} von {n}</source>
+        <translation>Trial {k} of {n}</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="305" />
+        <source>Demonstration beenden</source>
+        <translation>End demonstration</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="305" />
+        <source>Demonstration starten</source>
+        <translation>Start demonstration</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="307" />
+        <source>Den Arm selbst führen und die Bewegung vormachen (Strg+D)</source>
+        <translation>Guide the arm yourself and show the movement (Ctrl+D)</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="323" />
+        <source>Diese Oberfläche ist für Gruppe {a}, die Sitzung läuft aber mit Gruppe {b}. Bitte die Versuchsleitung rufen.</source>
+        <translation>This screen is for group {a}, but the session runs with group {b}. Please call the experimenter.</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="356" />
+        <source>Nicht möglich: {reason}</source>
+        <translation>Not possible: {reason}</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="356" />
+        <source>(kein Grund angegeben)</source>
+        <translation>(no reason given)</translation>
+    </message>
+    <message>
+        <location filename="../participant.py" line="347" />
         <source>Keine Antwort vom Lehrsystem. Bitte die Versuchsleitung rufen.</source>
         <translation>No answer from the teaching system. Please call the experimenter.</translation>
     </message>
     <message>
-        <location filename="../participant.py" line="400" />
+        <location filename="../participant.py" line="351" />
         <source>Unerwartete Antwort vom Lehrsystem. Bitte die Versuchsleitung rufen.</source>
         <translation>Unexpected answer from the teaching system. Please call the experimenter.</translation>
     </message>
+</context>
+<context>
+    <name>PastMarks</name>
     <message>
-        <location filename="../participant.py" line="264" />
-        <source>Die Sitzung ist zu Ende.</source>
-        <translation>The session is over.</translation>
+        <location filename="../past_marks.py" line="50" />
+        <source>Frühere Durchgänge (zum Korrigieren eine Zelle wählen)</source>
+        <translation>Earlier trials (choose a cell to correct it)</translation>
+    </message>
+    <message>
+        <location filename="../past_marks.py" line="51" />
+        <source>Durchgang</source>
+        <translation>Trial</translation>
+    </message>
+    <message>
+        <location filename="../past_marks.py" line="51" />
+        <source>Bewegung 1</source>
+        <translation>Movement 1</translation>
+    </message>
+    <message>
+        <location filename="../past_marks.py" line="51" />
+        <source>Bewegung 2</source>
+        <translation>Movement 2</translation>
+    </message>
+    <message>
+        <location filename="../past_marks.py" line="52" />
+        <source>Korrektur: Treffer</source>
+        <translation>Correct to: hit</translation>
+    </message>
+    <message>
+        <location filename="../past_marks.py" line="53" />
+        <source>Korrektur: daneben</source>
+        <translation>Correct to: missed</translation>
+    </message>
+    <message>
+        <location filename="../past_marks.py" line="62" />
+        <source>Treffer</source>
+        <translation>Hit</translation>
+    </message>
+    <message>
+        <location filename="../past_marks.py" line="62" />
+        <source>Daneben</source>
+        <translation>Missed</translation>
+    </message>
+    <message>
+        <location filename="../past_marks.py" line="100" />
+        <source>Durchgang {k}, Bewegung {m}</source>
+        <translation>Trial {k}, movement {m}</translation>
+    </message>
+    <message>
+        <location filename="../past_marks.py" line="100" />
+        <source>Keine Zelle gewählt</source>
+        <translation>No cell chosen</translation>
     </message>
 </context>
 <context>
