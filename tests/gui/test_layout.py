@@ -121,3 +121,21 @@ def test_a_squeezed_layout_is_found(qtbot, settings):
     w.resize(QSize(1024, 600))
     qtbot.wait(1)
     assert layout_problems(w) != []             # at full size the trial screen cannot fit 1024x600
+
+
+def test_place_opens_on_the_chosen_screen_fullscreen_and_refuses_a_missing_one(qtbot, settings):
+    from PyQt5.QtWidgets import QApplication
+    from jaco_teach.gui.fit import place
+    # The offscreen platform has one 800x600 screen: Group 1's window fits it (Group 2's needs 1024 px).
+    fake = FakeTeachClient(participant="P07", group=1)
+    fake.start_session()
+    w = ParticipantWindow(fake, 1, settings=settings)
+    qtbot.addWidget(w)
+    screen = QApplication.screens()[0]
+    place(w, 0, fullscreen=True, fit=w.fit_to)
+    qtbot.waitExposed(w)
+    assert w.isFullScreen() and w.windowHandle().screen() is screen
+    assert w.size() == screen.geometry().size()
+    assert layout_problems(w, scroll_ok=screen.geometry().height() < 700, must_see=[w.submit]) == []
+    with pytest.raises(ValueError, match="there is no screen 7"):
+        place(w, 7)

@@ -83,3 +83,23 @@ def test_check_start_says_why(tmp_path):
     (tmp_path / "P12.jsonl").write_text("not json\n{}\n")
     assert check_start(tmp_path, "P12", 2).code == "unreadable"
     assert check_start(tmp_path, "P 12", 2).code == "bad_id"
+
+
+def test_start_study_prints_the_launch_command(tmp_path, monkeypatch, capsys, qapp):
+    from jaco_teach.nodes import start_study
+
+    def exec_(self):
+        self.pid.setText("P21")
+        self.group.setCurrentIndex(1)
+        self.arm.setCurrentIndex(1)
+        return self.Accepted if self.validate() else self.Rejected
+    monkeypatch.setattr(StartDialog, "exec_", exec_)
+    assert start_study.main(["--journal-dir", str(tmp_path), "--dry-run"]) == 0
+    out = capsys.readouterr().out.strip()
+    assert out.startswith("roslaunch jaco_teach study.launch participant:=P21 group:=2 lang:=de sim:=true")
+    assert out.endswith(f"journal_dir:={tmp_path}")
+
+    def cancel(self):
+        return self.Rejected
+    monkeypatch.setattr(StartDialog, "exec_", cancel)
+    assert start_study.main(["--journal-dir", str(tmp_path), "--dry-run"]) == 1

@@ -13,7 +13,7 @@ from __future__ import annotations
 from typing import Callable, List, Optional, Sequence, Tuple
 
 from PyQt5.QtCore import QPoint, QRect, QSize
-from PyQt5.QtWidgets import (QAbstractButton, QAbstractScrollArea, QApplication, QComboBox, QLabel, QLineEdit,
+from PyQt5.QtWidgets import (QAbstractButton, QAbstractScrollArea, QApplication, QComboBox, QLabel, QLayout, QLineEdit,
                              QPlainTextEdit, QProgressBar, QScrollArea, QSlider, QTableWidget, QWidget)
 
 SCALES: Sequence[float] = (1.0, 0.92, 0.85, 0.78, 0.72, 0.66, 0.6)
@@ -123,13 +123,23 @@ def fit_scale(apply: Callable[[float], None], widget: QWidget, size: QSize,
     has no layout problems (``ok()``, default: :func:`layout_problems` finds none); the smallest when
     none does. Returns the scale applied; ``widget`` is left at ``size``."""
     ok = ok or (lambda: not layout_problems(widget))
-    widget.resize(size)
+    # While scales are tried the window must not grow to a scale's minimum size (that would also take
+    # a full-screen window out of full screen); afterwards the minimum is the chosen scale's.
+    lay = widget.layout()
+    if lay is not None:
+        lay.setSizeConstraint(QLayout.SetNoConstraint)
+    widget.setMinimumSize(0, 0)
+    if widget.size() != size:
+        widget.resize(size)
+    chosen = scales[-1]
     for s in scales:
         apply(s)
         settle(widget)
         if ok():
-            return s
-    return s
+            chosen = s
+            break
+    widget.setMinimumSize(widget.minimumSizeHint().boundedTo(size))
+    return chosen
 
 
 def place(widget: QWidget, screen: Optional[int] = None, fullscreen: bool = False,
@@ -157,11 +167,10 @@ def place(widget: QWidget, screen: Optional[int] = None, fullscreen: bool = Fals
     if widget.windowHandle() is not None:
         widget.windowHandle().setScreen(target)
     widget.move(area.topLeft())
-    if fullscreen:
-        widget.showFullScreen()
-    else:
-        widget.resize(want)
-        widget.show()
+    widget.resize(want)
+    widget.show()
     if fit is not None:
         settle(widget)
-        fit(widget.size() if fullscreen else want)
+        fit(want)
+    if fullscreen:
+        widget.showFullScreen()      # last: scaling a full-screen window could take it out of full screen

@@ -88,7 +88,7 @@ def render(out_dir: Path, sizes: Tuple[Tuple[int, int], ...] = SIZES,
     written: List[Path] = []
     overview: Dict[str, str] = {}
 
-    def shoot(widget, path: Path, scroll_ok: bool = False, must_see=()) -> None:
+    def shoot(widget, path: Path, scroll_ok: bool = False, must_see=(), scale: float = 1.0) -> None:
         app.processEvents()
         found = layout_problems(widget, scroll_ok=scroll_ok, must_see=must_see)
         if found:
@@ -96,7 +96,7 @@ def render(out_dir: Path, sizes: Tuple[Tuple[int, int], ...] = SIZES,
         widget.grab().save(str(path))
         written.append(path)
         if progress is not None:
-            progress(str(path))
+            progress(f"{path} (text scale {scale:g})")
 
     for lang in ("de", "en"):
         set_language(app, lang)
@@ -109,11 +109,11 @@ def render(out_dir: Path, sizes: Tuple[Tuple[int, int], ...] = SIZES,
                     fake.start_session()
                     w = ParticipantWindow(fake, group)
                     w.show()
-                    w.fit_to(size)
+                    scale = w.fit_to(size)
                     _participant_state(fake, w, state, group)
                     path = states_dir / f"participant_g{group}_{lang}_{tag}_{state}.png"
-                    shoot(w, path)
-                    if (wd, ht) == (1366, 768) and state in ("feedback", "playing"):
+                    shoot(w, path, scroll_ok=ht < 700, must_see=[w.submit], scale=scale)
+                    if (wd, ht) == (1366, 768) and state in ("feedback", "playing") and out_dir is not None:
                         overview[str(path)] = (f"participant_g{group}_{lang}.png" if state == "feedback"
                                                else f"participant_g{group}_{lang}_playing.png")
                     w.close()
@@ -126,11 +126,11 @@ def render(out_dir: Path, sizes: Tuple[Tuple[int, int], ...] = SIZES,
                            journal_path="/home/lab/.ros/jaco_teach/journals/P07.jsonl")
             p = ExperimenterPanel(fake, confirm=lambda q: False)
             p.show()
-            p.fit_to(size)
+            scale = p.fit_to(size)
             p.select_past(5, 1)
             p._log(p.tr("{call}: {message}").format(call=p.tr("Start"), message=p.tr("Sitzung gestartet")))
             path = states_dir / f"experimenter_{lang}_{tag}.png"
-            shoot(p, path, scroll_ok=True, must_see=[p.estop, p.start, p.pause, p.stop, *p.hit_buttons])
+            shoot(p, path, scroll_ok=True, must_see=[p.estop, p.start, p.pause, p.stop, *p.hit_buttons], scale=scale)
             if (wd, ht) == (1366, 768):
                 overview[str(path)] = f"experimenter_{lang}.png"
             p.close()
@@ -148,9 +148,19 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=package_path("docs", "screenshots"),
                     help="folder for the PNGs (default: docs/screenshots in the package)")
+    ap.add_argument("--size", action="append", default=None, metavar="WxH",
+                    help="screen size to fit (repeatable; default 1366x768 and 1920x1080)")
     args = ap.parse_args(argv)
+    sizes = SIZES
+    if args.size:
+        try:
+            sizes = tuple(tuple(int(v) for v in s.lower().split("x")) for s in args.size)
+            if any(len(s) != 2 or min(s) < 200 for s in sizes):
+                raise ValueError
+        except ValueError:
+            ap.error(f"--size must be WIDTHxHEIGHT in px (at least 200 each), got {args.size}")
     try:
-        render(args.out, progress=print)
+        render(args.out, sizes=sizes, progress=print)
     except LayoutError as exc:
         print(f"gui_screenshots: {exc}", file=sys.stderr)
         return 1
