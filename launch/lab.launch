@@ -23,6 +23,7 @@
   <arg name="fullscreen" default="false" doc="true = the participant window full screen (kiosk) on its screen"/>
   <arg name="gui" default="true" doc="open the participant window and the experimenter panel"/>
   <arg name="export_on_finish" default="true" doc="write the bag and CSV beside the journal when the session ends"/>
+  <arg name="rviz" default="false" doc="also open RViz with the session's markers (launch/rviz.launch; needs a display)"/>
 
   <include file="$(find jaco_teach)/launch/driver.launch">
     <arg name="link" value="$(arg link)"/>
@@ -57,5 +58,9 @@
     <arg name="participant_screen" value="$(arg participant_screen)"/>
     <arg name="experimenter_screen" value="$(arg experimenter_screen)"/>
     <arg name="fullscreen" value="$(arg fullscreen)"/>
+  </include>
+  <include if="$(arg rviz)" file="$(find jaco_teach)/launch/rviz.launch">
+    <arg name="learner_config" value="$(arg learner_config)"/>
+    <arg name="lang" value="$(arg lang)"/>
   </include>
 </launch>

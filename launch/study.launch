@@ -21,6 +21,7 @@
   <arg name="experimenter_screen" default="-1" doc="screen number of the experimenter panel; -1 = the primary"/>
   <arg name="fullscreen" default="false" doc="true = the participant window full screen (kiosk) on its screen"/>
   <arg name="gui" default="true" doc="open the participant window and the experimenter panel"/>
+  <arg name="rviz" default="false" doc="also open RViz with the session's markers (launch/rviz.launch; needs a display)"/>
 
   <group if="$(arg sim)">
     <include file="$(find jaco_teach)/launch/sim.launch">
@@ -35,6 +36,7 @@
       <arg name="participant_screen" value="$(arg participant_screen)"/>
       <arg name="experimenter_screen" value="$(arg experimenter_screen)"/>
       <arg name="fullscreen" value="$(arg fullscreen)"/>
+      <arg name="rviz" value="$(arg rviz)"/>
     </include>
   </group>
   <group unless="$(arg sim)">
@@ -56,6 +58,7 @@
       <arg name="participant_screen" value="$(arg participant_screen)"/>
       <arg name="experimenter_screen" value="$(arg experimenter_screen)"/>
       <arg name="fullscreen" value="$(arg fullscreen)"/>
+      <arg name="rviz" value="$(arg rviz)"/>
     </include>
   </group>
 </launch>

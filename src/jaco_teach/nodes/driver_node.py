@@ -6,7 +6,7 @@ executing), ``~result`` (DriverResult, latched).
 Services: ``~execute`` (DriverExecute; ``wait`` blocks until done), ``~cancel`` (DriverCancel),
 ``~home``, ``~stop``, ``~start_demonstration``, ``~clear_fault`` (std_srvs/Trigger),
 ``~stop_demonstration`` (DemoStop, returns the recording), ``~set_gravity_scale`` (DriverSetGravityScale).
-With ``~link: fake`` the fake arm runs in this process on a python-can virtual bus, in lockstep with the
+With ``~link: fake`` the fake arm runs in this process on an in-process CAN bus, in lockstep with the
 driver on one simulated clock that this node publishes on ``/clock`` (run every node with
 ``use_sim_time``; ``~real_time`` paces it against the wall clock), and adds ``~fake_arm/state``
 (DriverFakeArmState), ``~fake_arm/inject`` (DriverFakeArmFault) and ``~sim/advance`` (DriverSimAdvance:
@@ -78,7 +78,8 @@ def result_to_msg(goal_id: int, res: ExecutionResult) -> DriverResult:
     return DriverResult(goal_id=goal_id, ok=res.ok, cancelled=res.cancelled, message=res.error,
                         max_tracking_error=res.max_tracking_error, held_back=res.held_back,
                         time_from_start=list(map(float, res.t)),
-                        positions=list(map(float, np.ravel(res.q))), commanded=list(map(float, np.ravel(res.q_cmd))))
+                        positions=list(map(float, np.ravel(res.q))), commanded=list(map(float, np.ravel(res.q_cmd))),
+                        true_positions=[] if res.q_true is None else list(map(float, np.ravel(res.q_true))))
 
 
 class DriverNode:
@@ -245,6 +246,8 @@ class DriverNode:
                 self._goal = gid
             try:
                 res = self.driver.execute((t, q, qd), on_progress=progress, approach=req.approach)
+                if self.sim is not None and len(res.t):
+                    res.q_true = self.sim.true_positions(res.t_start + np.asarray(res.t))
                 outcome["result"] = res
                 self.result_pub.publish(result_to_msg(gid, res))
             except (DriverError, TrajectoryError) as exc:

@@ -734,7 +734,9 @@ class Session:
             t1 = self._clock()
             outcome = None
             if res.ok and self.judge is not None:
-                outcome = self.judge(res.t, res.q)
+                # a simulation judges where the arm truly was (Followed.q_true), where it can tell
+                q_seen = res.q_true if res.q_true is not None and len(res.q_true) == len(res.q) else res.q
+                outcome = self.judge(res.t, q_seen)
             with self._lock:
                 stale = gen != self._gen
                 # speed: the factor asked for; applied_speed: the one the movement ran at (lower where the
