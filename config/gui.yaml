@@ -4,7 +4,10 @@
 font_pt: 20            # [pt] body text, buttons, slider labels
 heading_pt: 28         # [pt] "Bewegung 1", "Durchgang k von 40"
 button_min_height: 64  # [px] every push button and toggle (large targets, also for touch screens)
-window_width: 1400     # [px] initial size of the participant window
+# [px] size of a window that is not full screen (clipped to its screen's free area). On any screen the
+# text is scaled down (to 0.6 at most) until the window fits without overlapping or cut controls
+# (gui/fit.py); full screen (gui.launch fullscreen:=true) uses the whole screen.
+window_width: 1400
 window_height: 900     # [px]
 
 # Speed slider: the range comes from the teach node (SessionState speed_min..speed_max, the
