@@ -236,3 +236,27 @@ def test_feedback_and_replay_name_their_pair(tmp_path):
     assert s.replay(1, pair_id=st.pair_id).ok
     s.close()
     assert [e["type"] for e in read_events(s.journal.path)].count("feedback") == 1
+
+
+def test_marks_of_a_replaced_pair_do_not_carry_over(tmp_path):
+    """A demonstration replaces the trial's pair: its movements must be shown (and marked) again."""
+    import numpy as np
+    rec = (np.linspace(0.0, 2.0, 21), np.zeros((21, 6)))
+    s = Session(SessionConfig(participant="P04", group=Group(2), n_trials=3, seed=5, submit_waits_for_marks=True),
+                FakeLearnerFactory(), KinematicArm(demo_recording=rec), Journal(tmp_path / "P04.jsonl"))
+    s.start_session()
+    s.wait_for(AWAIT, 10)
+    assert s.mark_hit(1, True).ok and s.mark_hit(2, True).ok
+    assert s.start_demonstration().ok
+    assert s.stop_demonstration().ok
+    st = s.wait_for(AWAIT, 10)
+    assert st.trial == 1 and st.marks == ((None, None),) and st.marks_missing == (1, 2)
+    assert not s.submit_feedback("none").ok               # the new pair's marks are not in yet
+    assert s.mark_hit(1, False).ok and s.mark_hit(2, False).ok
+    assert s.submit_feedback("none").ok
+    s.close()
+    rec_ = read_journal(s.journal.path.read_text())
+    assert rec_.participant.hits[0].tolist() == [False, False] and rec_.participant.marked[0].all()
+    s2 = make(tmp_path, participant="P04", waits=True)     # resume: the same marks in force
+    assert s2.state().marks[0] == (False, False)
+    s2.close()

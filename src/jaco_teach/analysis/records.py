@@ -7,7 +7,8 @@ Counting rules (docs/analysis.md states them for the report's reader):
   ``m = 2 (trial - 1) + movement``, 1..2T for T trials (T = 40: 1..80). Trial index 1..T.
 - A movement is a hit when the last ``hit_mark`` for (trial, movement) says so, or a later
   ``hit_correction`` of that trial's movement (``of_trial``; the experimenter corrected a past trial,
-  the original stays in the journal); an unmarked movement is a miss and is counted in the data-quality table. A journal
+  the original stays in the journal); marks made before a pair replaced the trial's pair (a
+  demonstration, a loaded fallback) are about the old pair and do not count; an unmarked movement is a miss and is counted in the data-quality table. A journal
   with no ``hit_mark`` at all falls back to the ``outcome`` of its non-replay ``execution`` events.
 - First hit: the index of the first hit movement (per movement) or trial with a hit (per trial). A
   participant who never hits is coded one past the last index: 2T + 1 per movement (81), T + 1 per
@@ -223,7 +224,12 @@ def read_journal(text: str, path: str = "<journal>", *, initial_exploration: int
             usage["demonstration"][trial_of(ln, True)] += 1
         elif typ == "pair_proposed":
             if ln.trial >= 1:
-                r = row(trial_of(ln))
+                k = trial_of(ln)
+                # a pair replaced within its trial (demonstration, fallback): the marks so far were
+                # about the pair it replaced
+                hits[k], marked[k], mark_distance[k] = False, False, np.nan
+                mark_source[k] = ["", ""]
+                r = row(k)
                 r["exploration"] = explo
                 r["pair_id"] = ev.get("pair_id")
                 if math.isnan(r["t_shown"]):

@@ -177,6 +177,8 @@ def trial_rows(events: List[dict]) -> List[dict]:
             row[key] = row[key] or 0
         if e["type"] == "pair_proposed":
             row["pair_id"] = e["pair_id"]
+            for key in ("hit_1", "hit_2", "hit_source_1", "hit_source_2", "distance_1", "distance_2"):
+                row[key] = ""            # marks of a pair this one replaced within the trial do not count
             # the settings the evaluated pair was drawn and shown with (a later change acts on the next)
             row["exploration"] = exploration if exploration is not None else ""
             row["speed"] = speed if speed is not None else ""

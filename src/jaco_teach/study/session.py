@@ -668,6 +668,9 @@ class Session:
                 self._pair = pair
                 if self._trial == 0 or self._completed_in_trial():
                     self._trial += 1
+                for m in (1, 2):         # a pair replaced within its trial: its marks were about the old one
+                    self._ran.pop((self._trial, m), None)
+                    self._hits.pop((self._trial, m), None)
                 self._outcomes = [None, None]
                 self._speed_note = "; ".join(f"movement {k + 1}: {tr.note}" for k, tr in
                                              enumerate(pair.trajectories) if getattr(tr, "note", ""))
