@@ -536,7 +536,9 @@ class FakeTeachClient(TeachClient):
                 pref, g, c, s = check_feedback(preference, guidance, correction, save_fallback)
             except ArgumentError as exc:
                 return self._refused(Reply.refuse(str(exc)))
-            r = self._guard("feedback") or self._stale("submit_feedback", pair_id)
+            r = self._guard("feedback")
+            if r is None:             # (a refusal is a falsy Reply: no "or" here)
+                r = self._stale("submit_feedback", pair_id)
             for name, flags in (("guidance", g), ("correction", c), ("save_fallback", s)):
                 if r is None and any(flags):
                     r = self._guard(name)
@@ -564,7 +566,9 @@ class FakeTeachClient(TeachClient):
                 m = check_movement(movement)
             except ArgumentError as exc:
                 return self._refused(Reply.refuse(str(exc)))
-            r = self._guard("replay") or self._stale("replay", pair_id)
+            r = self._guard("replay")
+            if r is None:             # (a refusal is a falsy Reply: no "or" here)
+                r = self._stale("replay", pair_id)
             if r is not None:
                 return self._refused(r)
             return self._done(f"replaying movement {m}")
