@@ -36,9 +36,12 @@ def ok_button(d):
 
 @pytest.mark.parametrize("pid", ["", "-rf", "P07\n", "P07 ", "P\u0660\u0667", "Pö7", "a/b", "x" * 33])
 def test_ids_against_the_rule_cannot_start(dialog, pid):
+    from jaco_teach.gui.fit import layout_problems, settle
     dialog.pid.setText(pid)
     assert not ok_button(dialog).isEnabled()
     assert dialog.status.isVisible() and dialog.status.text()
+    settle(dialog)
+    assert layout_problems(dialog) == []          # the longer message makes the dialog taller, not squeezed
 
 
 def test_a_new_id_starts_with_what_was_chosen(dialog):

@@ -186,6 +186,9 @@ class StartDialog(QDialog):
         self.group.setEnabled(not resume)
         ok = not error and c is not None and c.ok
         self.buttons.button(QDialogButtonBox.Ok).setEnabled(ok)
+        # a longer or shorter message: the dialog takes the height it needs (never squeezes the form)
+        self.layout().activate()
+        self.resize(self.width(), max(self.height(), self.layout().totalHeightForWidth(self.width())))
         return ok
 
     def accept(self) -> None:  # noqa: D102 (Qt)
