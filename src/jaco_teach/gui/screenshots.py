@@ -5,7 +5,8 @@ Rendered offscreen from the real widgets against the in-process fake teach clien
 to the screen size as ``gui.app`` fits it (``fit_to``). Every picture is checked with
 ``gui.fit.layout_problems`` before it is written; a picture with overlapping or cut controls is an
 error, not a file. ``scripts/gui_screenshots [--out DIR]`` writes them (default ``docs/screenshots/``):
-``states/participant_g{1,2}_{de,en}_{WxH}_{state}.png``, ``states/experimenter_{de,en}_{WxH}.png``, and
+``states/participant_g{1,2}_{de,en}_{WxH}_{state}.png``, ``states/experimenter_{de,en}_{WxH}.png``,
+``states/start_dialog_{de,en}.png`` and
 the overview pictures the README shows (``participant_g{1,2}_{de,en}.png``, ``..._playing.png``,
 ``experimenter_{de,en}.png``, at 1366x768).
 """
@@ -14,6 +15,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import tempfile
 from pathlib import Path
 from typing import Callable, Dict, List, Optional, Tuple
 
@@ -79,8 +81,9 @@ def render(out_dir: Path, sizes: Tuple[Tuple[int, int], ...] = SIZES,
 
     from .app import application, set_language
     from .experimenter import ExperimenterPanel
-    from .fit import layout_problems
+    from .fit import layout_problems, settle
     from .participant import ParticipantWindow
+    from .start_dialog import StartDialog
 
     app = application()
     states_dir = out_dir / "states"
@@ -113,7 +116,7 @@ def render(out_dir: Path, sizes: Tuple[Tuple[int, int], ...] = SIZES,
                     _participant_state(fake, w, state, group)
                     path = states_dir / f"participant_g{group}_{lang}_{tag}_{state}.png"
                     shoot(w, path, scroll_ok=ht < 700, must_see=[w.submit], scale=scale)
-                    if (wd, ht) == (1366, 768) and state in ("feedback", "playing") and out_dir is not None:
+                    if (wd, ht) == (1366, 768) and state in ("feedback", "playing"):
                         overview[str(path)] = (f"participant_g{group}_{lang}.png" if state == "feedback"
                                                else f"participant_g{group}_{lang}_playing.png")
                     w.close()
@@ -134,6 +137,13 @@ def render(out_dir: Path, sizes: Tuple[Tuple[int, int], ...] = SIZES,
             if (wd, ht) == (1366, 768):
                 overview[str(path)] = f"experimenter_{lang}.png"
             p.close()
+        # the start dialog, with an id that breaks the rule (the message says why)
+        d = StartDialog(tempfile.mkdtemp(prefix="jaco_teach_shots_"))
+        d.pid.setText("P07 ")
+        d.show()
+        settle(d)
+        shoot(d, states_dir / f"start_dialog_{lang}.png")
+        d.close()
     for src, name in overview.items():
         dst = out_dir / name
         dst.write_bytes(Path(src).read_bytes())
