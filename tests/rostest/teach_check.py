@@ -139,20 +139,23 @@ class BadCalls(TeachCase):
         n = len(self.events())
         S = srv
         bad = [
-            self.call("submit_feedback", S.SubmitFeedback, "maybe", [], [], []),
-            self.call("submit_feedback", S.SubmitFeedback, "", [], [], []),
-            self.call("submit_feedback", S.SubmitFeedback, "first", [True], [], []),
-            self.call("submit_feedback", S.SubmitFeedback, "first", [True, False, True], [], []),
-            self.call("submit_feedback", S.SubmitFeedback, "second", [True, False], [], []),
-            self.call("replay", S.Replay, 3),
-            self.call("replay", S.Replay, -1),
+            self.call("submit_feedback", S.SubmitFeedback, "maybe", [], [], [], -1),
+            self.call("submit_feedback", S.SubmitFeedback, "", [], [], [], -1),
+            self.call("submit_feedback", S.SubmitFeedback, "first", [True], [], [], -1),
+            self.call("submit_feedback", S.SubmitFeedback, "first", [True, False, True], [], [], -1),
+            self.call("submit_feedback", S.SubmitFeedback, "second", [True, False], [], [], -1),
+            self.call("submit_feedback", S.SubmitFeedback, "first", [], [], [], 999),   # another pair
+            self.call("replay", S.Replay, 3, -1),
+            self.call("replay", S.Replay, -1, -1),
+            self.call("replay", S.Replay, 1, 999),
             self.call("set_speed", S.SetSpeed, float("nan")),
             self.call("set_speed", S.SetSpeed, float("inf")),
             self.call("set_speed", S.SetSpeed, 100.0),
             self.call("set_speed", S.SetSpeed, -1.0),
             self.call("set_exploration", S.SetExploration, 5),
             self.call("set_exploration", S.SetExploration, -3),
-            self.call("mark_hit", S.MarkHit, 7, True),
+            self.call("mark_hit", S.MarkHit, 7, True, 0),
+            self.call("mark_hit", S.MarkHit, 1, True, 999),     # a trial that has not started
             self.call("record_control", S.RecordControl, "self_destruct", "1"),
             self.call("load_fallback", S.TeachCommand),
             self.call("stop_demonstration", S.TeachCommand),
@@ -179,7 +182,7 @@ class Rapid(TeachCase):
         proxy = rospy.ServiceProxy("/teach/submit_feedback", srv.SubmitFeedback, persistent=True)
         accepted = 0
         for i in range(1000):
-            resp = proxy(["first", "second", "both", "none"][i % 4], [], [], [])
+            resp = proxy(["first", "second", "both", "none"][i % 4], [], [], [], -1)
             accepted += resp.ok
         proxy.close()
         self.assertGreaterEqual(accepted, 1)

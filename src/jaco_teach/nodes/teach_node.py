@@ -10,7 +10,9 @@ Parameters (defaults from config/study.yaml): ~participant (required), ~group (1
 ~n_trials, ~seed (-1 = from the participant id), ~journal_dir, ~arm (sim|can|driver|kinematic),
 ~can_interface, ~can_channel (arm can),
 ~kinematic_time_scale, ~driver_ns, ~judge (sim|none), ~learner (real|fake; fake only for tests),
-~real_time (arm sim: pace the simulation at wall-clock speed, for a person at the GUI).
+~real_time (arm sim: pace the simulation at wall-clock speed, for a person at the GUI),
+~submit_waits_for_marks (auto|true|false: submit_feedback refused until both movements of the trial are
+marked; auto = when ~judge is none).
 On start it resumes the participant's journal if there is one.
 
 Time: with ``~arm: sim`` the fake arm, the driver and the session run in lockstep on one simulated clock
@@ -35,7 +37,7 @@ from jaco_teach.study.interface import Group, Phase, Reply
 from jaco_teach.study.journal import Journal, journal_path
 from jaco_teach.study.ros_client import outcome_to_msg, state_to_msg
 from jaco_teach.study.session import Session, SessionConfig
-from jaco_teach.study.settings import load_study_settings
+from jaco_teach.study.settings import load_study_settings, submit_waits
 
 
 def _log(level: str, text: str) -> None:
@@ -154,6 +156,9 @@ def build_session(settings: Any) -> Session:
     cfg = SessionConfig(participant=participant, group=group, n_trials=n_trials, lang=lang,
                         seed=None if seed < 0 else seed, speed_min=speed_lo, speed_max=speed_hi,
                         arm_recovery_timeout=float(_param("arm_recovery_timeout", settings.arm_recovery_timeout)),
+                        submit_waits_for_marks=submit_waits(str(_param("submit_waits_for_marks",
+                                                                       settings.submit_waits_for_marks)).lower(),
+                                                            judge is not None),
                         extra={"arm": _param("arm", settings.arm), "judge": judge is not None,
                                "learner": learner_kind})
     journal = Journal(journal_path(jdir, participant), clock=clock)
@@ -177,12 +182,12 @@ class TeachNode:
         self._services = [
             self._serve("submit_feedback", srv.SubmitFeedback,
                         lambda r: s.submit_feedback(r.preference, _flags(r.guidance), _flags(r.correction),
-                                                    _flags(r.save_fallback))),
-            self._serve("replay", srv.Replay, lambda r: s.replay(r.movement)),
+                                                    _flags(r.save_fallback), r.pair_id)),
+            self._serve("replay", srv.Replay, lambda r: s.replay(r.movement, r.pair_id)),
             self._serve("set_exploration", srv.SetExploration, lambda r: s.set_exploration(r.level)),
             self._serve("set_speed", srv.SetSpeed, lambda r: s.set_speed(r.factor),
                         extra=lambda resp: setattr(resp, "applied", s.state().speed)),
-            self._serve("mark_hit", srv.MarkHit, lambda r: s.mark_hit(r.movement, r.hit)),
+            self._serve("mark_hit", srv.MarkHit, lambda r: s.mark_hit(r.movement, r.hit, r.trial)),
             self._serve("record_control", srv.RecordControl, lambda r: s.record_control(r.name, _json(r.value))),
         ]
         for name in ("start_demonstration", "stop_demonstration", "load_fallback", "start_session",
