@@ -12,6 +12,16 @@ session:
   # (~/.ros by default). (param ~journal_dir)
   journal_dir: jaco_teach/journals
   export_on_finish: true        # write <participant>.bag and .csv beside the journal when finished
+  # The journal holds every event; a learner_state snapshot (the learner's whole state, every kept
+  # sample in it) only shortens a resume, which replays the learner's events since the last one
+  # (docs/journal.md). Snapshots are written off the feedback reply, by the session's worker.
+  # [feedbacks] at least this many between two snapshots: a resume replays at most about this many
+  # trials early in a session ...
+  snapshot_every: 10
+  # [-] ... and at least this share of the feedbacks the previous snapshot included, so snapshots
+  # thin out as they grow and the journal stays linear in the trials (replay then reaches up to this
+  # share of the session); 0 = every snapshot_every feedbacks (the journal then grows quadratically)
+  snapshot_growth: 0.25
   # [s] after a movement the arm could not complete (lost feedback, tracking stop, fault) the session
   # offers resume only once the driver reports the arm back, or after this long with a message saying
   # it did not come back (param ~arm_recovery_timeout)

@@ -39,7 +39,8 @@ JOURNALS = {
                         2, "4300 digits"),
     "not_an_object": (_start() + "\n[1, 2, 3]\n", 2, "must be a JSON object"),
     "nan_time": (_start() + "\n" + _second().replace('"t": 2.0', '"t": NaN') + "\n", 2, "'t' must be number"),
-    "nul_bytes": (_start() + "\n\x00\x00\x00\n", 2, "not valid JSON"),
+    # NULs at the very end are a crash's unacknowledged tail (dropped with a note); inside, damage
+    "nul_bytes": (_start() + "\n\x00\x00\x00\n" + _second() + "\n", 2, "not valid JSON"),
     "huge_value_in_error": (_start() + "\n" + _second(trial="x" * 100_000) + "\n", 2, "must be int"),
 }
 

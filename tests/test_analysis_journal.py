@@ -91,7 +91,7 @@ def test_invalid_json_names_line_and_column():
 
 
 @pytest.mark.parametrize("patch, key, message", [
-    ({"v": 2}, "v", "version"),
+    ({"v": 3}, "v", "version"),
     ({"seq": 5}, "seq", "seq 5 where 1"),
     ({"type": "banana"}, "type", "must be one of"),
     ({"trial": -1}, "trial", "out of range"),

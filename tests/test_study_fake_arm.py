@@ -45,7 +45,8 @@ def test_one_trial_with_demonstration_on_the_fake_arm(tmp_path):
     finally:
         rig.close()
     types = [e["type"] for e in read_events(tmp_path / "FA01.jsonl")]
-    assert types[-1] == "session_finished" and types.count("feedback") == 1
+    # the last learner snapshot follows the end, off the feedback's reply
+    assert types[-2:] == ["session_finished", "learner_state"] and types.count("feedback") == 1
 
 
 def _silence_mid_movement(rig, s):

@@ -19,7 +19,7 @@ def test_append_format_and_round_trip(tmp_path):
     j.close()
     lines = (tmp_path / "P1.jsonl").read_text().splitlines()
     first = json.loads(lines[0])
-    assert first == {"v": 1, "seq": 0, "t": 10.0, "type": "session_started", "trial": 0,
+    assert first == {"v": 2, "seq": 0, "t": 10.0, "type": "session_started", "trial": 0,
                      "participant": "P1", "group": 2, "lang": "de", "trials": 40, "config": {}}
     ev = read_events(tmp_path / "P1.jsonl")
     assert ev[1]["weights"] == [[0.0, 1.0], [2.0, 3.0]]
@@ -46,7 +46,9 @@ def test_torn_tail_is_dropped_and_cut(tmp_path):
 
 @pytest.mark.parametrize("content, match", [
     (b'{"v":1,"seq":0,"t":1,"type":"session_started","trial":0}\nnot json\n{"v":1}\n', "not a JSON object"),
-    (b'{"v":2,"seq":0,"t":1,"type":"session_started","trial":0}\n', "version"),
+    (b'{"v":3,"seq":0,"t":1,"type":"session_started","trial":0}\n', "version"),
+    (b'{"v":2,"seq":0,"t":1,"type":"session_started","trial":0}\n{"v":1,"seq":1,"t":1,"type":"control","trial":0}\n',
+     "version 1 after"),
     (b'{"v":1,"seq":1,"t":1,"type":"session_started","trial":0}\n', "seq"),
     (b'{"v":1,"seq":0,"t":1,"type":"party","trial":0}\n', "unknown event type"),
 ])

@@ -47,11 +47,12 @@ def test_five_trials_end_to_end(tmp_path):
         assert s.submit_feedback(["first", "second", "both", "none", "first"][k]).ok
     st = s.wait_for(DONE, 10)
     assert st.trial == 5
+    assert s.wait_journal_idle(10)
     types = [e["type"] for e in read_events(s.journal.path)]
-    assert types[0] == "session_started" and types[-1] == "session_finished"
+    assert types[0] == "session_started" and types[-2:] == ["session_finished", "learner_state"]
     assert types.count("pair_proposed") == 5 and types.count("feedback") == 5
     assert types.count("execution") == 10 and types.count("hit_mark") == 10
-    assert types.count("learner_state") == 6          # initial + one per update
+    assert types.count("learner_state") == 2          # initial + at the end (one every 10 trials)
     # every execution belongs to the trial of the pair before it
     ev = read_events(s.journal.path)
     for e in ev:

@@ -196,7 +196,11 @@ class Rapid(TeachCase):
             elif e["type"] == "feedback":
                 self.assertEqual(e["pair_id"], last_pair)
                 last_pair = None          # answered once only
-        self.assertEqual(sum(e["type"] == "learner_state" for e in ev), accepted + 1)
+        # snapshots: the first before trial 1, later ones off the reply path, each standing for a point
+        # before it (docs/journal.md)
+        snaps = [e for e in ev if e["type"] == "learner_state"]
+        self.assertEqual(snaps[0]["trial"], 0)
+        self.assertTrue(all(-1 <= e["after_seq"] < e["seq"] for e in snaps))
 
 
 class Resume(TeachCase):
@@ -252,17 +256,22 @@ class Resume(TeachCase):
         ev = self.events()
         self.assertEqual([e["seq"] for e in ev], list(range(len(ev))))
         self.assertEqual(sum(e["type"] == "feedback" for e in ev), 5)
-        # Same learner state, bit for bit: replay the same participant on a ROS-free session with the
-        # same seed and compare every learner_state after an update.
+        # Same learner state, bit for bit: the same participant on a ROS-free session with the same
+        # seed gives the states after each update; the interrupted journal re-derives them (each
+        # proposal checked against its journaled weights) and ends with the same final snapshot.
+        from jaco_teach.study.ports import RealLearnerFactory
+        from jaco_teach.study.resume import states_after_feedback
         ref = reference_states(ev[0], 5)
-        got = [e["state"] for e in ev if e["type"] == "learner_state"]
+        got = states_after_feedback(ev, RealLearnerFactory())
         self.assertEqual(len(got), len(ref))
         for i, (a, b) in enumerate(zip(got, ref)):
-            self.assertEqual(a, b, f"learner state {i} differs after resume")
+            self.assertEqual(a, b, f"learner state after feedback {i + 1} differs after resume")
+        self.assertEqual([e for e in ev if e["type"] == "learner_state"][-1]["state"], ref[-1])
 
 
 def reference_states(started: dict, n_trials: int):
-    """learner_state JSON strings of an uninterrupted ROS-free session with the same participant."""
+    """The learner's JSON after each feedback of an uninterrupted ROS-free session with the same
+    participant."""
     import tempfile
     from jaco_teach.study.interface import Group
     from jaco_teach.study.journal import Journal
@@ -272,6 +281,7 @@ def reference_states(started: dict, n_trials: int):
     cfg = SessionConfig(participant=started["participant"], group=Group(started["group"]), n_trials=n_trials,
                         seed=started["config"]["seed"])
     s = CoreSession(cfg, RealLearnerFactory(), KinematicArm(), Journal(Path(d) / "ref.jsonl"))
+    states = []
     s.start_session()
     for k in range(n_trials):
         s.wait_for(AWAIT, 60)
@@ -280,9 +290,10 @@ def reference_states(started: dict, n_trials: int):
             s.set_speed(1.25)
         pref, guid = plan(k)
         assert s.submit_feedback(pref, guidance=guid).ok
+        states.append(s.learner.to_json())
     s.wait_for(DONE, 60)
     s.close()
-    return [e["state"] for e in read_events(Path(d) / "ref.jsonl") if e["type"] == "learner_state"]
+    return states
 
 
 SCENARIOS = {"session": Session, "bad_calls": BadCalls, "rapid": Rapid, "resume": Resume}

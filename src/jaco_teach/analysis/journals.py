@@ -20,7 +20,9 @@ from typing import List, Sequence, Tuple
 __all__ = ["JOURNAL_VERSION", "EVENT_TYPES", "MAX_TRIALS", "JournalError", "Line", "parse_lines",
            "read_journal_text"]
 
-JOURNAL_VERSION = 1
+JOURNAL_VERSION = 2
+READABLE_VERSIONS = (1, 2)
+"""Versions read (docs/journal.md); the envelope and the fields used here are the same in both."""
 
 EVENT_TYPES = ("session_started", "pair_proposed", "execution", "control", "feedback", "hit_mark",
                "demonstration", "learner_state", "session_paused", "session_resumed", "session_finished", "arm_status")
@@ -127,35 +129,50 @@ def _decode(raw: str, path: str, lineno: int) -> object:
 
 
 def parse_lines(text: str, path: str) -> Tuple[List[Line], List[str]]:
-    """Split a journal's text into checked :class:`Line` objects (envelope fields validated: ``v`` =
-    1, ``seq`` counting from 0 without gaps, ``t`` a finite number, ``type`` known, ``trial`` >= 0).
+    """Split a journal's text into checked :class:`Line` objects (envelope fields validated: ``v`` in
+    1, 2 and never lower than the line before, ``seq`` counting from 0 without gaps, ``t`` a finite
+    number, ``type`` known, ``trial`` >= 0).
 
-    Returns (lines, notes); a torn last line (no newline, not JSON: a crash mid-write that was never
-    acknowledged) is dropped with a note. Raises :class:`JournalError` for anything else.
+    Returns (lines, notes); a tail no writer acknowledged (a torn last line, NUL padding, blank lines:
+    a crash mid-write) is dropped with a note, as the writer itself cuts it on reopening. Raises
+    :class:`JournalError` for anything else, an empty or NUL line with events after it included.
     """
+    from jaco_teach.study.journal import unacknowledged_tail
     lines: List[Line] = []
     notes: List[str] = []
     raw_lines = text.split("\n")
-    torn_tail = not text.endswith("\n")
+    last_v = 0
+
+    def tail(i: int) -> bool:
+        # The writer fsyncs each line before acknowledging it, so such a tail is nothing anybody was
+        # told had been recorded.
+        kind = unacknowledged_tail("\n".join(raw_lines[i - 1:]).encode("utf-8", "replace"))
+        if kind is not None and kind != "blanks":
+            notes.append(f"line {i}: unacknowledged tail of a crash mid-write ignored ({kind})")
+        return kind is not None
+
     for i, raw in enumerate(raw_lines, 1):
-        if not raw.strip():
-            if i < len(raw_lines):
+        if not raw.strip() or "\x00" in raw:
+            if tail(i):
+                break
+            if not raw.strip():
                 raise JournalError(path, i, 1, "empty line inside the journal")
-            continue
+            raise JournalError(path, i, raw.find("\x00") + 1, "not valid JSON: NUL bytes inside the journal")
         try:
             ev = _decode(raw, path, i)
         except json.JSONDecodeError as exc:
-            if i == len(raw_lines) and torn_tail:
-                # The writer fsyncs each line before acknowledging it, so a torn last line is an event
-                # that nobody was told had been recorded; the writer itself drops it on reopening.
-                notes.append(f"line {i}: torn last line (crash mid-write) ignored")
-                continue
+            if tail(i):
+                break
             raise JournalError(path, i, exc.colno, f"not valid JSON: {exc.msg}") from None
         if not isinstance(ev, dict):
             raise JournalError(path, i, 1, f"each line must be a JSON object, got {type(ev).__name__}")
         ln = Line(path, i, raw, ev)
-        if ev.get("v") != JOURNAL_VERSION:
-            raise ln.fail("v", f"journal version {_short(ev.get('v'))}; this reader knows version {JOURNAL_VERSION}")
+        v = ev.get("v")
+        if v not in READABLE_VERSIONS or isinstance(v, bool):
+            raise ln.fail("v", f"journal version {_short(v)}; this reader knows versions {list(READABLE_VERSIONS)}")
+        if v < last_v:
+            raise ln.fail("v", f"version {v} after a version-{last_v} line")
+        last_v = v
         seq = ln.get("seq", "int")
         if seq != len(lines):
             raise ln.fail("seq", f"seq {_short(seq)} where {len(lines)} was expected (lines lost or duplicated)")

@@ -14,6 +14,7 @@ load). Pairs are mirrored (mean +- one draw) unless ``proposal.mirrored`` is fal
 """
 from __future__ import annotations
 
+import copy
 import functools
 import json
 import math
@@ -479,6 +480,12 @@ class Learner:
         return SpeedResult(applied, factor, "; ".join(notes))
 
     # ----------------------------------------------------------------- serialisation
+    def copy(self) -> "Learner":
+        """An independent copy of the whole state (generator included) sharing the immutable config,
+        movement model and checker; the copy and the original then evolve alike for alike calls."""
+        memo = {id(self.cfg): self.cfg, id(self.model): self.model, id(self.checker): self.checker}
+        return copy.deepcopy(self, memo)
+
     def to_json(self) -> str:
         """The whole state as JSON (versioned). Floats are written with repr, so they read back bit for
         bit; the random generator's state is included."""

@@ -154,6 +154,7 @@ def build_session(settings: Any) -> Session:
     cfg = SessionConfig(participant=participant, group=group, n_trials=n_trials, lang=lang,
                         seed=None if seed < 0 else seed, speed_min=speed_lo, speed_max=speed_hi,
                         arm_recovery_timeout=float(_param("arm_recovery_timeout", settings.arm_recovery_timeout)),
+                        snapshot_every=settings.snapshot_every, snapshot_growth=settings.snapshot_growth,
                         extra={"arm": _param("arm", settings.arm), "judge": judge is not None,
                                "learner": learner_kind})
     journal = Journal(journal_path(jdir, participant), clock=clock)

@@ -21,7 +21,7 @@ from typing import Any, Dict, Iterable, List, Optional
 
 from jaco_teach.config import package_path
 
-from .journal import read_events
+from .journal import FILE_MODE, make_private_dir, open_private, read_events
 
 MSG_TYPES = ("MovementOutcome", "JournalEvent", "FeedbackEvent", "ExecutionEvent")
 """Our message types that bags use, in dependency order."""
@@ -112,11 +112,12 @@ def export_bag(journal: os.PathLike | str, bag: os.PathLike | str, *, compressio
     store = _typestore()
     T = store.types
     counts = {topic: 0 for topic in TOPICS}
-    bag.parent.mkdir(parents=True, exist_ok=True)
+    make_private_dir(bag.parent)
     writer = Writer(bag)
     if compression == "bz2":
         writer.set_compression(Writer.CompressionFormat.BZ2)
     with writer:
+        os.chmod(bag, FILE_MODE)          # participant data; the writer has created it, still empty
         conns = {topic: writer.add_connection(topic, f"jaco_teach/msg/{name}", typestore=store)
                  for topic, name in TOPICS.items()}
 
@@ -162,7 +163,9 @@ def trial_rows(events: List[dict]) -> List[dict]:
     last_exec_end: Dict[int, float] = {}
     for e in events:
         k = e["trial"]
-        if e["type"] == "learner_state":
+        if e["type"] == "learner_state" and exploration is None and speed is None:
+            # the settings before any control; later ones come from the control events (a snapshot
+            # may be journaled after a control it does not include: its after_seq says where it stands)
             exploration = e.get("exploration", exploration)
             speed = e.get("speed", speed)
         if k < 1:
@@ -212,9 +215,10 @@ def export_csv(journal: os.PathLike | str, csv_path: os.PathLike | str) -> int:
     """Write the per-trial CSV (CSV_COLUMNS); return the number of rows."""
     rows = trial_rows(read_events(journal))
     p = Path(csv_path)
-    p.parent.mkdir(parents=True, exist_ok=True)
+    make_private_dir(p.parent)
     tmp = p.with_suffix(p.suffix + ".tmp")
-    with open(tmp, "w", newline="", encoding="utf-8") as fh:
+    fd = open_private(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC)
+    with os.fdopen(fd, "w", newline="", encoding="utf-8") as fh:
         w = csv.DictWriter(fh, fieldnames=CSV_COLUMNS)
         w.writeheader()
         w.writerows(rows)

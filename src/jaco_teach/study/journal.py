@@ -1,29 +1,42 @@
 """The session journal: one JSON object per line, appended and fsynced before anyone is told "accepted".
 
-Format (version 1, see docs/contracts.md): every line is
-``{"v": 1, "seq": int, "t": unix seconds, "type": str, "trial": int, ...type-specific fields}``.
-``seq`` counts from 0 without gaps. A process killed mid-write can leave a torn last line; opening the
-journal again drops that tail (it was never acknowledged, since the fsync had not returned) and keeps
-everything before it.
+Format (version 2; docs/journal.md): every line is
+``{"v": 2, "seq": int, "t": unix seconds, "type": str, "trial": int, ...type-specific fields}``.
+``seq`` counts from 0 without gaps. Version 1 lines (a snapshot of the learner after every change) are
+still read, and a version-1 journal resumed by this writer goes on with version-2 lines.
+
+Guarantees of :meth:`Journal.append`: it returns only once the line is written and fsynced; when the
+write or the fsync fails (disk full, I/O error) the file is cut back to the end of the last good
+line, nothing of the event stays behind to be written later (there is no write buffer: the line goes
+to the file descriptor in one ``os.write`` loop) and :class:`JournalWriteError` says so. Reopening
+drops a tail no writer acknowledged (a torn last line, NUL padding, blank lines), reports what was cut
+(:attr:`Journal.notes`) and refuses damage anywhere else. Files are created 0600, a new folder 0700.
 """
 from __future__ import annotations
 
+import errno
 import fcntl
 import json
 import math
 import os
+import stat
 import threading
 import time
 from pathlib import Path
-from typing import Any, Callable, Iterator, List, Optional
+from typing import Any, Callable, Iterator, List, Optional, Tuple
 
-JOURNAL_VERSION = 1
+JOURNAL_VERSION = 2
+READABLE_VERSIONS = (1, 2)
+"""Versions this reader accepts; a journal's versions never decrease from line to line."""
+
+FILE_MODE = 0o600
+DIR_MODE = 0o700
 
 EVENT_TYPES = (
     "session_started", "pair_proposed", "execution", "control", "feedback", "hit_mark",
     "demonstration", "learner_state", "session_paused", "session_resumed", "session_finished", "arm_status",
 )
-"""Types a version-1 journal may hold."""
+"""Types a journal may hold (the same in versions 1 and 2)."""
 
 CONTROL_EVENT_NAMES = (
     "exploration", "speed", "demonstration_start", "demonstration_stop", "load_fallback", "replay",
@@ -33,6 +46,11 @@ CONTROL_EVENT_NAMES = (
 
 class JournalError(ValueError):
     """The journal file is malformed (not JSON, wrong version, seq gap) or cannot be written."""
+
+
+class JournalWriteError(JournalError):
+    """An event could not be made durable (disk full, I/O error). The journal was cut back to its last
+    good line, so the event is not in it; the caller must treat the event as never having happened."""
 
 
 def _clean(value: Any) -> Any:
@@ -55,86 +73,168 @@ def journal_path(journal_dir: os.PathLike | str, participant: str) -> Path:
     return Path(journal_dir) / f"{participant}.jsonl"
 
 
-def read_events(path: os.PathLike | str, *, repair: bool = False) -> List[dict]:
-    """All events of a journal, in order.
+def make_private_dir(folder: os.PathLike | str) -> List[str]:
+    """Create ``folder`` (and missing parents) with mode 0700 for participant data; return notes.
 
-    A torn last line (no trailing newline, not valid JSON) is dropped; with ``repair`` it is also cut
-    from the file. Any other malformed line, a wrong version or a seq gap raises JournalError naming
-    the line.
-    """
-    p = Path(path)
-    data = p.read_bytes()
+    An existing folder is left as it is (it may be shared, such as /tmp), with a note when group or
+    others can read it."""
+    d = Path(folder)
+    notes: List[str] = []
+    if not d.is_dir():
+        d.mkdir(mode=DIR_MODE, parents=True, exist_ok=True)
+        os.chmod(d, DIR_MODE)                 # the umask may have taken bits away from the owner
+    else:
+        mode = stat.S_IMODE(d.stat().st_mode)
+        if mode & 0o077:
+            notes.append(f"{d} is open to other users (mode {mode:04o}); participant data belongs in a "
+                         f"0700 folder (chmod 700 {d})")
+    return notes
+
+
+def open_private(path: os.PathLike | str, flags: int) -> int:
+    """``os.open`` of a participant file, created 0600 (an existing one of ours is tightened to 0600)."""
+    fd = os.open(path, flags | os.O_CLOEXEC, FILE_MODE)
+    try:
+        st = os.fstat(fd)
+        if stat.S_IMODE(st.st_mode) & 0o077 and st.st_uid == os.geteuid():
+            os.fchmod(fd, FILE_MODE)
+    except OSError:
+        os.close(fd)
+        raise
+    return fd
+
+
+def unacknowledged_tail(rest: bytes) -> Optional[str]:
+    """What a journal's end ``rest`` (from the first line that does not parse) is, if it is a tail no
+    writer acknowledged: a torn line (no newline after it), NUL padding (a crash after the file grew
+    but before its blocks were written; newlines may follow the NULs) and blank lines, in any mix.
+    None: it is damage (a line with content after it, or a complete line that is not an event)."""
+    stop = min([i for i in (rest.find(b"\n"), rest.find(b"\x00")) if i >= 0], default=len(rest))
+    fragment, after = rest[:stop], rest[stop:]
+    if after.replace(b"\x00", b"").strip(b" \t\r\n"):
+        return None                           # a line with content follows: damage in the middle
+    torn = bool(fragment.strip(b" \t\r"))
+    if torn and after.startswith(b"\n"):
+        return None                           # a complete line that is not an event: damage
+    parts = [f"a torn line of {len(fragment)} bytes"] if torn else []
+    if b"\x00" in after:
+        parts.append(f"{after.count(bytes(1))} NUL bytes")
+    n_lines = after.count(b"\n")
+    if n_lines:
+        parts.append(f"{n_lines} line ends")
+    return ", ".join(parts) or "blanks"
+
+
+def scan(data: bytes, where: str = "journal") -> Tuple[List[dict], int, str]:
+    """Parse a journal's bytes: (events, length of the good part, note on the tail past it or '').
+
+    Raises JournalError naming the line on damage that is not an unacknowledged tail: a malformed line
+    with good lines after it, an unknown version, a version lower than the line before, a seq gap, an
+    unknown type."""
     events: List[dict] = []
-    good_end = 0
-    pos = 0
-    lineno = 0
+    pos, lineno, good_end, last_v = 0, 0, 0, 0
     while pos < len(data):
         nl = data.find(b"\n", pos)
         last = nl < 0
         raw = data[pos:] if last else data[pos:nl]
         lineno += 1
         try:
-            ev = json.loads(raw.decode("utf-8"))
+            ev = json.loads(raw.decode("utf-8")) if raw.strip() and b"\x00" not in raw else None
             if not isinstance(ev, dict):
-                raise ValueError("not an object")
+                raise ValueError("not an object" if ev is not None else "an empty line or NUL bytes")
         except (ValueError, UnicodeDecodeError) as exc:
-            if last or (nl == len(data) - 1 and not data[pos:nl].strip()):
-                break                       # torn tail of a write that was never acknowledged
-            raise JournalError(f"{p}:{lineno}: not a JSON object: {exc}") from None
-        if last:
-            # Complete JSON but no newline: the write got that far, the fsync may not have. It is a
-            # whole event, so keep it and add the newline on repair.
-            pass
-        if ev.get("v") != JOURNAL_VERSION:
-            raise JournalError(f"{p}:{lineno}: journal version {ev.get('v')!r}, this reader knows {JOURNAL_VERSION}")
+            kind = unacknowledged_tail(data[pos:])
+            if kind is not None:
+                return events, good_end, f"{where}: cut {len(data) - pos} bytes at the end from line " \
+                                         f"{lineno} on ({kind}): written by no acknowledged append"
+            raise JournalError(f"{where}:{lineno}: not a JSON object: {exc}") from None
+        v = ev.get("v")
+        if v not in READABLE_VERSIONS:
+            raise JournalError(f"{where}:{lineno}: journal version {v!r}, this reader knows {list(READABLE_VERSIONS)}")
+        if v < last_v:
+            raise JournalError(f"{where}:{lineno}: version {v} after a version-{last_v} line")
+        last_v = v
         if ev.get("seq") != len(events):
-            raise JournalError(f"{p}:{lineno}: seq {ev.get('seq')!r} where {len(events)} was expected")
+            raise JournalError(f"{where}:{lineno}: seq {ev.get('seq')!r} where {len(events)} was expected")
         if ev.get("type") not in EVENT_TYPES:
-            raise JournalError(f"{p}:{lineno}: unknown event type {ev.get('type')!r}")
+            raise JournalError(f"{where}:{lineno}: unknown event type {ev.get('type')!r}")
         events.append(ev)
+        # Complete JSON without its newline: the write got that far, the fsync perhaps not. It is a
+        # whole event, so it is kept (and the newline added on repair).
         pos = len(data) if last else nl + 1
         good_end = pos
-    if repair and good_end < len(data):
-        with open(p, "r+b") as fh:
-            fh.truncate(good_end)
-            fh.flush()
-            os.fsync(fh.fileno())
-    if repair and data and good_end == len(data) and not data.endswith(b"\n"):
-        with open(p, "ab") as fh:
-            fh.write(b"\n")
-            fh.flush()
-            os.fsync(fh.fileno())
+    return events, good_end, ""
+
+
+def read_events(path: os.PathLike | str, *, repair: bool = False) -> List[dict]:
+    """All events of a journal, in order (see :func:`scan` for what is refused).
+
+    An unacknowledged tail is dropped; with ``repair`` it is also cut from the file (and a missing
+    final newline added)."""
+    p = Path(path)
+    events, good_end, _ = scan(p.read_bytes(), str(p))
+    if repair:
+        fd = os.open(p, os.O_RDWR | os.O_CLOEXEC)
+        try:
+            _cut_to_good(fd, good_end)
+        finally:
+            os.close(fd)
     return events
+
+
+def _cut_to_good(fd: int, good_end: int) -> int:
+    """Cut the file behind ``fd`` to ``good_end`` bytes and end it with a newline; return its length."""
+    size = os.fstat(fd).st_size
+    if size > good_end:
+        os.ftruncate(fd, good_end)
+        os.fsync(fd)
+    if good_end > 0:
+        last = os.pread(fd, 1, good_end - 1)
+        if last != b"\n":
+            os.pwrite(fd, b"\n", good_end)
+            os.fsync(fd)
+            return good_end + 1
+    return good_end
 
 
 class Journal:
     """Append-only, fsynced JSON-lines journal of one participant's session (thread-safe).
 
-    ``clock``: wall-clock seconds (time.time by default; injected in tests).
+    ``clock``: wall-clock seconds (time.time by default; injected in tests). ``fsync`` False only for
+    fast simulations. ``write``/``sync``: the os.write/os.fsync seam (tests inject failures there).
+    ``notes``: what opening found and did (a tail cut, a folder open to others), for the log.
     """
 
     def __init__(self, path: os.PathLike | str, clock: Callable[[], float] = time.time,
-                 fsync: bool = True) -> None:
+                 fsync: bool = True, write: Callable[[int, Any], int] = os.write,
+                 sync: Callable[[int], None] = os.fsync) -> None:
         self.path = Path(path)
         self._clock = clock
         self._fsync = fsync
+        self._write, self._sync = write, sync
         self._lock = threading.Lock()
-        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.notes: List[str] = make_private_dir(self.path.parent)
         existed = self.path.exists()
-        self._fh = open(self.path, "ab")
+        self._fd: Optional[int] = open_private(self.path, os.O_RDWR | os.O_APPEND | os.O_CREAT)
         try:
             # One writer per journal: a second session on the same participant (a node started twice,
             # a respawn before the old process died) is refused instead of interleaving lines.
-            fcntl.flock(self._fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+            fcntl.flock(self._fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
-            self._fh.close()
+            os.close(self._fd)
+            self._fd = None
             raise JournalError(f"{self.path} is in use by another process (is a teach node for this "
                                "participant already running?)") from None
         try:
-            self.events: List[dict] = read_events(self.path, repair=True) if existed else []
-        except JournalError:
-            self._fh.close()
+            data = self.path.read_bytes() if existed else b""
+            self.events, good_end, note = scan(data, str(self.path))
+            if note:
+                self.notes.append(note)
+            self._end = _cut_to_good(self._fd, good_end)
+        except (JournalError, OSError):
+            self.close()
             raise
+        self._dirty = False                 # a failed write whose bytes could not be cut yet
         if not existed:
             self._fsync_dir()
 
@@ -142,27 +242,61 @@ class Journal:
     def next_seq(self) -> int:
         return len(self.events)
 
+    @property
+    def size(self) -> int:
+        """Bytes of the journal's good part (every acknowledged line)."""
+        return self._end
+
     def append(self, type_: str, trial: int, **fields: Any) -> dict:
-        """Write one event and return it once it is on disk (flush + fsync)."""
+        """Write one event and return it once it is on disk (write + fsync).
+
+        JournalWriteError when it cannot be: the file then ends where it did before the call."""
         if type_ not in EVENT_TYPES:
             raise JournalError(f"unknown event type {type_!r}")
         with self._lock:
+            if self._fd is None:
+                raise JournalWriteError(f"{self.path}: the journal is closed")
             ev = {"v": JOURNAL_VERSION, "seq": len(self.events), "t": self._clock(), "type": type_,
                   "trial": int(trial)}
             for k, v in fields.items():
                 if k in ev:
                     raise JournalError(f"field {k!r} is reserved")
                 ev[k] = _clean(v)
-            line = json.dumps(ev, separators=(",", ":"), allow_nan=False) + "\n"
+            line = (json.dumps(ev, separators=(",", ":"), allow_nan=False) + "\n").encode("utf-8")
+            if self._dirty:
+                self._cut_back("an earlier failed write")
             try:
-                self._fh.write(line.encode("utf-8"))
-                self._fh.flush()
+                view, done = memoryview(line), 0
+                while done < len(line):
+                    n = self._write(self._fd, view[done:])
+                    if not n or n < 0:
+                        raise OSError(errno.EIO, "the write made no progress")
+                    done += n
                 if self._fsync:
-                    os.fsync(self._fh.fileno())
+                    self._sync(self._fd)
             except OSError as exc:
-                raise JournalError(f"{self.path}: cannot write the journal: {exc}") from exc
+                self._dirty = True
+                how = self._cut_back(exc.strerror or str(exc), raise_=False)
+                raise JournalWriteError(f"the journal {self.path} cannot be written "
+                                        f"([Errno {exc.errno}] {exc.strerror or exc}); {how}") from exc
+            self._end += len(line)
             self.events.append(ev)
             return ev
+
+    def _cut_back(self, why: str, raise_: bool = True) -> str:
+        # Caller holds the lock. Truncating never needs free space, so this normally succeeds even on
+        # a full disk; if it does not, every later append tries again before it writes.
+        try:
+            os.ftruncate(self._fd, self._end)
+            if self._fsync:
+                self._sync(self._fd)
+        except OSError as exc:
+            if raise_:
+                raise JournalWriteError(f"the journal {self.path} still holds the remains of {why} and "
+                                        f"cannot be cut back ({exc.strerror or exc})") from exc
+            return f"its remains could not be cut yet ({exc.strerror or exc}): every append retries"
+        self._dirty = False
+        return "nothing of the event was kept"
 
     def _fsync_dir(self) -> None:
         # A new file's directory entry must reach the disk too, or a crash can lose the whole file.
@@ -172,13 +306,16 @@ class Journal:
             return
         try:
             os.fsync(fd)
+        except OSError:
+            pass
         finally:
             os.close(fd)
 
     def close(self) -> None:
         with self._lock:
-            if not self._fh.closed:
-                self._fh.close()
+            if self._fd is not None:
+                os.close(self._fd)
+                self._fd = None
 
     def __iter__(self) -> Iterator[dict]:
         return iter(list(self.events))

@@ -6,6 +6,7 @@ the real learner and an arm that speaks to the driver node, and a fast run may u
 """
 from __future__ import annotations
 
+import copy
 import threading
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
@@ -73,6 +74,13 @@ class LearnerPort(ABC):
 
     @abstractmethod
     def to_json(self) -> str: ...
+
+    def fork(self) -> "LearnerPort":
+        """An independent copy to try a change on: the session applies a change to a fork, journals
+        it, and only then takes the fork as its learner, so a change the journal could not record never
+        takes effect (and a committed learner is never changed again, so it can be serialised from
+        another thread). Default: a deep copy."""
+        return copy.deepcopy(self)
 
 
 class LearnerFactory(ABC):
@@ -217,6 +225,9 @@ class RealLearner(LearnerPort):
 
     def to_json(self) -> str:
         return self.learner.to_json()
+
+    def fork(self) -> "RealLearner":
+        return RealLearner(self.learner.copy())
 
 
 class RealLearnerFactory(LearnerFactory):

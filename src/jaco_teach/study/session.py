@@ -10,10 +10,16 @@ demonstration or a loaded fallback replaces the pair of the current trial (the t
 that were evaluated, as the paper's 40 evaluations do). After ``n_trials`` feedbacks the session is
 finished.
 
-Resume: the journal's last ``learner_state`` restores the learner bit for bit; the pair of the
-interrupted trial is proposed again from that state (same generator state, so the same weights;
-checked against the journal) and the exploration/speed controls used after it are applied again.
-The resumed session waits, paused, until ``start_session``, then shows the pair again.
+Journal (docs/journal.md): an event is on disk (fsynced) before it takes effect and before the reply;
+a change of the learner is tried on a fork and committed only once its event is journaled. When the
+journal cannot be written (disk full) the call is refused, nothing changes, ``last_error`` says why,
+and the same call goes through once there is space again; the worker pauses the same way.
+
+Resume: the journal's last ``learner_state`` snapshot (one every ``snapshot_every`` trials or so,
+written off the reply path, study/snapshots.py) restores the learner, and the learner's events since
+are applied again (study/resume.py), bit for bit: the pair of the interrupted trial is proposed again
+(checked against the journal) with the controls used since. The resumed session waits, paused, until
+``start_session``, then shows the pair again.
 """
 from __future__ import annotations
 
@@ -31,9 +37,10 @@ from ..clock import Clock, WallClock
 from .interface import (ArgumentError, Controls, Group, Outcome, Phase, RECORDABLE_CONTROLS, Reply,
                         SessionState, _Subscribers, allowed_controls, check_exploration,
                         check_feedback, check_movement, check_speed)
-from .journal import Journal, JournalError
+from .journal import Journal, JournalWriteError
 from .ports import Arm, ArmError, Followed, Judge, LearnerFactory, LearnerPort, Pair
-from .resume import ResumeError, find_resume_point
+from .resume import ResumeError, find_resume_point, replay
+from .snapshots import SnapshotJob, snapshot_due
 
 META_ONLY = {"guidance", "correction", "save_fallback", "exploration", "speed", "start_demonstration",
              "load_fallback"}
@@ -55,6 +62,13 @@ class SessionConfig:
     speed_max: float = 2.0
     arm_recovery_timeout: float = 30.0    # s the session waits for a failed arm to report back
     extra: Optional[dict] = None          # journaled with session_started (config used)
+    snapshot_every: int = 10              # [feedbacks] at least this many between learner snapshots
+    snapshot_growth: float = 0.25         # [-] and at least this share of the feedbacks so far
+
+    def __post_init__(self) -> None:
+        if int(self.snapshot_every) < 1 or not self.snapshot_growth >= 0:
+            raise ValueError(f"snapshot_every must be >= 1 and snapshot_growth >= 0, got "
+                             f"{self.snapshot_every!r}, {self.snapshot_growth!r}")
 
     @property
     def effective_seed(self) -> int:
@@ -65,7 +79,11 @@ def _command(fn: Callable[..., Reply]) -> Callable[..., Reply]:
     """Public command: run it, then publish the new state outside the session lock."""
     @functools.wraps(fn)
     def wrapper(self: "Session", *args: Any, **kwargs: Any) -> Reply:
-        reply = fn(self, *args, **kwargs)
+        try:
+            reply = fn(self, *args, **kwargs)
+        except JournalWriteError as exc:
+            # Every command journals before it changes anything, so here nothing has changed.
+            reply = self._journal_refused(exc)
         self._publish()
         return reply
     return wrapper
@@ -110,18 +128,30 @@ class Session:
         self._resume_phase: Optional[Phase] = None
         self._resumed = False
         self._learners = learners
+        self._feedbacks = 0                # feedback events journaled
+        in_state = 0
+        for note in journal.notes:
+            log("warn", note)
         if journal.events:
-            self.learner = self._restore(journal.events)
+            self.learner, in_state = self._restore(journal.events)
+            tail = [n for n in journal.notes if "cut" in n]
+            if tail:
+                self._last_message += f" ({tail[0]})"
         else:
             self.learner = learners.new(config.effective_seed)
             self.learner.set_exploration(self._exploration)
             _, self._speed_note = self.learner.set_speed(self._speed)
+        self._snap_in_last = self._snap_written = in_state   # feedbacks the last queued / written snapshot includes
+        self._snap_pending = 0
+        self._snap_cond = threading.Condition()
         self._worker = threading.Thread(target=self._work, name="session-worker", daemon=True)
         self._worker.start()
 
     # ------------------------------------------------------------------ resume
-    def _restore(self, events: List[dict]) -> LearnerPort:
-        point = find_resume_point(events, self.cfg.participant, int(self.cfg.group), str(self.journal.path))
+    def _restore(self, events: List[dict]) -> Tuple[LearnerPort, int]:
+        """The learner re-derived from the journal, and the feedbacks its last snapshot includes."""
+        where = str(self.journal.path)
+        point = find_resume_point(events, self.cfg.participant, int(self.cfg.group), where)
         if point.state_index is None:
             # Killed between session_started and the first snapshot: nothing was learned yet, so the
             # seeded fresh learner is the state; journal it now so later resumes find it.
@@ -129,38 +159,32 @@ class Session:
             learner.set_exploration(self._exploration)
             learner.set_speed(self._speed)
             self.journal.append("learner_state", 0, state=learner.to_json(), exploration=self._exploration,
-                                speed=self._speed)
-            point = find_resume_point(self.journal.events, self.cfg.participant, int(self.cfg.group))
+                                speed=self._speed, after_seq=len(self.journal.events) - 1)
+            point = find_resume_point(self.journal.events, self.cfg.participant, int(self.cfg.group), where)
         learner = self._learners.from_json(self.journal.events[point.state_index]["state"])
         self._hits = dict(point.hits)
         self._trial = point.trial
+        self._feedbacks = point.feedbacks
         if point.exploration is not None:
             self._exploration = int(point.exploration)
         if point.speed is not None:
             self._speed = float(point.speed)
+        done = replay(learner, self.journal.events, point.replay_from, where)
+        if done.exploration is not None:
+            self._exploration = done.exploration
+        if done.speed is not None:
+            self._speed, self._speed_note = done.speed, done.speed_note
         self._resumed = True
         if point.finished:
             self._phase = Phase.FINISHED
-            return learner
-        if point.pending_weights is not None:
-            pair = learner.propose()
-            want = point.pending_weights
-            if pair.weights.shape != want.shape or not np.array_equal(pair.weights, want):
-                raise ResumeError("the restored learner proposes a pair different from the journal's: "
-                                  "the learner state or its generator did not round-trip")
-            for name, value in point.controls:
-                if name == "exploration":
-                    learner.set_exploration(int(value))
-                    self._exploration = int(value)
-                else:
-                    self._speed = float(value)
-                    _, self._speed_note = learner.set_speed(self._speed)
-            self._pair = learner.retime(pair)
+            return learner, point.feedbacks_in_state
+        if done.pair is not None:
+            self._pair = learner.retime(done.pair)
         self._phase = Phase.PAUSED
         self._resume_phase = Phase.EXECUTING_1 if self._pair is not None else Phase.PROPOSING
         self._last_message = (f"resumed from journal at trial {self._trial} "
                               f"(last event: {self.journal.events[-1]['type']}); press start to continue")
-        return learner
+        return learner, point.feedbacks_in_state
 
     # ------------------------------------------------------------------ state
     @property
@@ -232,9 +256,55 @@ class Session:
     def _event(self, type_: str, **fields: Any) -> dict:
         return self.journal.append(type_, self._trial, **fields)
 
-    def _snapshot(self) -> None:
-        self._event("learner_state", state=self.learner.to_json(), exploration=self._exploration,
-                    speed=self._speed)
+    def _journal_refused(self, exc: JournalWriteError) -> Reply:
+        msg = f"not recorded, nothing changed: {exc}. Free space for the journal, then try again"
+        self._log("error", msg)
+        with self._lock:
+            self._last_error = msg
+        return Reply.refuse(msg)
+
+    def _snapshot(self, force: bool = False) -> None:
+        """Queue a learner snapshot (caller holds the lock, right after the learner's last event).
+
+        ``force``: now (session end, a new start by demonstration or fallback), else when due."""
+        if force or snapshot_due(self._feedbacks, self._snap_in_last, self.cfg.snapshot_every,
+                                 self.cfg.snapshot_growth):
+            self._snap_in_last = self._feedbacks
+            with self._snap_cond:
+                self._snap_pending += 1
+            self._jobs.put(("snapshot", SnapshotJob(self.learner, self.journal.next_seq - 1, self._feedbacks,
+                                                    self._trial, self._exploration, self._speed)))
+
+    def _write_snapshot(self, job: SnapshotJob) -> None:
+        # Worker. The state is serialised without the session lock (the job's learner is committed and
+        # never changes again) and appended under it, after every event of the command that queued it.
+        state = job.learner.to_json()
+        with self._lock:
+            try:
+                job.write(self.journal, state)
+                ok = True
+            except JournalWriteError as exc:
+                ok = False       # only a shortcut for resume is lost; the events are journaled
+                self._log("warn", f"learner snapshot after event {job.after_seq} not journaled ({exc}); "
+                                  "one follows at the next feedback")
+            if ok:
+                self._snap_written = max(self._snap_written, job.feedbacks)
+            elif self._snap_in_last == job.feedbacks:
+                self._snap_in_last = self._snap_written
+        with self._snap_cond:
+            self._snap_pending -= 1
+            self._snap_cond.notify_all()
+
+    def wait_journal_idle(self, timeout: float = 30.0) -> bool:
+        """Block until queued learner snapshots are journaled (tests, benchmarks); False on timeout."""
+        deadline = time.monotonic() + timeout
+        with self._snap_cond:
+            while self._snap_pending:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    return False
+                self._snap_cond.wait(left)
+        return True
 
     # ------------------------------------------------------------------ commands
     @_command
@@ -246,16 +316,21 @@ class Session:
                 return self._refuse(why)
             try:
                 if self._phase == Phase.IDLE:
-                    self._event("session_started", participant=self.cfg.participant,
-                                group=int(self.cfg.group), lang=self.cfg.lang, trials=self.cfg.n_trials,
-                                config=dict(self.cfg.extra or {}, seed=self.cfg.effective_seed))
-                    self._snapshot()
+                    # Each step once: a start refused half-way (disk full) goes on where it stopped.
+                    if not self.journal.events:
+                        self._event("session_started", participant=self.cfg.participant,
+                                    group=int(self.cfg.group), lang=self.cfg.lang, trials=self.cfg.n_trials,
+                                    config=dict(self.cfg.extra or {}, seed=self.cfg.effective_seed))
+                    if self.journal.last("learner_state") is None:
+                        # synchronous: the first snapshot is small, and resume needs one
+                        self._event("learner_state", state=self.learner.to_json(), exploration=self._exploration,
+                                    speed=self._speed, after_seq=self.journal.next_seq - 1)
                     nxt, msg = Phase.PROPOSING, "session started"
                 else:
                     self._event("session_resumed")
                     nxt, msg = self._resume_phase or Phase.AWAITING_FEEDBACK, "session resumed"
-            except JournalError as exc:
-                return self._refuse(str(exc))
+            except JournalWriteError as exc:
+                return self._journal_refused(exc)
             self._gen += 1
             if nxt == Phase.PROPOSING:
                 self._set_phase(Phase.PROPOSING)
@@ -286,17 +361,22 @@ class Session:
                 self._log("error", f"arm stop failed: {exc}")
             self._gen += 1
             self._playing = 0
+            unrecorded = ""
             try:
                 self._event("control", name="emergency_stop", value=True)
-            except JournalError as exc:
+            except JournalWriteError as exc:   # the stop stands; the experimenter is told it is not journaled
                 self._log("error", str(exc))
+                unrecorded = f" (not journaled: {exc})"
             if self._phase in (Phase.IDLE, Phase.PAUSED, Phase.FINISHED):
-                return self._accept("arm stopped")
+                return self._accept("arm stopped" + unrecorded)
             return self._halt("session_paused", "emergency stop: arm stopped, session paused", estop=True)
 
     def _halt(self, event: str, message: str, estop: bool) -> Reply:
-        # caller holds the lock
+        # caller holds the lock. A pause is journaled before it acts (refused, nothing done, when the
+        # journal cannot be written); an emergency stop has stopped the arm already and pauses anyway.
         was = self._phase
+        if not estop:
+            self._event(event, reason=message, phase=was.value)
         if was in (Phase.EXECUTING_1, Phase.EXECUTING_2):
             self._resume_phase = Phase.EXECUTING_1
         elif was == Phase.DEMONSTRATING:
@@ -314,10 +394,12 @@ class Session:
             self.arm.cancel()
         self._gen += 1
         self._playing = 0
-        try:
-            self._event(event, reason=message, phase=was.value)
-        except JournalError as exc:
-            self._log("error", str(exc))
+        if estop:
+            try:
+                self._event(event, reason=message, phase=was.value)
+            except JournalWriteError as exc:
+                self._log("error", str(exc))
+                message += f" (not journaled: {exc})"
         self._set_phase(Phase.PAUSED)
         return self._accept(message)
 
@@ -328,6 +410,10 @@ class Session:
             why = self._check("stop_session")
             if why:
                 return self._refuse(why)
+            if self._phase != Phase.IDLE:      # journaled first: refused, nothing done, if it cannot be
+                self._event("session_finished", reason="stopped by the experimenter",
+                            completed_trials=self._completed())
+                self._snapshot(force=True)
             if self._phase in (Phase.EXECUTING_1, Phase.EXECUTING_2):
                 self.arm.cancel()
             if self._phase == Phase.DEMONSTRATING:
@@ -337,12 +423,6 @@ class Session:
                     self._log("warn", str(exc))
             self._gen += 1
             self._playing = 0
-            if self._phase != Phase.IDLE:
-                try:
-                    self._event("session_finished", reason="stopped by the experimenter",
-                                completed_trials=self._completed())
-                except JournalError as exc:
-                    return self._refuse(str(exc))
             self._set_phase(Phase.FINISHED)
         return self._accept("session stopped")
 
@@ -362,16 +442,16 @@ class Session:
             if why:
                 return self._refuse(why)
             assert self._pair is not None
+            learner = self.learner.fork()       # committed once the feedback is on disk
             try:
-                self.learner.feedback(self._pair.pair_id, pref, g, c, s)
+                learner.feedback(self._pair.pair_id, pref, g, c, s)
             except ValueError as exc:           # learner refused: it changed nothing
                 return self._refuse(f"feedback refused: {exc}")
-            try:
-                self._event("feedback", pair_id=self._pair.pair_id, preference=pref, guidance=list(g),
-                            correction=list(c), save_fallback=list(s))
-                self._snapshot()
-            except JournalError as exc:
-                return self._refuse(str(exc))
+            self._event("feedback", pair_id=self._pair.pair_id, preference=pref, guidance=list(g),
+                        correction=list(c), save_fallback=list(s))
+            self.learner = learner
+            self._feedbacks += 1
+            self._snapshot(force=self._trial >= self.cfg.n_trials)
             self._gen += 1
             if self._trial >= self.cfg.n_trials:
                 self._finish()
@@ -381,12 +461,16 @@ class Session:
         return self._accept("feedback accepted")
 
     def _finish(self) -> None:
-        self._event("session_finished", reason="all trials done", completed_trials=self._completed())
         self._pair = None
         self._set_phase(Phase.FINISHED)
+        try:
+            self._event("session_finished", reason="all trials done", completed_trials=self._completed())
+        except JournalWriteError as exc:   # the feedback before it is on disk: that reply stays true
+            self._log("error", f"the end of the session is not journaled: {exc}")
+            self._last_error = f"the end of the session is not journaled: {exc}"
 
     def _completed(self) -> int:
-        return sum(1 for e in self.journal.events if e["type"] == "feedback")
+        return self._feedbacks
 
     @_command
     def replay(self, movement: Any) -> Reply:
@@ -399,10 +483,7 @@ class Session:
             why = self._check("replay")
             if why:
                 return self._refuse(why)
-            try:
-                self._event("control", name="replay", value=m)
-            except JournalError as exc:
-                return self._refuse(str(exc))
+            self._event("control", name="replay", value=m)
             self._gen += 1
             self._set_phase(Phase.EXECUTING_1 if m == 1 else Phase.EXECUTING_2)
             self._jobs.put(("show", self._gen, (m,), True))
@@ -418,15 +499,13 @@ class Session:
             why = self._check("exploration")
             if why:
                 return self._refuse(why)
+            learner = self.learner.fork()
             try:
-                self.learner.set_exploration(lv)
+                learner.set_exploration(lv)
             except ValueError as exc:
                 return self._refuse(f"exploration refused: {exc}")
-            self._exploration = lv
-            try:
-                self._event("control", name="exploration", value=lv)
-            except JournalError as exc:
-                return self._refuse(str(exc))
+            self._event("control", name="exploration", value=lv)
+            self.learner, self._exploration = learner, lv
         return self._accept(f"exploration level {lv}")
 
     @_command
@@ -439,17 +518,16 @@ class Session:
             why = self._check("speed")
             if why:
                 return self._refuse(why)
+            learner = self.learner.fork()
             try:
-                applied, note = self.learner.set_speed(v)
+                applied, note = learner.set_speed(v)
             except ValueError as exc:
                 return self._refuse(f"speed refused: {exc}")
+            self._event("control", name="speed", value=v, applied=applied, note=note)
+            self.learner = learner
             self._speed, self._speed_note = v, note   # the slider's value; the note tells the clamp
             if self._pair is not None:
                 self._pair = self.learner.retime(self._pair)
-            try:
-                self._event("control", name="speed", value=v, applied=applied, note=note)
-            except JournalError as exc:
-                return self._refuse(str(exc))
         return self._accept(f"speed {applied:g}" + (f" ({note})" if note else ""))
 
     @_command
@@ -464,9 +542,9 @@ class Session:
                 return self._refuse(f"demonstration refused by the arm: {exc}")
             try:
                 self._event("control", name="demonstration_start", value=True)
-            except JournalError as exc:
+            except JournalWriteError as exc:
                 self.arm.stop_demonstration()
-                return self._refuse(str(exc))
+                return self._journal_refused(exc)
             self._gen += 1
             self._set_phase(Phase.DEMONSTRATING)
         return self._accept("demonstration started: move the arm, then press stop")
@@ -486,11 +564,15 @@ class Session:
                 msg = f"demonstration lost: {exc}"
                 self._last_error, self._last_message = msg, msg
                 return Reply.accept(msg)
+            # The arm has stopped floating whatever the journal does; a recording that cannot be
+            # journaled is not used (the pair stays) and the refusal says so.
+            self._set_phase(Phase.AWAITING_FEEDBACK)
             self._event("control", name="demonstration_stop", value=True)
             t = np.asarray(t, float)
             q = np.asarray(q, float)
+            learner = self.learner.fork()
             try:
-                self.learner.demonstrate(t, q)
+                learner.demonstrate(t, q)
             except ValueError as exc:
                 # The arm did stop (journaled); only the learner declined the recording: the command
                 # succeeded, the participant is told why nothing was learned, the pair stays.
@@ -503,7 +585,8 @@ class Session:
             duration = float(t[-1] - t[0]) if len(t) else 0.0
             self._event("demonstration", n_samples=int(len(t)), duration=duration, used=True,
                         t_rec=t.tolist(), q_rec=q.tolist())
-            self._snapshot()
+            self.learner = learner
+            self._snapshot(force=True)
             self._gen += 1
             self._set_phase(Phase.PROPOSING)
             self._jobs.put(("trial", self._gen))
@@ -515,12 +598,14 @@ class Session:
             why = self._check("load_fallback")
             if why:
                 return self._refuse(why)
+            learner = self.learner.fork()
             try:
-                self.learner.load_fallback()
+                learner.load_fallback()
             except ValueError as exc:
                 return self._refuse(f"fallback refused: {exc}")
             self._event("control", name="load_fallback", value=True)
-            self._snapshot()
+            self.learner = learner
+            self._snapshot(force=True)
             self._gen += 1
             self._set_phase(Phase.PROPOSING)
             self._jobs.put(("trial", self._gen))
@@ -569,19 +654,27 @@ class Session:
             if job is None:
                 return
             try:
-                if job[0] == "trial":
+                if job[0] == "snapshot":
+                    self._write_snapshot(job[1])
+                elif job[0] == "trial":
                     self._run_trial(job[1])
                 elif job[0] == "show":
                     self._show(job[1], job[2], job[3])
                 elif job[0] == "await_arm":
                     self._await_arm(job[1])
             except Exception as exc:  # a worker failure pauses the session and says why
+                # JournalWriteError: the worker journals before it changes anything, so the pause
+                # (not journaled: it cannot be) leaves the session where its journal ends.
+                journal = isinstance(exc, JournalWriteError)
                 self._log("error", f"session worker: {type(exc).__name__}: {exc}")
                 with self._lock:
                     self._playing = 0
                     self._arm_waiting = False
-                    self._last_error = f"internal error: {exc}"
-                    self._resume_phase = Phase.PROPOSING if self._pair is None else Phase.EXECUTING_1
+                    self._last_error = (f"paused, not recorded: {exc}. Free space for the journal, then "
+                                        "press start" if journal else f"internal error: {exc}")
+                    # failed while drawing the next pair: draw again (the old pair may be answered)
+                    self._resume_phase = (Phase.PROPOSING if self._pair is None or self._phase == Phase.PROPOSING
+                                          else Phase.EXECUTING_1)
                     self._gen += 1
                     self._set_phase(Phase.PAUSED)
                 self._publish()
@@ -590,8 +683,9 @@ class Session:
         with self._lock:
             if gen != self._gen:
                 return
+            learner = self.learner.fork()
             try:
-                pair = self.learner.propose()
+                pair = learner.propose()
             except ValueError as exc:
                 self._pair = None
                 self._last_error = f"no safe movement pair could be drawn: {exc}"
@@ -600,13 +694,12 @@ class Session:
                 self._event("session_paused", reason=self._last_error, phase=Phase.PROPOSING.value)
                 gen = -1
             else:
-                self._pair = pair
-                if self._trial == 0 or self._completed_in_trial():
-                    self._trial += 1
+                trial = self._trial + 1 if self._trial == 0 or self._completed_in_trial() else self._trial
+                self.journal.append("pair_proposed", trial, pair_id=pair.pair_id, weights=pair.weights.tolist())
+                self.learner, self._pair, self._trial = learner, pair, trial
                 self._outcomes = [None, None]
                 self._speed_note = "; ".join(f"movement {k + 1}: {tr.note}" for k, tr in
                                              enumerate(pair.trajectories) if getattr(tr, "note", ""))
-                self._event("pair_proposed", pair_id=pair.pair_id, weights=pair.weights.tolist())
                 self._set_phase(Phase.EXECUTING_1)
         self._publish()
         if gen >= 0:
@@ -635,6 +728,8 @@ class Session:
     def _completed_in_trial(self) -> bool:
         # True once the current trial got its feedback (then the next pair opens a new trial).
         for e in reversed(self.journal.events):
+            if e["type"] == "learner_state":
+                continue                   # written late, off the reply path, with its own trial
             if e["trial"] != self._trial:
                 return False
             if e["type"] == "feedback":
@@ -682,11 +777,11 @@ class Session:
                                          "contact": outcome.contact}
                 self._event("execution", **fields)
                 if outcome is not None and not stale:
-                    self._outcomes[m - 1] = outcome
                     if not replay:
                         self._event("hit_mark", movement=m, hit=outcome.hit, source="sim",
                                     distance=outcome.distance)
                         self._hits[(self._trial, m)] = outcome.hit
+                    self._outcomes[m - 1] = outcome
                 if stale:
                     return                 # paused or stopped meanwhile; that command set the phase
                 self._playing = 0
@@ -738,7 +833,7 @@ class Session:
             if self._phase in (Phase.EXECUTING_1, Phase.EXECUTING_2):
                 self.arm.cancel()
         self._jobs.put(None)
-        self._worker.join(timeout=10.0)
+        self._worker.join(timeout=30.0)      # queued snapshots are written first
         self.journal.close()
 
 

@@ -18,6 +18,8 @@ class StudySettings:
     journal_dir: str = "jaco_teach/journals"
     export_on_finish: bool = True
     arm_recovery_timeout: float = 30.0
+    snapshot_every: int = 10
+    snapshot_growth: float = 0.25
     arm: str = "sim"
     kinematic_time_scale: float = 1.0
     sim_tracking_tolerance_deg: float = 5.0
@@ -54,8 +56,8 @@ def study_settings_from_dict(d: Mapping[str, Any], where: str = "config/study.ya
     s = _section(d, "session", where)
     e = _section(d, "execution", where)
     m = _section(d, "demo", where)
-    reject_unknown(s, ("n_trials", "group", "lang", "seed", "journal_dir", "export_on_finish", "arm_recovery_timeout"),
-                   where=f"{where}: session")
+    reject_unknown(s, ("n_trials", "group", "lang", "seed", "journal_dir", "export_on_finish", "arm_recovery_timeout",
+                       "snapshot_every", "snapshot_growth"), where=f"{where}: session")
     reject_unknown(e, ("arm", "kinematic_time_scale", "sim_tracking_tolerance_deg", "real_time", "driver_ns",
                        "driver_timeout", "judge"), where=f"{where}: execution")
     reject_unknown(m, ("participant", "group", "n_trials", "seed", "call_timeout", "trial_timeout"), where=f"{where}: demo")
@@ -78,6 +80,8 @@ def study_settings_from_dict(d: Mapping[str, Any], where: str = "config/study.ya
         journal_dir=s.get("journal_dir", "jaco_teach/journals"),
         export_on_finish=s.get("export_on_finish", True),
         arm_recovery_timeout=require_number(s, "arm_recovery_timeout", where=ws, lo=0, hi=3600, default=30.0),
+        snapshot_every=int(require_number(s, "snapshot_every", where=ws, lo=1, hi=100000, integer=True, default=10)),
+        snapshot_growth=require_number(s, "snapshot_growth", where=ws, lo=0, hi=100, default=0.25),
         arm=require_choice(e, "arm", ("sim", "can", "driver", "kinematic"), where=we, default="sim"),
         kinematic_time_scale=require_number(e, "kinematic_time_scale", where=we, lo=0, hi=100, default=1.0),
         sim_tracking_tolerance_deg=require_number(e, "sim_tracking_tolerance_deg", where=we, lo=0.1, hi=90,

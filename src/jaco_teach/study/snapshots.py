@@ -1,0 +1,49 @@
+"""Learner snapshots for the journal: when one is due, and writing one off the reply path.
+
+A ``learner_state`` snapshot only shortens a resume (the journal's events re-derive the learner from
+the snapshot before them, study/resume.py), so it is not part of any reply: the session queues it on
+its worker, which writes it before it proposes the next pair. The journal's order stays the same
+from run to run (feedback, learner_state, pair_proposed), and a committed learner is never changed
+again (the session changes forks: ports.LearnerPort.fork), so it is serialised without a lock.
+
+When: :func:`snapshot_due` after at least ``every`` feedbacks since the last snapshot and at least
+``growth`` times the feedbacks the last one included. A snapshot holds every kept sample, so its size
+grows with the trials; spacing them out in proportion keeps the journal's size linear in the trials
+(the snapshots add up to about (1 + growth) / growth times the last one), while a resume replays at
+most max(every, growth x feedbacks) trials.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+from .journal import Journal
+from .ports import LearnerPort
+
+
+def snapshot_due(feedbacks: int, in_last: int, every: int, growth: float) -> bool:
+    """Whether a snapshot is due after ``feedbacks`` feedbacks when the last one included ``in_last``.
+
+    ``every`` [feedbacks] >= 1, ``growth`` [-] >= 0 (0: every ``every`` feedbacks)."""
+    since = feedbacks - in_last
+    return since >= every and since >= growth * in_last
+
+
+@dataclass(frozen=True)
+class SnapshotJob:
+    """A committed ``learner`` whose state includes the events up to ``after_seq``; ``feedbacks`` of
+    them are feedbacks; ``trial``, ``exploration`` and ``speed`` are the session's at that point."""
+
+    learner: LearnerPort
+    after_seq: int
+    feedbacks: int
+    trial: int
+    exploration: int
+    speed: float
+
+    def write(self, journal: Journal, state: Optional[str] = None) -> dict:
+        """Append the snapshot (``state``: the learner's JSON if already made) to ``journal``, fsynced;
+        JournalWriteError when the journal cannot take it."""
+        return journal.append("learner_state", self.trial,
+                              state=self.learner.to_json() if state is None else state,
+                              exploration=self.exploration, speed=self.speed, after_seq=self.after_seq)
