@@ -489,6 +489,10 @@ class Learner:
     def to_json(self) -> str:
         """The whole state as JSON (versioned). Floats are written with repr, so they read back bit for
         bit; the random generator's state is included."""
+        return json.dumps(self.state_dict(), allow_nan=False)
+
+    def state_dict(self) -> dict:
+        """The whole state as plain JSON values (what :meth:`to_json` writes), fresh lists and dicts."""
         p = self._pending
         d = {
             "format": STATE_FORMAT, "version": STATE_VERSION,
@@ -507,7 +511,7 @@ class Learner:
                 "rejections": list(p.rejections), "from_mean": list(p.from_mean), "save": list(p.save)},
             "rng": self.rng.bit_generator.state,
         }
-        return json.dumps(d, allow_nan=False)
+        return d
 
     @classmethod
     def from_json(cls, s: str, model: MovementModel, checker: TrajectoryChecker) -> "Learner":

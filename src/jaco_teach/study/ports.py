@@ -75,6 +75,11 @@ class LearnerPort(ABC):
     @abstractmethod
     def to_json(self) -> str: ...
 
+    def snapshot_json(self) -> str:
+        """:meth:`to_json`'s text, made so that other threads get the interpreter in between (a
+        snapshot is serialised beside the session's replies). Default: ``to_json()``."""
+        return self.to_json()
+
     def fork(self) -> "LearnerPort":
         """An independent copy to try a change on: the session applies a change to a fork, journals
         it, and only then takes the fork as its learner, so a change the journal could not record never
@@ -228,6 +233,10 @@ class RealLearner(LearnerPort):
 
     def fork(self) -> "RealLearner":
         return RealLearner(self.learner.copy())
+
+    def snapshot_json(self) -> str:
+        from .snapshots import dumps_in_pieces
+        return dumps_in_pieces(self.learner.state_dict())
 
 
 class RealLearnerFactory(LearnerFactory):

@@ -175,6 +175,11 @@ class Session:
         if done.speed is not None:
             self._speed, self._speed_note = done.speed, done.speed_note
         self._resumed = True
+        if not point.finished and point.feedbacks >= self.cfg.n_trials:
+            # killed between the last feedback and its session_finished: the session is done
+            self.journal.append("session_finished", self._trial, reason="all trials done",
+                                completed_trials=point.feedbacks)
+            point.finished = True
         if point.finished:
             self._phase = Phase.FINISHED
             return learner, point.feedbacks_in_state
@@ -278,7 +283,7 @@ class Session:
     def _write_snapshot(self, job: SnapshotJob) -> None:
         # Worker. The state is serialised without the session lock (the job's learner is committed and
         # never changes again) and appended under it, after every event of the command that queued it.
-        state = job.learner.to_json()
+        state = job.learner.snapshot_json()
         with self._lock:
             try:
                 job.write(self.journal, state)

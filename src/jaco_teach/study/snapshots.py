@@ -14,11 +14,14 @@ most max(every, growth x feedbacks) trials.
 """
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
-from typing import Optional
+from typing import TYPE_CHECKING, Any, Optional
 
 from .journal import Journal
-from .ports import LearnerPort
+
+if TYPE_CHECKING:
+    from .ports import LearnerPort
 
 
 def snapshot_due(feedbacks: int, in_last: int, every: int, growth: float) -> bool:
@@ -29,12 +32,25 @@ def snapshot_due(feedbacks: int, in_last: int, every: int, growth: float) -> boo
     return since >= every and since >= growth * in_last
 
 
+def dumps_in_pieces(value: Any) -> str:
+    """``json.dumps(value, allow_nan=False)``, the same text, built from one C-encoded piece per list
+    of scalars (a row of samples) so that the interpreter can switch threads between pieces: one
+    ``json.dumps`` of a 1 MB learner state holds the GIL for about 0.1 s and would stall a reply."""
+    if isinstance(value, dict):
+        return "{" + ", ".join(json.dumps(str(k)) + ": " + dumps_in_pieces(v) for k, v in value.items()) + "}"
+    if isinstance(value, (list, tuple)):
+        if not any(isinstance(v, (dict, list, tuple)) for v in value):
+            return json.dumps(value, allow_nan=False)
+        return "[" + ", ".join(dumps_in_pieces(v) for v in value) + "]"
+    return json.dumps(value, allow_nan=False)
+
+
 @dataclass(frozen=True)
 class SnapshotJob:
     """A committed ``learner`` whose state includes the events up to ``after_seq``; ``feedbacks`` of
     them are feedbacks; ``trial``, ``exploration`` and ``speed`` are the session's at that point."""
 
-    learner: LearnerPort
+    learner: "LearnerPort"
     after_seq: int
     feedbacks: int
     trial: int
@@ -45,5 +61,5 @@ class SnapshotJob:
         """Append the snapshot (``state``: the learner's JSON if already made) to ``journal``, fsynced;
         JournalWriteError when the journal cannot take it."""
         return journal.append("learner_state", self.trial,
-                              state=self.learner.to_json() if state is None else state,
+                              state=self.learner.snapshot_json() if state is None else state,
                               exploration=self.exploration, speed=self.speed, after_seq=self.after_seq)
