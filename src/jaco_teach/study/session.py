@@ -283,22 +283,23 @@ class Session:
     def _write_snapshot(self, job: SnapshotJob) -> None:
         # Worker. The state is serialised without the session lock (the job's learner is committed and
         # never changes again) and appended under it, after every event of the command that queued it.
-        state = job.learner.snapshot_json()
-        with self._lock:
-            try:
-                job.write(self.journal, state)
-                ok = True
-            except JournalWriteError as exc:
-                ok = False       # only a shortcut for resume is lost; the events are journaled
-                self._log("warn", f"learner snapshot after event {job.after_seq} not journaled ({exc}); "
-                                  "one follows at the next feedback")
-            if ok:
-                self._snap_written = max(self._snap_written, job.feedbacks)
-            elif self._snap_in_last == job.feedbacks:
-                self._snap_in_last = self._snap_written
-        with self._snap_cond:
-            self._snap_pending -= 1
-            self._snap_cond.notify_all()
+        try:
+            state, ok = job.learner.snapshot_json(), False
+            with self._lock:
+                try:
+                    job.write(self.journal, state)
+                    ok = True
+                except JournalWriteError as exc:   # only a shortcut for resume is lost: the events are on disk
+                    self._log("warn", f"learner snapshot after event {job.after_seq} not journaled ({exc}); "
+                                      "one follows at the next feedback")
+                if ok:
+                    self._snap_written = max(self._snap_written, job.feedbacks)
+                elif self._snap_in_last == job.feedbacks:
+                    self._snap_in_last = self._snap_written
+        finally:
+            with self._snap_cond:
+                self._snap_pending -= 1
+                self._snap_cond.notify_all()
 
     def wait_journal_idle(self, timeout: float = 30.0) -> bool:
         """Block until queued learner snapshots are journaled (tests, benchmarks); False on timeout."""
