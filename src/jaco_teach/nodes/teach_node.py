@@ -220,6 +220,7 @@ class TeachNode:
     def _export(self) -> None:
         try:
             from jaco_teach.study.export import export_bag, export_csv
+            self.session.wait_journal_idle(30.0)     # the last learner snapshot follows the end
             j = self.session.journal.path
             export_bag(j, j.with_suffix(".bag"), overwrite=True)
             export_csv(j, j.with_suffix(".csv"))

@@ -231,9 +231,13 @@ class Journal:
             if note:
                 self.notes.append(note)
             self._end = _cut_to_good(self._fd, good_end)
-        except (JournalError, OSError):
+        except JournalError:
             self.close()
             raise
+        except OSError as exc:
+            self.close()
+            raise JournalWriteError(f"the journal {self.path} cannot be opened and repaired "
+                                    f"([Errno {exc.errno}] {exc.strerror or exc})") from exc
         self._dirty = False                 # a failed write whose bytes could not be cut yet
         if not existed:
             self._fsync_dir()
