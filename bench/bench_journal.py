@@ -10,7 +10,9 @@ participant watches two movements of several seconds between feedbacks, so the s
 
 "At trial 40" is the feedbacks of trials 31-50, "at trial 400" those of trials 381-400, over all runs.
 Journal sizes are the file's bytes once the 40th and the 400th feedback are on disk (after the
-snapshot writer is idle). One core.
+snapshot writer is idle). Resume: a new Session opened on a copy of the journal as it stood after the
+399th feedback (the learner restored and, since issue 19, the events since its last snapshot
+replayed). One core.
 """
 from __future__ import annotations
 
@@ -27,13 +29,14 @@ from timing import fmt, load_average, table
 RUNS, TRIALS = 2, 400
 WINDOWS = {"40": (31, 50), "400": (381, 400)}
 SIZES_AT = (40, 400)
+RESUME_AT = 399
 
 
 def _percentile(xs, q):
     return float(np.percentile(np.asarray(xs, float), q))
 
 
-def _one_run(root: Path, seed: int, factory, lat: dict, sizes: dict) -> None:
+def _one_run(root: Path, seed: int, factory, lat: dict, sizes: dict, resume: list) -> None:
     from jaco_teach.study.interface import Group, Phase
     from jaco_teach.study.journal import Journal
     from jaco_teach.study.ports import KinematicArm
@@ -65,8 +68,17 @@ def _one_run(root: Path, seed: int, factory, lat: dict, sizes: dict) -> None:
                 if idle is not None:
                     idle(120.0)
                 sizes.setdefault(trial, []).append(path.stat().st_size)
+            if trial == RESUME_AT:
+                s.wait_for(lambda st: st.phase == Phase.AWAITING_FEEDBACK, 120.0)
+                (root / "resume").mkdir(exist_ok=True)
+                shutil.copy(path, root / "resume" / path.name)
     finally:
         s.close()
+    t0 = time.perf_counter()
+    r = Session(cfg, factory, KinematicArm(time_scale=0.0), Journal(root / "resume" / path.name), judge=None)
+    resume.append(time.perf_counter() - t0)
+    assert r.state().resumed and r.state().trial == RESUME_AT + 1, r.state()
+    r.close()
 
 
 def main(results: dict) -> None:
@@ -79,10 +91,11 @@ def main(results: dict) -> None:
     factory = RealLearnerFactory()
     lat = {name: [] for name in WINDOWS}
     sizes: dict = {}
+    resume: list = []
     load0 = load_average()
     t0 = time.monotonic()
     for seed in range(1, RUNS + 1):
-        _one_run(root, seed, factory, lat, sizes)
+        _one_run(root, seed, factory, lat, sizes, resume)
     wall = time.monotonic() - t0
     rows = []
     for name, xs in lat.items():
@@ -101,6 +114,8 @@ def main(results: dict) -> None:
     results["journal_growth_400_over_40"] = ratio
     srows.append(("size at 400 / size at 40", f"{ratio:.1f}", "(10 = linear)"))
     print(table(srows, ("", "bytes", "per trial")))
+    results["resume_at_trial400_s"] = statistics.median(resume)
+    print(f"resume from the journal after {RESUME_AT} feedbacks: {fmt(statistics.median(resume))} (median of {len(resume)})")
     results["runs"], results["trials"] = RUNS, TRIALS
     results["load_average_start"], results["load_average_end"] = load0, load_average()
     results["wall_s"] = wall
