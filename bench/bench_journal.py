@@ -115,7 +115,8 @@ def main(results: dict) -> None:
     srows.append(("size at 400 / size at 40", f"{ratio:.1f}", "(10 = linear)"))
     print(table(srows, ("", "bytes", "per trial")))
     results["resume_at_trial400_s"] = statistics.median(resume)
-    print(f"resume from the journal after {RESUME_AT} feedbacks: {fmt(statistics.median(resume))} (median of {len(resume)})")
+    print(f"resume from the journal after {RESUME_AT} feedbacks: {fmt(statistics.median(resume))} "
+          f"(median of {len(resume)})")
     results["runs"], results["trials"] = RUNS, TRIALS
     results["load_average_start"], results["load_average_end"] = load0, load_average()
     results["wall_s"] = wall

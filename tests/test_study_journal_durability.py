@@ -376,7 +376,8 @@ def test_damage_before_the_end_is_refused_and_left_alone(tmp_path, damage, line)
 def test_tail_rule_directly():
     assert unacknowledged_tail(b"") == "blanks"
     assert unacknowledged_tail(b'{"a":1}\n{"b"') is None
-    assert unacknowledged_tail(b"\x00\x00x\n") is None or "torn" not in unacknowledged_tail(b"\x00\x00x\n")
+    assert unacknowledged_tail(b"\x00\x00x\n") is None               # content after NULs: damage
+    assert unacknowledged_tail(b"garbage\n") is None                  # a complete line that is no event
     events, end, note = scan(GOOD + b"\x00\x00", "j")
     assert len(events) == 2 and end == len(GOOD) and "2 NUL bytes" in note
 
