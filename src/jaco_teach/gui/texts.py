@@ -119,6 +119,9 @@ def _templates() -> Dict[str, str]:
         "internal_error": _translate("Messages", "Interner Fehler ({reason})"),
         "no_safe_pair": _translate("Messages", "Es ließ sich kein sicheres Bewegungspaar erzeugen ({reason})"),
         "journal_write": _translate("Messages", "Das Journal konnte nicht geschrieben werden ({reason})"),
+        "journal_refused": _translate("Messages", "Nicht gespeichert, nichts geändert: das Journal ließ sich nicht "
+                                                  "schreiben ({reason}). Bitte Speicherplatz freigeben und erneut "
+                                                  "versuchen."),
         "feedback_accepted": _translate("Messages", "Rückmeldung angenommen"),
         "feedback_accepted_finished": _translate("Messages", "Rückmeldung angenommen; Sitzung beendet"),
         "feedback_refused": _translate("Messages", "Rückmeldung abgelehnt ({reason})"),

@@ -7,8 +7,9 @@ in lockstep on simulated time, and the teach node commanding it over ROS), both 
 plays the demo's simulated Group 2 participant. At a random trial, after a random wall-clock delay, it
 kills one of the two nodes (alternating, or as ``--node`` says). After the run it checks:
 - **nothing lost**: the journal as it was on disk just before the kill is a prefix of the final journal;
-- **the learner identical**: the learner state after each of the 40 feedbacks equals the uninterrupted
-  reference run's, byte for byte;
+- **the learner identical**: the learner state after each of the 40 feedbacks (re-derived from the
+  journal's events, which a version-2 journal holds instead of a snapshot per feedback) equals the
+  uninterrupted reference run's, byte for byte, and so does the last state the session journaled itself;
 - the session finished all its trials.
 
 Run: ``./run.sh scripts/kill_restart_check --runs 10`` (about 3 minutes a run on this machine).
@@ -28,7 +29,6 @@ from pathlib import Path
 from typing import List, Optional, Sequence
 
 from jaco_teach.nodes.demo import Stack, free_port, run_participant
-from jaco_teach.study.journal_compare import learner_after_feedback
 
 
 def _events(path: Path) -> List[dict]:
@@ -117,21 +117,37 @@ def run_in_subprocess(out_dir: Path, participant: str, trials: int, seed: int, t
     return json.loads(res_path.read_text())
 
 
-def check(run: dict, reference: List[str], trials: int) -> List[str]:
-    """What is wrong with ``run`` against the reference learner history (empty: nothing)."""
+def learner_history(events: List[dict]) -> List[str]:
+    """The learner's JSON after each feedback, re-derived from the journal's events (a version-2 journal
+    holds a snapshot only every few trials; ``resume.states_after_feedback``)."""
+    from jaco_teach.study.ports import RealLearnerFactory
+    from jaco_teach.study.resume import states_after_feedback
+    return states_after_feedback(events, RealLearnerFactory())
+
+
+def last_snapshot(events: List[dict]) -> Optional[str]:
+    """The last learner state the session itself journaled (at its end: what the running learner was)."""
+    return next((e["state"] for e in reversed(events) if e["type"] == "learner_state"), None)
+
+
+def check(run: dict, reference: List[str], trials: int, reference_last: Optional[str] = None) -> List[str]:
+    """What is wrong with ``run`` against the reference learner history (empty: nothing); also the last
+    journaled learner state against ``reference_last`` when given."""
     problems = []
     if run["error"]:
         problems.append(run["error"])
     after, before = run["after"], run["before"]
     if after[:len(before)] != before:
         problems.append(f"accepted events lost or changed: the {len(before)} events before the kill are not a prefix")
-    learned = learner_after_feedback(after)
+    learned = learner_history(after)
     if len(learned) != trials:
         problems.append(f"{len(learned)} of {trials} feedbacks journaled")
     same = sum(a == b for a, b in zip(learned, reference))
     if same != min(len(learned), len(reference)) or len(learned) != len(reference):
         first = next((i for i, (a, b) in enumerate(zip(learned, reference)) if a != b), min(len(learned), len(reference)))
         problems.append(f"learner differs from the uninterrupted run from feedback {first + 1} on")
+    if reference_last is not None and last_snapshot(after) != reference_last:
+        problems.append("the learner the session journaled last differs from the uninterrupted run's")
     if not any(e["type"] == "session_finished" for e in after):
         problems.append("the session did not finish")
     return problems
@@ -163,7 +179,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     timeout = cfg.demo_trial_timeout
     print(f"kill_restart_check: {a.runs} runs of {a.trials} trials; output in {out}", flush=True)
     ref = run_in_subprocess(out / "reference", participant, a.trials, a.seed, timeout, None, 0, 0.0)
-    reference = learner_after_feedback(ref["after"])
+    reference = learner_history(ref["after"])
+    reference_last = last_snapshot(ref["after"])
     ref_problems = [p for p in check(ref, reference, a.trials) if "learner differs" not in p]
     if ref_problems:
         print(f"reference run failed: {'; '.join(ref_problems)}", file=sys.stderr)
@@ -176,7 +193,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         delay = rng.uniform(0.0, 2.0)
         t0 = time.monotonic()
         run = run_in_subprocess(out / f"run{i + 1:02d}", participant, a.trials, a.seed, timeout, node, k, delay)
-        problems = check(run, reference, a.trials)
+        problems = check(run, reference, a.trials, reference_last)
         failed += bool(problems)
         print(f"run {i + 1:2d}: SIGKILL {node} in trial {k} (+{delay:.2f} s, after event {run.get('killed_at_event', '?')})"
               f"; restarts seen {run.get('restarts', '?')}; {len(run['after'])} events; "

@@ -159,6 +159,7 @@ def build_session(settings: Any) -> Session:
                         submit_waits_for_marks=submit_waits(str(_param("submit_waits_for_marks",
                                                                        settings.submit_waits_for_marks)).lower(),
                                                             judge is not None),
+                        snapshot_every=settings.snapshot_every, snapshot_growth=settings.snapshot_growth,
                         extra={"arm": _param("arm", settings.arm), "judge": judge is not None,
                                "learner": learner_kind})
     journal = Journal(journal_path(jdir, participant), clock=clock)
@@ -224,6 +225,7 @@ class TeachNode:
     def _export(self) -> None:
         try:
             from jaco_teach.study.export import export_bag, export_csv
+            self.session.wait_journal_idle(30.0)     # the last learner snapshot follows the end
             j = self.session.journal.path
             export_bag(j, j.with_suffix(".bag"), overwrite=True)
             export_csv(j, j.with_suffix(".csv"))

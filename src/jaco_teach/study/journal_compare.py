@@ -19,8 +19,8 @@ def without_clock(events: Iterable[dict]) -> List[dict]:
 def learner_after_feedback(events: Iterable[dict]) -> List[str]:
     """The learner state journaled after each feedback, in order: the learner's whole history.
 
-    A session resumed from its journal journals the same states again only when the learner changes;
-    each feedback is followed by exactly one snapshot, so the list is comparable across interruptions."""
+    For version-1 journals, which follow each feedback with exactly one snapshot; a version-2 journal
+    snapshots only every few trials: use ``resume.states_after_feedback`` there."""
     out: List[str] = []
     waiting = False
     for e in events:

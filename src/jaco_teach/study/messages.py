@@ -39,6 +39,7 @@ CATALOGUE: Dict[str, str] = {
     "internal_error": "internal error: {reason}",
     "no_safe_pair": "no safe movement pair could be drawn: {reason}",
     "journal_write": "{path}: cannot write the journal: {reason}",
+    "journal_refused": "not recorded, nothing changed: {reason}. Free space for the journal, then try again",
     # participant commands
     "feedback_accepted": "feedback accepted",
     "feedback_accepted_finished": "feedback accepted; session finished",

@@ -657,6 +657,11 @@
     </message>
     <message>
         <location filename="../texts.py" line="122" />
+        <source>Nicht gespeichert, nichts geändert: das Journal ließ sich nicht schreiben ({reason}). Bitte Speicherplatz freigeben und erneut versuchen.</source>
+        <translation>Not recorded, nothing changed: the journal could not be written ({reason}). Free space for the journal, then try again.</translation>
+    </message>
+    <message>
+        <location filename="../texts.py" line="122" />
         <source>Rückmeldung angenommen</source>
         <translation>Feedback accepted</translation>
     </message>
