@@ -379,6 +379,9 @@ def test_driver_demonstration_handshake_floats_and_records(rig):
     # and_stops): here a stalled host may starve the torque stream, and the actuators' watchdog then rightly
     # returns them to position mode.
     ctl, drv = rig
+    # the arm is shared with the tests before (one server per module): on a busy host it may still be
+    # settling from their moves, and an actuator refuses torque mode while its joint moves
+    assert wait_for(lambda: np.max(np.abs(ctl.call("snapshot")["qd"])) < D(0.2), 30.0)
     drv.start_demonstration()
     assert drv.status().mode == Mode.DEMONSTRATION
     assert all(ctl.call("snapshot")["torque_mode"])
@@ -398,6 +401,7 @@ def test_driver_demonstration_handshake_floats_and_records(rig):
 
 def test_driver_refused_torque_mode_says_why(rig):
     ctl, drv = rig
+    assert wait_for(lambda: np.max(np.abs(ctl.call("snapshot")["qd"])) < D(0.2), 30.0)  # as above
     ctl.call("set_faults", faults={"torque_sensor_offset": [0, 0, 2.0, 0, 0, 0]})
     with pytest.raises(DriverError, match=r"joint 3 \(0x12\) refused torque mode \(reply 0\)"):
         drv.start_demonstration()
