@@ -103,8 +103,11 @@ class DriverDemo(unittest.TestCase):
     def test_5_without_compensation_it_sags(self):
         self.assertTrue(self.p.call("set_gravity_scale", scale=0.0).ok)
         try:
-            self.start_demo()
+            # q0 before the switch: waiting for the torque-mode topic moves simulated time, by as much as
+            # the host is slow, and the uncompensated arm may fall and end its demonstration meanwhile
+            # (fresh-clone CI #7 took q0 after that and saw no sag)
             q0 = self.p.q_true()
+            self.start_demo()
             self.p.wait_fake_time(0.5)
             sag = np.rad2deg(np.abs(self.p.q_true() - q0))
             self.p.call("stop")
