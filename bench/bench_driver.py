@@ -40,7 +40,7 @@ from timing import table
 from jaco_teach.kinova.driver import Driver, DriverError
 from jaco_teach.kinova.model import ArmModel
 from jaco_teach.kinova.settings import DriverConfig, FakeArmConfig
-from jaco_teach.kinova.fake_arm_server import FakeArmControl
+from jaco_teach.kinova.fake_arm_server import serving
 from jaco_teach.kinova.sdk_link import SdkLink, SdkLinkConfig
 from jaco_teach.kinova.sim import SimArm
 from jaco_teach.kinova.trajectory import min_jerk_move
@@ -73,42 +73,23 @@ def real_arm_path():
     subprocess.run([gcc, "-shared", "-fPIC", "-O2", "-o", str(lib), str(STUB_SRC)], check=True)
     sock, ctl = str(work / "arm.sock"), str(work / "arm.ctl")
 
-    def above_the_host():
-        try:  # hardware is not slowed by a busy host; where allowed (root) the stand-in is not either
-            os.nice(-10)
-        except OSError:
-            pass
-
-    proc = subprocess.Popen([sys.executable, "-m", "jaco_teach.kinova.fake_arm_server", "--socket", sock,
-                             "--control", ctl], stdout=subprocess.PIPE, text=True, preexec_fn=above_the_host)
     old_env = {k: os.environ.get(k) for k in ("KINOVA_STUB_SOCKET", "KINOVA_STUB_MODE")}
     try:
-        if proc.stdout.readline().strip() != "ready":
-            raise RuntimeError(f"fake arm server did not start (exit {proc.poll()})")
-        os.environ["KINOVA_STUB_SOCKET"] = sock
-        os.environ["KINOVA_STUB_MODE"] = "ok"
-        control = FakeArmControl(ctl)
+        with serving(sock, ctl) as (_, control):
+            os.environ["KINOVA_STUB_SOCKET"] = sock
+            os.environ["KINOVA_STUB_MODE"] = "ok"
 
-        def open_link() -> SdkLink:
-            control.call("clear")
-            return SdkLink.open(SdkLinkConfig(library=str(lib), activation_settle=0.0), logger=lambda s: None)
+            def open_link() -> SdkLink:
+                control.call("clear")
+                return SdkLink.open(SdkLinkConfig(library=str(lib), activation_settle=0.0), logger=lambda s: None)
 
-        yield open_link
-        try:
-            control.call("shutdown")
-        except (RuntimeError, OSError):
-            pass
-        control.close()
-        proc.wait(timeout=10)
+            yield open_link
     finally:
         for k, v in old_env.items():
             if v is None:
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
         shutil.rmtree(work, ignore_errors=True)
 
 

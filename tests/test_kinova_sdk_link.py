@@ -25,7 +25,7 @@ import pytest
 from jaco_teach.config import ConfigError
 from jaco_teach.kinova import protocol as p
 from jaco_teach.kinova.driver import Driver, DriverError, Mode
-from jaco_teach.kinova.fake_arm_server import FakeArmControl
+from jaco_teach.kinova.fake_arm_server import serving
 from jaco_teach.kinova.link import LinkError
 from jaco_teach.kinova.model import ArmModel
 from jaco_teach.kinova.sdk_link import (JOYSTICK_WARNING, ActivationRefused, DeviceNotFound, EthernetCommConfig,
@@ -66,31 +66,8 @@ def stub_lib(workdir):
 def arm(workdir):
     sock, ctl = str(workdir / "arm.sock"), str(workdir / "arm.ctl")
 
-    def above_the_host():
-        # The fake arm stands for hardware, which a busy host does not slow down: where allowed (root,
-        # as in CI) its process gets a higher priority than the host's ordinary processes.
-        try:
-            os.nice(-10)
-        except OSError:
-            pass
-
-    proc = subprocess.Popen([sys.executable, "-m", "jaco_teach.kinova.fake_arm_server", "--socket", sock,
-                             "--control", ctl], stdout=subprocess.PIPE, text=True, preexec_fn=above_the_host)
-    try:
-        line = proc.stdout.readline()
-        assert line.strip() == "ready", f"fake arm server did not start (exit {proc.poll()})"
-        control = FakeArmControl(ctl)
+    with serving(sock, ctl) as (proc, control):
         yield {"socket": sock, "control": control, "proc": proc}
-        try:
-            control.call("shutdown")
-        except (RuntimeError, OSError):
-            pass
-        control.close()
-        proc.wait(timeout=10)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
 
 
 @pytest.fixture

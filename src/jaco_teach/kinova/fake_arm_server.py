@@ -22,17 +22,19 @@ it prints ``ready`` on stdout once both sockets listen.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import json
 import os
 import selectors
 import socket
+import subprocess
 import sys
 import threading
 import time
 from collections import Counter, deque
 from dataclasses import dataclass, field
-from typing import Any, Iterable
+from typing import Any, Iterable, Iterator
 
 import numpy as np
 
@@ -331,6 +333,39 @@ class FakeArmControl:
         """Close the connection (the server keeps running)."""
         self._f.close()
         self._sock.close()
+
+
+@contextlib.contextmanager
+def serving(socket_path: str, control_path: str) -> Iterator[tuple[subprocess.Popen, "FakeArmControl"]]:
+    """Run this module's server in a child process (tests, the bench): yields (process, control) once it
+    listens; shuts it down (killed if it must be) when the block ends.
+
+    The child stands for hardware, which a busy host does not slow down: where allowed (root, as in CI)
+    it gets a higher priority than the host's ordinary processes."""
+    def above_the_host() -> None:
+        try:
+            os.nice(-10)
+        except OSError:
+            pass
+
+    proc = subprocess.Popen([sys.executable, "-m", "jaco_teach.kinova.fake_arm_server", "--socket", socket_path,
+                             "--control", control_path], stdout=subprocess.PIPE, text=True,
+                            preexec_fn=above_the_host)
+    try:
+        if proc.stdout.readline().strip() != "ready":
+            raise RuntimeError(f"fake arm server did not start (exit {proc.poll()})")
+        control = FakeArmControl(control_path)
+        yield proc, control
+        try:
+            control.call("shutdown")
+        except (RuntimeError, OSError):
+            pass
+        control.close()
+        proc.wait(timeout=10)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
 
 
 def main(argv: list[str] | None = None) -> int:
