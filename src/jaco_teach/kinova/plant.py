@@ -74,14 +74,11 @@ class ArmPlant:
                             np.asarray(friction.static, float), np.asarray(friction.coulomb, float),
                             np.asarray(friction.viscous, float), float(friction.stick_velocity), self.kpos,
                             self.dt, self.model_every)
-        # the views, taken once: element writes from the fake arm land in the kernel's own state
+        # the views, taken once and kept as plain attributes (read on the 1 kHz path without a Python
+        # call): element writes from the fake arm land in the kernel's own state
         self._views = {name: getattr(self._k, name) for name in self._STATE}
-
-    def __getattr__(self, name: str):
-        views = self.__dict__.get("_views")
-        if views is not None and name in views:
-            return views[name]
-        raise AttributeError(f"{type(self).__name__!s} has no attribute {name!r}")
+        for name, view in self._views.items():
+            object.__setattr__(self, name, view)
 
     def __setattr__(self, name: str, value) -> None:
         views = self.__dict__.get("_views")
