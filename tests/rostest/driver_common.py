@@ -60,10 +60,11 @@ class Probe:
         self._advance = rospy.ServiceProxy(f"{NS}/sim/advance", DriverSimAdvance)
 
     def advance(self, dt):
-        """Let ``dt`` s of simulated time pass (blocks until the driver's clock moved that far)."""
+        """Let ``dt`` s of simulated time pass (blocks until the driver's clock moved that far); returns the
+        fake arm's own time then (``fake.time`` terms)."""
         r = self._advance(duration=dt)
         assert r.ok, r.message
-        return r.time
+        return r.fake_time
 
     def _status(self, m):
         self.status = m
@@ -78,10 +79,13 @@ class Probe:
         assert self.wait(lambda: self.status.mode == "hold" and self.fake is not None, 60), self.status
 
     def wait_fake_time(self, dt):
-        """Let ``dt`` s of simulated time pass, then wait until the fake arm's state topic shows it."""
-        t0 = self.fake.time
-        self.advance(dt)
-        assert self.wait(lambda: self.fake.time - t0 >= dt - 0.03, 30)
+        """Let exactly ``dt`` s of simulated time pass, then wait (on the wall clock only) until the fake
+        arm's state topic shows it. The wait must not advance the simulation: a topic that is late on a busy
+        host would otherwise stretch a timed push or a move by as much as the host is slow."""
+        t_end = self.advance(dt)
+        # the state is published every 0.02 s of simulated time (a rospy timer on /clock, which always ends
+        # on the owner's latest time); the simulation stands still meanwhile
+        assert wait(lambda: self.fake.time >= t_end - 0.03, 30), (self.fake.time, t_end, dt)
 
     def q_true(self):
         return np.array(self.fake.position)

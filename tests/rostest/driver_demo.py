@@ -31,9 +31,13 @@ class DriverDemo(unittest.TestCase):
         self.assertTrue(r.success, r.message)
 
     def start_demo(self):
+        # the service returns once the arm acknowledged the handshake; a fixed 40 ms of simulated time then
+        # shows it on the fake arm's topic (waiting on the topic itself would let as much time pass as the
+        # topic is late)
         r = self.p.call("start_demonstration")
         self.assertTrue(r.success, r.message)
-        self.assertTrue(self.p.wait(lambda: all(self.p.fake.torque_mode)))
+        self.p.wait_fake_time(0.04)
+        self.assertTrue(all(self.p.fake.torque_mode), self.p.fake.torque_mode)
 
     def test_1_floats_without_a_hand(self):
         self.start_demo()
@@ -81,7 +85,8 @@ class DriverDemo(unittest.TestCase):
         rec = self.p.call("stop_demonstration")
         self.assertTrue(rec.ok, rec.message)
         self.assertIn("watchdog", rec.recording.message)
-        self.assertTrue(any("inactivity watchdog" in e for e in self.p.fake.mode_events))
+        # the fake arm's topic may be a cycle or two behind the driver's status
+        self.assertTrue(self.p.wait(lambda: any("inactivity watchdog" in e for e in self.p.fake.mode_events)))
 
     def test_4_silent_arm_watchdog_holds(self):
         self.start_demo()
@@ -107,9 +112,13 @@ class DriverDemo(unittest.TestCase):
             # the host is slow, and the uncompensated arm may fall and end its demonstration meanwhile
             # (fresh-clone CI #7 took q0 after that and saw no sag)
             q0 = self.p.q_true()
-            self.start_demo()
+            r = self.p.call("start_demonstration")
+            self.assertTrue(r.success, r.message)
             self.p.wait_fake_time(0.5)
             sag = np.rad2deg(np.abs(self.p.q_true() - q0))
+            # it did enter torque mode (the fall may have ended the demonstration by now)
+            entered = [e for e in self.p.fake.mode_events if e.split()[2] == "torque"]
+            self.assertGreaterEqual(len(entered), 6, self.p.fake.mode_events)
             self.p.call("stop")
         finally:
             self.assertTrue(self.p.call("set_gravity_scale", scale=1.0).ok)

@@ -305,7 +305,8 @@ class DriverNode:
             return DriverSimAdvanceResponse(ok=False, message=f"duration must be within 0..60 s, got {req.duration}",
                                             time=self.sim.clock.now())
         self.sim.clock.sleep(req.duration)
-        return DriverSimAdvanceResponse(ok=True, message="ok", time=self.sim.clock.now())
+        return DriverSimAdvanceResponse(ok=True, message="ok", time=self.sim.clock.now(),
+                                        fake_time=self.sim.fake.time)
 
     def _inject(self, req) -> DriverFakeArmFaultResponse:
         f = self.sim.fake
