@@ -5,12 +5,14 @@ from catkin_pkg.python_setup import generate_distutils_setup
 setup(**generate_distutils_setup(
     packages=[
         "jaco_teach",
+        "jaco_teach.robot",
         "jaco_teach.learning",
         "jaco_teach.kinova",
         "jaco_teach.task",
         "jaco_teach.study",
         "jaco_teach.analysis",
         "jaco_teach.gui",
+        "jaco_teach.ros",
         "jaco_teach.nodes",
     ],
     package_dir={"": "src"},

@@ -38,7 +38,7 @@ import numpy as np
 from timing import table
 
 from jaco_teach.kinova.driver import Driver, DriverError
-from jaco_teach.kinova.model import ArmModel
+from jaco_teach.robot.model import ArmModel
 from jaco_teach.kinova.settings import DriverConfig, FakeArmConfig
 from jaco_teach.kinova.fake_arm_server import serving
 from jaco_teach.kinova.sdk_link import SdkLink, SdkLinkConfig

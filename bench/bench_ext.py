@@ -27,7 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import reference_kernels as ref  # noqa: E402
 
 from jaco_teach import kinova_kdl_ext as ext  # noqa: E402
-from jaco_teach.kinova.model import ArmModel, default_urdf_path, load_urdf_spec  # noqa: E402
+from jaco_teach.robot.model import ArmModel, default_urdf_path, load_urdf_spec  # noqa: E402
 
 D = 6
 PEER_K, PEER_N, DURATION = 20, 1000, 3.0
@@ -47,7 +47,7 @@ def _agree(name: str, got, want, atol: float) -> float:
 
 
 def bench_promp_learner(results: dict, rows: list) -> None:
-    from jaco_teach.learning.factory import default_parts
+    from jaco_teach.task.learner_factory import default_parts
 
     parts = default_parts()
     model, cfg = parts.model, parts.model.cfg

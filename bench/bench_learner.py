@@ -17,7 +17,7 @@ import numpy as np
 
 from timing import fmt, table
 
-from jaco_teach.learning.factory import default_parts, make_learner
+from jaco_teach.task.learner_factory import default_parts, make_learner
 from jaco_teach.learning.feedback import Feedback
 from jaco_teach.learning.learner import Learner
 from jaco_teach.task.execution import judge
@@ -100,7 +100,7 @@ def _speed_policies(parts, learners: int = 40):
 
 
 def main(results: dict) -> None:
-    from jaco_teach.task.simulate import parts_for
+    from jaco_teach.study.simulate import parts_for
     rows = []
     for label, spec in [("shipped world", None)] + [(w, w) for w in WORLDS]:
         parts = parts_for(None, spec)   # build the model, fit the swing outside the measurement

@@ -4,7 +4,7 @@ from __future__ import annotations
 import itertools
 
 from jaco_teach.kinova.driver import Driver
-from jaco_teach.kinova.model import ArmModel
+from jaco_teach.robot.model import ArmModel
 from jaco_teach.kinova.settings import DriverConfig, FakeArmConfig
 from jaco_teach.kinova.sim import SimArm
 

@@ -14,7 +14,7 @@ class ReferencePlant:
 
     ``model``: any object with ``mass_matrix(q) -> (6,6)``, ``coriolis(q, qd) -> (6,)`` (C(q, qd) qd)
     and ``gravity(q) -> (6,)`` (the torque that holds the arm), e.g. the fake arm's
-    ``jaco_teach.kinova.model.ArmModel``.
+    ``jaco_teach.robot.model.ArmModel``.
     ``lower``/``upper``: hard stops (rad, +-inf where there is none); a joint reaching one stops there
     and is listed by :meth:`step` so the actuator can report it.
     ``position_gain``: 1/s, the position loop's bandwidth; ``max_velocity`` rad/s and

@@ -80,7 +80,7 @@ def chain_steps(chain=EXACT_CHAIN):
 
 
 def steps_from_spec(spec):
-    """The same steps from a parsed URDF (jaco_teach.kinova.model.ChainSpec); z axes only."""
+    """The same steps from a parsed URDF (jaco_teach.robot.model.ChainSpec); z axes only."""
     out = []
     for s in spec.segments:
         if s.movable:

@@ -27,7 +27,7 @@ def test_summary_by_hand():
 
 
 def test_nested_studies_are_simulate_studys():
-    from jaco_teach.task.simulate import run_study
+    from jaco_teach.study.simulate import run_study
     rows = {r["n"]: r for r in P.study_rows(5, TINY)}
     for n in (2, 3):
         recs = run_study(n, n, 3, 5, jobs=1, progress=False)

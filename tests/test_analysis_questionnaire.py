@@ -3,7 +3,7 @@ from pathlib import Path
 
 import pytest
 
-from jaco_teach.study import questionnaire as Q
+from jaco_teach.analysis import questionnaire as Q
 
 FIX = Path(__file__).parent / "fixtures" / "analysis"
 

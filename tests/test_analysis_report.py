@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from jaco_teach.study.report import main
+from jaco_teach.analysis.cli import main
 
 FIX = Path(__file__).parent / "fixtures" / "analysis"
 

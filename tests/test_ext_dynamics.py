@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from jaco_teach.kinova.model import ArmModel, load_urdf_spec
+from jaco_teach.robot.model import ArmModel, load_urdf_spec
 from reference_kernels import PyKdlArm, random_configs
 
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from jaco_teach import kinova_kdl_ext as ext
-from jaco_teach.kinova.model import ArmModel, load_urdf_spec
+from jaco_teach.robot.model import ArmModel, load_urdf_spec
 
 
 @pytest.fixture(scope="module")
@@ -104,7 +104,7 @@ def test_model_construction_rejects_bad_segments():
 
 
 def test_malformed_urdf_is_reported(tmp_path):
-    from jaco_teach.kinova.model import ModelError
+    from jaco_teach.robot.model import ModelError
     p = tmp_path / "bad.urdf"
     p.write_text("<robot><link name='a'/>")
     with pytest.raises(ModelError, match="cannot read URDF"):

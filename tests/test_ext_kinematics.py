@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from jaco_teach import kinova_kdl_ext as ext
-from jaco_teach.kinova.model import ArmModel, load_urdf_spec
+from jaco_teach.robot.model import ArmModel, load_urdf_spec
 from reference_kernels import (EXACT_STEPS, PyKdlArm, fk_batch_numpy, fk_numpy, kinova_dh_fk, pose_error,
                                random_configs, steps_from_spec)
 

@@ -4,7 +4,7 @@ with feedforward, torque joints floating, sliding and sticking, hard stops), hel
 import numpy as np
 import pytest
 
-from jaco_teach.kinova.model import ArmModel, load_urdf_spec
+from jaco_teach.robot.model import ArmModel, load_urdf_spec
 from jaco_teach.kinova.plant import ArmPlant, Friction
 from plant_reference import ReferencePlant
 

@@ -13,7 +13,7 @@ import pytest
 
 from jaco_teach.kinova import protocol as p
 from jaco_teach.kinova.driver import Driver, DriverError, Mode
-from jaco_teach.kinova.model import ArmModel
+from jaco_teach.robot.model import ArmModel
 from kinova_rig import make_rig
 from jaco_teach.kinova.settings import DriverConfig, FakeArmConfig
 from jaco_teach.kinova.sim import SimArm

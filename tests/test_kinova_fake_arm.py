@@ -8,7 +8,7 @@ import pytest
 from jaco_teach.kinova import protocol as p
 from jaco_teach.kinova.fake_arm import make_fake_arm
 from jaco_teach.kinova.link import CanLink
-from jaco_teach.kinova.model import ArmModel
+from jaco_teach.robot.model import ArmModel
 from jaco_teach.kinova.settings import FakeArmConfig
 
 _ids = itertools.count()

@@ -17,7 +17,7 @@ def test_real_arm_answers_and_holds():
     from jaco_teach.kinova import protocol as p
     from jaco_teach.kinova.driver import Driver, Mode
     from jaco_teach.kinova.link import CanLink, open_can_bus
-    from jaco_teach.kinova.model import ArmModel
+    from jaco_teach.robot.model import ArmModel
     from jaco_teach.kinova.settings import load_driver_config
 
     interface, _, channel = ARM.partition(":")

@@ -27,7 +27,7 @@ from jaco_teach.kinova import protocol as p
 from jaco_teach.kinova.driver import Driver, DriverError, Mode
 from jaco_teach.kinova.fake_arm_server import serving
 from jaco_teach.kinova.link import LinkError
-from jaco_teach.kinova.model import ArmModel
+from jaco_teach.robot.model import ArmModel
 from jaco_teach.kinova.sdk_link import (JOYSTICK_WARNING, ActivationRefused, DeviceNotFound, EthernetCommConfig,
                                         LibraryNotFound, RS485Message, SdkLink, SdkLinkConfig, SdkLinkError, inet_addr,
                                         load_sdk_link_config, message_to_struct, sdk_link_config_from_dict,
@@ -363,17 +363,23 @@ def test_driver_demonstration_handshake_floats_and_records(rig):
     assert drv.status().mode == Mode.DEMONSTRATION
     assert all(ctl.call("snapshot")["torque_mode"])
     t0 = arm_time(ctl)
+    q0 = np.array(ctl.call("snapshot")["q"])
     ctl.call("external_torque", tau=[2.5, 0, 0, 0, 0, 0])  # a hand turns joint 1
     wait_for(lambda: arm_time(ctl) - t0 > 0.5)
     ctl.call("external_torque", tau=[0] * 6)
+    q1 = np.array(ctl.call("snapshot")["q"])
     rec = drv.stop_demonstration()
     assert drv.status().mode == Mode.HOLD
     # every actuator back in position mode: at once when it confirmed the switch, otherwise by its own
     # watchdog (the driver says so in its message)
     assert wait_for(lambda: not any(ctl.call("snapshot")["torque_mode"]), 10.0), drv.status().message
     assert len(rec.t) >= 2 and np.all(np.isfinite(rec.q))
-    if "watchdog" not in rec.message and "left torque mode" not in drv.status().message:
-        assert np.rad2deg(rec.q[-1, 0] - rec.q[0, 0]) > 1.0  # the hand moved the floating joint
+    # The hand moved the floating joint: judged on the arm's own truth over 0.5 s of its time, not on the
+    # driver's recording, whose last sample is as old as a starved host made it (CI beside two CPU hogs
+    # recorded 0.36 deg). Unless the arm's watchdog ended torque mode meanwhile (a stalled torque stream).
+    watchdog = any("watchdog" in e[3] and float(e[0]) >= t0 for e in ctl.call("log")["mode_events"])
+    if not watchdog:
+        assert np.rad2deg(q1[0] - q0[0]) > 1.0, (q0, q1)
 
 
 def test_driver_refused_torque_mode_says_why(rig):

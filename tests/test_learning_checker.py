@@ -6,7 +6,7 @@ import pytest
 
 from jaco_teach.learning.checker import CheckResult, TrajectoryChecker
 from jaco_teach.learning.errors import ProposalError
-from jaco_teach.learning.factory import default_parts
+from jaco_teach.task.learner_factory import default_parts
 from jaco_teach.learning.learner import Learner
 from jaco_teach.learning.promp import Trajectory, retime
 

@@ -6,7 +6,7 @@ import pytest
 
 from jaco_teach.config import ConfigError
 from jaco_teach.learning import pibb
-from jaco_teach.learning.factory import default_parts
+from jaco_teach.task.learner_factory import default_parts
 from jaco_teach.learning.feedback import Feedback, Kind, Preference
 from jaco_teach.learning.learner import Learner
 from jaco_teach.learning.settings import LearnerConfig, PibbConfig

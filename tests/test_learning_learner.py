@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from jaco_teach.learning.errors import FeedbackError, StateError
-from jaco_teach.learning.factory import default_parts, make_learner, make_parts
+from jaco_teach.task.learner_factory import default_parts, make_learner, make_parts
 from jaco_teach.learning.feedback import Feedback, Kind, Preference
 from jaco_teach.learning.learner import Learner
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from jaco_teach.config import ConfigError
-from jaco_teach.learning.factory import default_parts
+from jaco_teach.task.learner_factory import default_parts
 from jaco_teach.learning.feedback import Feedback, Preference
 from jaco_teach.learning.learner import Learner
 from jaco_teach.learning.promp import retime, retime_within_limits, streamed_accelerations

@@ -1,4 +1,4 @@
-"""PIBB^2 rules re-derived by hand (design.md, "PIBB^2 as the paper describes it, made exact")."""
+"""PIBB^2 rules re-derived by hand (docs/learner.md, "PIBB^2, exactly as implemented")."""
 import math
 
 import numpy as np

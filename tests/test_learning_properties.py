@@ -4,7 +4,7 @@ import numpy as np
 from scipy.optimize import linprog
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from jaco_teach.learning.factory import default_parts, make_learner
+from jaco_teach.task.learner_factory import default_parts, make_learner
 from jaco_teach.learning.feedback import Feedback
 
 PREFS = ["none", "first", "second", "both"]

@@ -8,7 +8,7 @@ import pytest
 
 from jaco_teach.learning import shape
 from jaco_teach.learning.errors import StateError
-from jaco_teach.learning.factory import default_parts
+from jaco_teach.task.learner_factory import default_parts
 from jaco_teach.learning.feedback import Feedback, Preference
 from jaco_teach.learning.learner import Learner
 

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from jaco_teach.config import ConfigError
-from jaco_teach.kinova.model import ArmModel
-from jaco_teach.learning.factory import default_parts
+from jaco_teach.robot.model import ArmModel
+from jaco_teach.task.learner_factory import default_parts
 from jaco_teach.learning.learner import Learner
 from jaco_teach.learning.settings import LearnerConfig, load_learner_config
 from jaco_teach.learning.spread import contact_gradient, damped_shape, head_velocity, size_spread

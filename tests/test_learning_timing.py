@@ -8,7 +8,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from jaco_teach import kinova_kdl_ext as ext
-from jaco_teach.learning.factory import default_parts
+from jaco_teach.task.learner_factory import default_parts
 from jaco_teach.learning.feedback import Feedback, Preference
 from jaco_teach.learning.learner import Learner
 from jaco_teach.learning.timing import ACCELERATION, VELOCITY, rate_ceiling, retime, retime_within_limits

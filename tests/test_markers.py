@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from jaco_teach.learning.factory import default_parts
+from jaco_teach.task.learner_factory import default_parts
 from jaco_teach.study import markers as M
 
 

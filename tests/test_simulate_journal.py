@@ -7,10 +7,11 @@ import numpy as np
 import pytest
 
 from jaco_teach.analysis import labels as L
-from jaco_teach.study import analysis as A
+from jaco_teach.analysis import records as A
 from jaco_teach.study.journal import Journal, JournalError, read_events
-from jaco_teach.study.report import load_study, write_report
-from jaco_teach.task import simulate
+from jaco_teach.analysis.report import write_report
+from jaco_teach.analysis.tables import load_study
+from jaco_teach.study import simulate
 
 N_TRIALS = 5
 # record key -> analysis modality (docs/analysis.md, "Modality uses")

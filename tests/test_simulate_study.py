@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from jaco_teach.task import simulate
+from jaco_teach.study import simulate
 from jaco_teach.task.stats import compare, first_hit
 
 

@@ -10,7 +10,7 @@ from jaco_teach.study.interface import Group, Outcome, Phase, SessionState, allo
 
 msg = pytest.importorskip("jaco_teach.msg", reason="needs make build (generated messages)")
 
-from jaco_teach.study.ros_client import msg_to_outcome, msg_to_state, outcome_to_msg, state_to_msg  # noqa: E402
+from jaco_teach.ros.teach_client import msg_to_outcome, msg_to_state, outcome_to_msg, state_to_msg  # noqa: E402
 
 
 def test_state_round_trip_through_the_message_bytes():

@@ -1,4 +1,4 @@
-"""Minigolf physics against results worked by hand (design.md, "The minigolf model")."""
+"""Minigolf physics against results worked by hand (docs/learner.md, "The minigolf world")."""
 import math
 from dataclasses import replace
 

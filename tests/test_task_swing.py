@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from jaco_teach.learning.factory import default_parts
+from jaco_teach.task.learner_factory import default_parts
 from jaco_teach.learning.promp import retime
 from jaco_teach.task.execution import judge
 

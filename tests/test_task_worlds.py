@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from jaco_teach.config import ConfigError, config_dir, read_yaml
-from jaco_teach.kinova.model import ArmModel
+from jaco_teach.robot.model import ArmModel
 from jaco_teach.learning.promp import retime
 from jaco_teach.learning.settings import load_learner_config
 from jaco_teach.task.execution import judge

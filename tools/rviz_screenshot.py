@@ -81,7 +81,7 @@ def main(argv) -> int:
               f"journal_dir:={tmp / 'journals'}", "export_on_finish:=false", "seed:=3")
         start("roslaunch", "jaco_teach", "rviz.launch")
         from jaco_teach.study.interface import Phase
-        from jaco_teach.study.ros_client import RosTeachClient
+        from jaco_teach.ros.teach_client import RosTeachClient
         rospy.init_node("rviz_screenshot", anonymous=True, disable_signals=True)
         client = RosTeachClient("/teach", timeout=60.0)
         client.wait_for(lambda st: st is not None, 120.0)
@@ -110,7 +110,7 @@ def main(argv) -> int:
         # Movement 1 as the club head reaches the ball (the arm first moves to the swing's start).
         import numpy as np
         from sensor_msgs.msg import JointState
-        from jaco_teach.learning.factory import default_parts
+        from jaco_teach.task.learner_factory import default_parts
         parts = default_parts()
         names = list(parts.arm.joint_names)
         ball = np.array([*parts.task.ball, parts.task.table_z + parts.task.ball_radius])

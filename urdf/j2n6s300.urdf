@@ -2,7 +2,7 @@
 <!-- Kinova Jaco2 6-DOF spherical-wrist-free arm with 3-finger hand (j2n6s300).
      Plain URDF (Debian ships no xacro), written from kinova-ros kinova_description
      (noetic-devel) as summarised in shared/reference/jaco2.md. This file is the single
-     source of the arm model: jaco_teach.kinova.model parses it for the KDL extension.
+     source of the arm model: jaco_teach.robot.model parses it for the KDL extension.
      Angles are Kinova's raw joint angles in radians (no offset); candle pose
      [180, 180, 180, 180, 0, 90] deg.
      Inertias are solid cylinders I_perp = m(3r^2+h^2)/12, I_axis = m r^2/2 about the COM,

@@ -18,7 +18,7 @@ from jaco_teach.gui.experimenter import ExperimenterPanel  # noqa: E402
 from jaco_teach.gui.participant import ParticipantWindow  # noqa: E402
 from jaco_teach.study.interface import Group, Phase  # noqa: E402
 from jaco_teach.study.journal import read_events  # noqa: E402
-from jaco_teach.study.ros_client import RosTeachClient  # noqa: E402
+from jaco_teach.ros.teach_client import RosTeachClient  # noqa: E402
 
 
 def pump_until(pred, timeout=60.0, what="condition"):

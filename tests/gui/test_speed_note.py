@@ -5,7 +5,7 @@ import pytest
 
 from jaco_teach.gui.app import set_language
 from jaco_teach.gui.speed_note import SpeedNotePart, parse_speed_note
-from jaco_teach.learning.factory import default_parts
+from jaco_teach.task.learner_factory import default_parts
 from jaco_teach.learning.learner import Learner
 from jaco_teach.study.fakes import FakeLearnerFactory
 from jaco_teach.study.interface import Group, Phase

@@ -110,7 +110,7 @@ def traj_msg(t, q, qd=None, names=JOINTS):
 
 
 def move_msg(q0, delta_deg, speed=0.7):
-    from jaco_teach.kinova.model import ArmModel
+    from jaco_teach.robot.model import ArmModel
     from jaco_teach.kinova.trajectory import min_jerk_move
 
     jt = min_jerk_move(q0, q0 + D(delta_deg), ArmModel.default().max_velocity * speed)

@@ -24,7 +24,7 @@ from jaco_teach import srv
 from jaco_teach.msg import MovementOutcome
 from jaco_teach.study.interface import Phase
 from jaco_teach.study.journal import read_events
-from jaco_teach.study.ros_client import RosTeachClient
+from jaco_teach.ros.teach_client import RosTeachClient
 
 AWAIT = lambda st: st.phase == Phase.AWAITING_FEEDBACK  # noqa: E731
 DONE = lambda st: st.phase == Phase.FINISHED  # noqa: E731

@@ -118,7 +118,7 @@ def _learner_path(yaml_text: Optional[str]) -> Optional[str]:
 def study_rows(seed: int, cfg: PowerConfig) -> List[dict]:
     """Simulate the study of ``seed`` with max(cfg.ns) participants per group and test it at every n
     of ``cfg.ns``; one row per n (plain floats and ints, JSON-able)."""
-    from jaco_teach.task.simulate import run_study
+    from jaco_teach.study.simulate import run_study
     nmax = max(cfg.ns)
     recs = run_study(nmax, nmax, cfg.n_trials, int(seed), jobs=1, progress=False,
                      learner_config=_learner_path(cfg.learner_yaml))

@@ -23,7 +23,7 @@ import heapq
 import threading
 import time
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -99,6 +99,31 @@ class FakeArmLog:
     last_target_change_received: int = 0
 
 
+@dataclass(frozen=True)
+class FakeArmReport:
+    """One instant of the fake arm (what ``~fake_arm/state`` carries). Times are fake-arm time, s;
+    ``position`` (6,) rad, ``velocity`` (6,) rad/s, ``max_torque_command`` (6,) N m; ``mode_events``
+    (t, joint index, "torque"|"position", reason)."""
+
+    time: float
+    position: np.ndarray
+    velocity: np.ndarray
+    torque_mode: list
+    fault: list
+    commands_received: int
+    last_motion_time: float
+    commands_at_last_motion: int
+    last_target_change_time: float
+    commands_at_last_target_change: int
+    dropped: int
+    corrupted: int
+    limit_violations: int
+    max_torque_command: np.ndarray
+    mode_events: list
+    by_command: dict       # messages received per command code
+    refused_commands: int
+
+
 class FakeArm:
     """Six simulated actuators answering on ``link``; call :meth:`start` to run in a thread.
 
@@ -111,6 +136,7 @@ class FakeArm:
                  clock=time.monotonic) -> None:
         self.link = link
         self.cfg = config
+        self._initial_cfg = config
         self.clock = clock
         self.lower = np.asarray(lower, float)
         self.upper = np.asarray(upper, float)
@@ -233,6 +259,45 @@ class FakeArm:
                     if len(v) != 6:
                         raise ValueError(f"fault {k!r} needs 6 values, got {len(v)}")
                 setattr(self.faults, k, type(cur)(v))
+
+    def set_watchdog_timeout(self, seconds: float) -> None:
+        """The actuators' torque-mode inactivity watchdog, s (0.001..5; a real arm's is fixed)."""
+        if not (isinstance(seconds, (int, float)) and 0.001 <= seconds <= 5.0):
+            raise ValueError(f"watchdog timeout must be within 0.001..5 s, got {seconds}")
+        with self._lock:
+            self.cfg = replace(self.cfg, watchdog_timeout=float(seconds))
+
+    def set_config(self, **values) -> None:
+        """Replace fields of the running arm's FakeArmConfig (tests: e.g. ``watchdog_timeout``); unknown
+        names raise ValueError and change nothing."""
+        known = set(self.cfg.__dataclass_fields__)
+        bad = sorted(set(values) - known)
+        if bad:
+            raise ValueError(f"unknown fake-arm config fields {bad}")
+        with self._lock:
+            self.cfg = replace(self.cfg, **values)
+
+    def clear_faults(self) -> None:
+        """No injected faults, the configuration it was built with, no hand on the arm (actuator
+        faults stay until the host clears them, as on the real arm)."""
+        with self._lock:
+            self.faults = Faults()
+            self.cfg = self._initial_cfg
+            self.plant.tau_ext = np.zeros(6)
+
+    def report(self) -> "FakeArmReport":
+        """The arm's truth and its log, taken at one instant (fake-arm time, s)."""
+        with self._lock:
+            lg = self.log
+            return FakeArmReport(
+                time=self._t, position=self.plant.q.copy(), velocity=self.plant.qd.copy(),
+                torque_mode=[a.torque_mode for a in self.actuators], fault=[a.fault.name for a in self.actuators],
+                commands_received=lg.received, last_motion_time=lg.last_motion_t,
+                commands_at_last_motion=lg.last_motion_received, last_target_change_time=lg.last_target_change_t,
+                commands_at_last_target_change=lg.last_target_change_received, dropped=lg.dropped,
+                corrupted=lg.corrupted, limit_violations=lg.limit_violations,
+                max_torque_command=lg.max_torque_seen.copy(), mode_events=list(lg.mode_events),
+                by_command=dict(lg.by_command), refused_commands=lg.refused_commands)
 
     def snapshot(self) -> dict:
         """Current truth: ``t`` s, ``q`` (6,) rad, ``qd`` (6,) rad/s, ``torque_mode`` (6,) bool, ``faults``."""
@@ -513,7 +578,7 @@ class FakeArm:
 def make_fake_arm_model(config: FakeArmConfig, spec=None):
     """The fake arm's own ArmModel: the URDF spec with inertia tensors consistent with the declared masses
     (``config.urdf_tensor_masses``), then link masses times ``config.mass_scales``."""
-    from .model import ArmModel, load_urdf_spec
+    from jaco_teach.robot.model import ArmModel, load_urdf_spec
 
     spec = spec if spec is not None else load_urdf_spec()
     return ArmModel(spec.inertia_for_masses(list(config.urdf_tensor_masses)).scaled_masses(list(config.mass_scales)))
@@ -523,7 +588,7 @@ def make_fake_arm(link: Link, config: FakeArmConfig, *, driver_model=None, clock
     # ``clock``: the wall-clock source of the threaded mode; lockstep runs call ``attach(sim_clock)``.
     """A :class:`FakeArm` with its own scaled-mass model and the URDF's limits (from ``driver_model``
     or the default ArmModel)."""
-    from .model import ArmModel
+    from jaco_teach.robot.model import ArmModel
 
     limits = driver_model if driver_model is not None else ArmModel.default()
     return FakeArm(link, config, make_fake_arm_model(config), lower=limits.lower, upper=limits.upper,

@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import dataclasses
 import json
 import os
 import selectors
@@ -36,7 +35,6 @@ from collections import Counter, deque
 from dataclasses import dataclass, field
 from typing import Any, Iterable, Iterator
 
-import numpy as np
 
 from . import protocol as p
 from .link import Link, LinkError
@@ -260,14 +258,14 @@ class FakeArmServer:
             return {"time": s["t"], "q": list(map(float, s["q"])), "qd": list(map(float, s["qd"])),
                     "torque_mode": s["torque_mode"], "fault": s["fault"]}
         if cmd == "log":
-            with f._lock:
-                lg = f.log
-                return {"time": f.time, "received": lg.received, "by_command": {str(k): v for k, v in lg.by_command.items()},
-                        "mode_events": [list(map(str, e)) for e in lg.mode_events], "dropped": lg.dropped,
-                        "limit_violations": lg.limit_violations, "refused_commands": lg.refused_commands,
-                        "last_motion_t": lg.last_motion_t, "last_target_change_t": lg.last_target_change_t,
-                        "last_target_change_received": lg.last_target_change_received,
-                        "max_torque_seen": list(map(float, lg.max_torque_seen))}
+            r = f.report()
+            return {"time": r.time, "received": r.commands_received,
+                    "by_command": {str(k): v for k, v in r.by_command.items()},
+                    "mode_events": [list(map(str, e)) for e in r.mode_events], "dropped": r.dropped,
+                    "limit_violations": r.limit_violations, "refused_commands": r.refused_commands,
+                    "last_motion_t": r.last_motion_time, "last_target_change_t": r.last_target_change_time,
+                    "last_target_change_received": r.commands_at_last_target_change,
+                    "max_torque_seen": list(map(float, r.max_torque_command))}
         if cmd == "link":
             st = self.link.stats
             return {"packets": {str(k): v for k, v in sorted(st.packets.items())}, "received": st.received,
@@ -283,19 +281,10 @@ class FakeArmServer:
             f.inject_hardware_error(int(req["joint"]), p.ErrorKind[req.get("kind", "CURRENT")])
             return {}
         if cmd == "set_config":
-            values = dict(req["values"])
-            known = {fl.name for fl in dataclasses.fields(f.cfg)}
-            bad = sorted(set(values) - known)
-            if bad:
-                raise ValueError(f"unknown fake-arm config fields {bad}")
-            with f._lock:
-                f.cfg = dataclasses.replace(f.cfg, **values)
+            f.set_config(**dict(req["values"]))
             return {}
         if cmd == "clear":
-            with f._lock:
-                f.faults = type(f.faults)()
-                f.cfg = self.config
-            f.set_external_torque(np.zeros(6))
+            f.clear_faults()
             return {}
         if cmd == "unplug":
             self.link.unplug()

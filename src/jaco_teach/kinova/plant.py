@@ -40,7 +40,7 @@ class Friction:
 class ArmPlant:
     """Integrates the arm's joints; angles in rad, velocities rad/s, torques N m, arrays shape (6,).
 
-    ``model``: the fake arm's own dynamics, a ``jaco_teach.kinova.model.ArmModel`` (its C++ chain is
+    ``model``: the fake arm's own dynamics, a ``jaco_teach.robot.model.ArmModel`` (its C++ chain is
     what the kernel evaluates: ``mass_matrix``, ``coriolis`` C(q, qd) qd and ``gravity``).
     ``lower``/``upper``: hard stops (rad, +-inf where there is none); a joint reaching one stops there
     and is listed by :meth:`step` so the actuator can report it.

@@ -28,7 +28,7 @@ class CheckResult:
 
 
 class TrajectoryChecker:
-    """Checks joint trajectories of ``arm`` (a :class:`jaco_teach.kinova.model.ArmModel`).
+    """Checks joint trajectories of ``arm`` (a :class:`jaco_teach.robot.model.ArmModel`).
 
     ``table_z`` m, ``ball`` (x, y) m in the base frame; ``club_head`` (3,) m in the end-effector frame.
     """

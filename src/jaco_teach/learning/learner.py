@@ -94,22 +94,18 @@ def _is_int(v: Any) -> bool:
 class Learner:
     """PIBB^2 over the ProMP weights of ``model``; every proposal passes ``checker``.
 
-    ``initial_mean`` (D*K,) rad: the starting mean; by default the initial swing of config/task.yaml
-    fitted into the model. ``seed`` seeds numpy's PCG64 generator (its state is serialised).
+    ``initial_mean`` (D*K,) rad: the starting mean, e.g. the task's initial swing fitted into the model
+    (``jaco_teach.task.learner_factory`` does that; the learner knows nothing of the task). ``seed`` seeds numpy's PCG64 generator (its state is serialised).
     """
 
     def __init__(self, config: LearnerConfig, model: MovementModel, checker: TrajectoryChecker, seed: int,
-                 *, initial_mean: Optional[np.ndarray] = None) -> None:
+                 *, initial_mean: np.ndarray) -> None:
         if model.cfg != config.promp:
             raise ValueError("the movement model was built from other ProMP parameters than the learner's config")
         self.cfg = config
         self.model = model
         self.checker = checker
         self.rng = np.random.Generator(np.random.PCG64(int(seed)))
-        if initial_mean is None:
-            from jaco_teach.task.settings import load_task_config  # lazy: the task's swing is data
-            task = load_task_config()
-            initial_mean = model.fit_waypoints(task.swing_times, task.swing_joints)
         mean = np.asarray(initial_mean, dtype=float).reshape(-1)
         if mean.shape != (model.n_weights,) or not np.all(np.isfinite(mean)):
             raise ValueError(f"initial_mean must be {model.n_weights} finite weights, got shape {mean.shape}")
@@ -362,7 +358,7 @@ class Learner:
     def give_feedback(self, pair_id: int, feedback: Feedback) -> UpdateResult:
         """Apply the participant's feedback for the pending pair: one PIBB^2 update.
 
-        Order (design.md): rewards of the pair from the preference and marks; past rewards decayed
+        Order (docs/learner.md, "PIBB^2, exactly as implemented"): rewards of the pair from the preference and marks; past rewards decayed
         (exemptions: correction samples, and with ``spare_latest_guidance`` the latest guidance sample,
         counting the new pair); the pair appended; normalisation with per-sample eliteness;
         exponentiated, normalised weights; the new mean is their weighted average; the base covariance

@@ -1,4 +1,4 @@
-"""PIBB^2's weighting and decay rules as pure numpy functions (design.md, "PIBB^2 ... made exact").
+"""PIBB^2's weighting and decay rules as pure numpy functions (docs/learner.md, "PIBB^2, exactly as implemented").
 
 Arrays: ``rewards`` (n,) of the kept samples, ``kinds`` (n,) ints of :class:`feedback.Kind`,
 ``samples`` (n, D*K) ProMP weights (rad). Nothing here keeps state; :class:`learner.Learner` owns it.

@@ -321,7 +321,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         stack.wait_master(30.0)
         import rospy
-        from jaco_teach.study.ros_client import RosTeachClient
+        from jaco_teach.ros.teach_client import RosTeachClient
         rospy.init_node("demo_participant", disable_signals=True)
         client = RosTeachClient("/teach", timeout=cfg.demo_call_timeout)
         try:

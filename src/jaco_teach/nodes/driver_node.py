@@ -20,7 +20,6 @@ interface, e.g. socketcan), ``~channel``, ``~config``/``~transport``/``~library`
 """
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import sys
 import threading
@@ -38,92 +37,31 @@ from jaco_teach.srv import (DemoStop, DemoStopResponse, DriverCancel, DriverCanc
                             DriverSimAdvanceResponse)
 
 from jaco_teach.config import ConfigError
-from jaco_teach.kinova import protocol as p
-from jaco_teach.kinova.driver import Driver, DriverError, ExecutionResult, Mode
+from jaco_teach.kinova.compose import DriverParams, compose_driver
+from jaco_teach.kinova.driver import DriverError, Mode
+from jaco_teach.kinova.fault_requests import apply_fault
 from jaco_teach.kinova.link import LinkError
-from jaco_teach.kinova.settings import load_driver_config, load_fake_arm_config
 from jaco_teach.kinova.trajectory import TrajectoryError, check_request_size
-from jaco_teach.nodes.ros_clock import ClockPublisher, sim_clock_start, stamp
+from jaco_teach.robot.model import urdf_moving_joints
+from jaco_teach.ros.clock import ClockPublisher, sim_clock_start, stamp
+from jaco_teach.ros.convert import result_to_msg, trajectory_from_msg
 
-FINGER_JOINTS = [f"j2n6s300_joint_finger_{i}" for i in (1, 2, 3)] + \
-                [f"j2n6s300_joint_finger_tip_{i}" for i in (1, 2, 3)]
-
-
-def trajectory_from_msg(msg, joint_names: list[str]) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
-    """trajectory_msgs/JointTrajectory -> ``t`` (N,) s, ``q`` (N, 6) rad, ``qd`` (N, 6) or None, in
-    ``joint_names`` order; TrajectoryError for missing, unknown or repeated names and ragged points."""
-    names = list(msg.joint_names)
-    if sorted(names) != sorted(joint_names) or len(set(names)) != len(names):
-        raise TrajectoryError(f"joint_names must be the six arm joints {joint_names} (any order), got {names}")
-    if len(msg.points) < 2:
-        raise TrajectoryError(f"a trajectory needs at least 2 points, got {len(msg.points)}")
-    order = [names.index(n) for n in joint_names]
-    t = np.array([pt.time_from_start.to_sec() for pt in msg.points])
-    q = np.full((len(msg.points), 6), np.nan)
-    with_vel = all(len(pt.velocities) for pt in msg.points)
-    qd = np.full((len(msg.points), 6), np.nan) if with_vel else None
-    for i, pt in enumerate(msg.points):
-        if len(pt.positions) != 6:
-            raise TrajectoryError(f"point {i} has {len(pt.positions)} positions, expected 6")
-        q[i] = np.asarray(pt.positions, float)[order]
-        if qd is not None:
-            if len(pt.velocities) != 6:
-                raise TrajectoryError(f"point {i} has {len(pt.velocities)} velocities, expected 6 or none")
-            qd[i] = np.asarray(pt.velocities, float)[order]
-    return t, q, qd
-
-
-def result_to_msg(goal_id: int, res: ExecutionResult) -> DriverResult:
-    """ExecutionResult -> DriverResult (flattened row-major arrays)."""
-    return DriverResult(goal_id=goal_id, ok=res.ok, cancelled=res.cancelled, message=res.error,
-                        max_tracking_error=res.max_tracking_error, held_back=res.held_back,
-                        time_from_start=list(map(float, res.t)),
-                        positions=list(map(float, np.ravel(res.q))), commanded=list(map(float, np.ravel(res.q_cmd))),
-                        true_positions=[] if res.q_true is None else list(map(float, np.ravel(res.q_true))))
 
 
 class DriverNode:
     """Owns the link (and the fake arm in simulation), the Driver, and the ROS interfaces."""
 
-    def __init__(self) -> None:
-        from jaco_teach.kinova.model import ArmModel, load_urdf_spec
-
-        cfg_path = rospy.get_param("~driver_config", "") or None
-        self.cfg = load_driver_config(cfg_path)
-        rate = float(rospy.get_param("~rate", 0.0))
-        if rate:
-            self.cfg = self.cfg.with_rate(rate)
-        gscale = float(rospy.get_param("~gravity_scale", -1.0))
-        payload = float(rospy.get_param("~payload", 0.0))
-        self.model = ArmModel(load_urdf_spec(), payload=payload)
+    def __init__(self, params: DriverParams) -> None:
+        self.params = params
+        parts = compose_driver(params, sim_start=sim_clock_start() if params.link == "fake" else 0.0,
+                               logger=rospy.logwarn)
+        self.parts = parts
+        self.cfg, self.model, self.link, self.driver, self.sim = parts.cfg, parts.model, parts.link, parts.driver, parts.sim
         self.joint_names = list(self.model.joint_names)
-        self.publish_fingers = bool(rospy.get_param("~publish_fingers", True))
-        kind = rospy.get_param("~link", "fake")
-        self.sim = None
-        self.clock_pub = None
-        clock = None
-        if kind == "fake":
-            from jaco_teach.clock import SimClock
-            from jaco_teach.kinova.sim import SimArm
-
-            fcfg = load_fake_arm_config(rospy.get_param("~fake_arm_config", "") or None)
-            channel = rospy.get_param("~channel", "jaco_sim")
-            clock = SimClock(sim_clock_start(), real_time=bool(rospy.get_param("~real_time", False)))
-            self.clock_pub = ClockPublisher(clock)
-            self.sim = SimArm(channel, fcfg, driver_model=self.model, clock=clock)
-            self.fake_cfg = fcfg
-            link = self.sim.host_link()
-        else:
-            # real transports (python-can bus, Kinova's library) come from the link factory
-            from jaco_teach.kinova.link_factory import make_link
-
-            params = {k: rospy.get_param(f"~{k}", "") for k in ("interface", "channel", "config", "transport",
-                                                                 "library")}
-            link = make_link(kind, params, logger=rospy.logwarn)
-        self.link = link
-        self.driver = Driver(link, self.model, self.cfg, clock=clock)
-        if gscale >= 0:
-            self.driver.set_gravity_scale(gscale)
+        self.publish_fingers = params.publish_fingers
+        # the URDF's other moving joints (the fingers), published at 0 so robot_state_publisher has them all
+        fingers = [j for j in urdf_moving_joints() if j not in self.joint_names]
+        self.clock_pub = ClockPublisher(parts.clock) if parts.clock is not None else None
         self._goal_ids = itertools.count(1)
         self._goal = 0
         self._goal_lock = threading.Lock()
@@ -132,8 +70,8 @@ class DriverNode:
         self.status_pub = rospy.Publisher("~status", DriverStatus, queue_size=2, latch=True)
         self.progress_pub = rospy.Publisher("~progress", DriverProgress, queue_size=10)
         self.result_pub = rospy.Publisher("~result", DriverResult, queue_size=2, latch=True)
-        self._js = JointState(name=self.joint_names + (FINGER_JOINTS if self.publish_fingers else []))
-        self._pad = [0.0] * (len(FINGER_JOINTS) if self.publish_fingers else 0)
+        self._js = JointState(name=self.joint_names + (fingers if self.publish_fingers else []))
+        self._pad = [0.0] * (len(fingers) if self.publish_fingers else 0)
 
     # -- start-up --------------------------------------------------------------------------------
     def connect(self) -> bool:
@@ -166,16 +104,12 @@ class DriverNode:
             srv("~fake_arm/inject", DriverFakeArmFault, self._inject)
             srv("~sim/advance", DriverSimAdvance, self._advance)
             rospy.Timer(rospy.Duration(0.02), lambda ev: self._publish_fake())
-        rate = float(rospy.get_param("~status_rate", 10.0))
-        rospy.Timer(rospy.Duration(1.0 / max(rate, 0.1)), lambda ev: self._publish_status())
+        rospy.Timer(rospy.Duration(1.0 / self.params.status_rate), lambda ev: self._publish_status())
         return True
 
     def shutdown(self) -> None:
         """Leave torque mode, stop the loop, close the link and the fake arm."""
-        self.driver.close()
-        self.link.close()
-        if self.sim is not None:
-            self.sim.close()
+        self.parts.close()
         if self.clock_pub is not None:
             self.clock_pub.close()
 
@@ -197,18 +131,15 @@ class DriverNode:
         self.status_pub.publish(msg)
 
     def _publish_fake(self) -> None:
-        f = self.sim.fake
-        with f._lock:
-            lg = f.log
-            msg = DriverFakeArmState(
-                time=f.time, position=list(f.plant.q), velocity=list(f.plant.qd),
-                torque_mode=[a.torque_mode for a in f.actuators], fault=[a.fault.name for a in f.actuators],
-                commands_received=lg.received, last_motion_time=lg.last_motion_t,
-                commands_at_last_motion=lg.last_motion_received, last_target_change_time=lg.last_target_change_t,
-                commands_at_last_target_change=lg.last_target_change_received, dropped=lg.dropped, corrupted=lg.corrupted,
-                limit_violations=lg.limit_violations, max_torque_command=list(lg.max_torque_seen),
-                mode_events=[f"{t:.3f} {j} {m} {r}" for t, j, m, r in lg.mode_events])
-        self.fake_pub.publish(msg)
+        r = self.sim.fake.report()
+        self.fake_pub.publish(DriverFakeArmState(
+            time=r.time, position=list(r.position), velocity=list(r.velocity), torque_mode=r.torque_mode,
+            fault=r.fault, commands_received=r.commands_received, last_motion_time=r.last_motion_time,
+            commands_at_last_motion=r.commands_at_last_motion, last_target_change_time=r.last_target_change_time,
+            commands_at_last_target_change=r.commands_at_last_target_change, dropped=r.dropped,
+            corrupted=r.corrupted, limit_violations=r.limit_violations,
+            max_torque_command=list(r.max_torque_command),
+            mode_events=[f"{t:.3f} {j} {m} {why}" for t, j, m, why in r.mode_events]))
 
     # -- services --------------------------------------------------------------------------------
     @staticmethod
@@ -311,39 +242,10 @@ class DriverNode:
     def _inject(self, req) -> DriverFakeArmFaultResponse:
         f = self.sim.fake
         try:
-            kind = req.fault
-            if kind in ("drop_rate", "corrupt_rate"):
-                if not 0.0 <= req.value <= 1.0:
-                    raise ValueError(f"{kind} must be within 0..1, got {req.value}")
-                f.set_faults(**{kind: req.value})
-            elif kind == "latency":
-                if not 0.0 <= req.value <= 1.0:
-                    raise ValueError(f"latency must be within 0..1 s, got {req.value}")
-                f.set_faults(latency=req.value)
-            elif kind in ("silent", "deaf"):
-                f.set_faults(**{kind: bool(req.value)})
-            elif kind == "torque_sensor_offset":
-                f.set_faults(torque_sensor_offset=list(req.values))
-            elif kind == "external_torque":
-                f.set_external_torque(list(req.values))
-            elif kind == "watchdog_timeout":
-                if not 0.001 <= req.value <= 5.0:
-                    raise ValueError(f"watchdog timeout must be within 0.001..5 s, got {req.value}")
-                with f._lock:
-                    f.cfg = dataclasses.replace(f.cfg, watchdog_timeout=float(req.value))
-            elif kind == "hardware_error":
-                f.inject_hardware_error(req.joint, p.ErrorKind[req.kind or "CURRENT"])
-            elif kind == "clear":
-                with f._lock:
-                    f.faults = type(f.faults)()
-                    f.cfg = self.fake_cfg
-                f.set_external_torque(np.zeros(6))
-            else:
-                raise ValueError(f"unknown fault {kind!r}")
-        except (ValueError, KeyError) as exc:
+            message = apply_fault(f, req.fault, req.value, req.values, req.joint, req.kind)
+        except ValueError as exc:
             return DriverFakeArmFaultResponse(ok=False, message=str(exc))
-        return DriverFakeArmFaultResponse(ok=True, message=f"{kind} set", time=f.time,
-                                          commands_received=f.log.received)
+        return DriverFakeArmFaultResponse(ok=True, message=message, time=f.time, commands_received=f.log.received)
 
 
 def main(argv=None) -> int:
@@ -353,7 +255,7 @@ def main(argv=None) -> int:
     # default 5 ms so a 3 ms cycle is not held up by another thread's time slice
     sys.setswitchinterval(0.0005)
     try:
-        node = DriverNode()
+        node = DriverNode(DriverParams.read(lambda name, default: rospy.get_param(f"~{name}", default)))
     except (ConfigError, LinkError, ValueError) as exc:
         rospy.logfatal(f"driver: {exc}")
         return 1

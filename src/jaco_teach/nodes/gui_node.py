@@ -1,7 +1,7 @@
 """ROS entry points of the participant window and the experimenter panel.
 
 Both are clients of the teach node: its services and its latched ``state`` topic under ``~ns``
-(default ``/teach``), through :class:`jaco_teach.study.ros_client.RosTeachClient`. This module only
+(default ``/teach``), through :class:`jaco_teach.ros.teach_client.RosTeachClient`. This module only
 reads parameters, starts rospy and hands the client to the ROS-free GUI (``jaco_teach.gui.app``).
 
 Parameters (private):
@@ -26,7 +26,7 @@ def _param(name: str, default: Any) -> Any:
 
 
 def _client():
-    from jaco_teach.study.ros_client import RosTeachClient
+    from jaco_teach.ros.teach_client import RosTeachClient
     return RosTeachClient(str(_param("ns", "/teach")), timeout=float(_param("timeout", 10.0)))
 
 

@@ -57,7 +57,7 @@ def one_run(out_dir: Path, participant: str, trials: int, seed: int, timeout: fl
             kill_trial: int, kill_delay: float, log=print) -> dict:
     """One session; ``kill``: None, "/teach" or "/driver", killed at ``kill_trial`` + ``kill_delay`` s."""
     import rospy
-    from jaco_teach.study.ros_client import RosTeachClient
+    from jaco_teach.ros.teach_client import RosTeachClient
 
     out_dir.mkdir(parents=True, exist_ok=True)
     journal = out_dir / f"{participant}.jsonl"

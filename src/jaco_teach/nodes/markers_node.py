@@ -32,12 +32,12 @@ class MarkersNode:
         from std_msgs.msg import ColorRGBA
         from visualization_msgs.msg import Marker, MarkerArray
 
-        from jaco_teach.learning.factory import default_parts, make_parts
+        from jaco_teach.task.learner_factory import default_parts, make_parts
         from jaco_teach.study import markers as M
         self.M, self.Marker, self.MarkerArray, self.Point, self.ColorRGBA = M, Marker, MarkerArray, Point, ColorRGBA
         cfg_path = str(rospy.get_param("~learner_config", "") or "")
         if cfg_path:
-            from jaco_teach.kinova.model import ArmModel
+            from jaco_teach.robot.model import ArmModel
             from jaco_teach.learning.settings import load_learner_config
             from jaco_teach.task.settings import load_task_config
             self.parts = make_parts(load_learner_config(cfg_path), load_task_config(), ArmModel.default())

@@ -23,7 +23,6 @@ wall clock. The journal's stamps use the same clock, so decision times stay cons
 from __future__ import annotations
 
 import json
-import math
 import sys
 import threading
 import traceback
@@ -33,11 +32,11 @@ import rospy
 
 from jaco_teach import srv
 from jaco_teach.msg import MovementOutcome, SessionState as StateMsg
-from jaco_teach.study.interface import Group, Phase, Reply
-from jaco_teach.study.journal import Journal, journal_path
-from jaco_teach.study.ros_client import outcome_to_msg, state_to_msg
-from jaco_teach.study.session import Session, SessionConfig
-from jaco_teach.study.settings import load_study_settings, submit_waits
+from jaco_teach.study.interface import Phase, Reply
+from jaco_teach.ros.teach_client import outcome_to_msg, state_to_msg
+from jaco_teach.study.compose import ArmParts, TeachParams, TeachParts, compose_teach
+from jaco_teach.study.session import Session
+from jaco_teach.study.settings import load_study_settings
 
 
 def _log(level: str, text: str) -> None:
@@ -48,52 +47,17 @@ def _param(name: str, default: Any) -> Any:
     return rospy.get_param(f"~{name}", default)
 
 
-def build_arm(kind: str, settings: Any):
-    """The session's arm, what owns it (closed on shutdown), the in-process driver and the clock:
-    sim = fake arm + driver in this process on an in-process CAN bus (real protocol bytes), lockstep on a
-    SimClock published on /clock; can = the driver in this process on a real python-can bus
-    (~can_interface, ~can_channel); driver = the driver node over ROS (~driver_ns), on its simulated
-    clock when it has one; kinematic = ideal arm, no driver.
-    Returns (arm, owner or None, driver or None, clock)."""
+def node_arm(p: TeachParams) -> ArmParts:
+    """The session's arm over the driver node (``~arm: driver``), on its simulated clock when it has one
+    (``<driver_ns>/sim/advance``), else on the wall clock."""
     from jaco_teach.clock import WallClock
-    wall = WallClock(unix=True)
-    if kind == "kinematic":
-        from jaco_teach.study.ports import KinematicArm
-        return (KinematicArm(time_scale=float(_param("kinematic_time_scale", settings.kinematic_time_scale))),
-                None, None, wall)
-    if kind == "sim":
-        from jaco_teach.clock import SimClock
-        from jaco_teach.nodes.ros_clock import ClockPublisher, sim_clock_start
-        from jaco_teach.study.arms import SimRig
-        tol = float(_param("sim_tracking_tolerance_deg", settings.sim_tracking_tolerance_deg))
-        clock = SimClock(sim_clock_start(), real_time=bool(_param("real_time", settings.real_time)))
-        rig = SimRig(tracking_tolerance=math.radians(tol), clock=clock)
-        return rig.arm, _Closing(rig, ClockPublisher(clock)), rig.driver, clock
-    if kind == "can":
-        from jaco_teach.study.arms import CanRig
-        rig = CanRig(str(_param("can_interface", "socketcan")), str(_param("can_channel", "can0")))
-        return rig.arm, rig, rig.driver, wall
-    if kind == "driver":
-        from jaco_teach.study.ros_arm import RosDriverArm
-        ns = str(_param("driver_ns", settings.driver_ns)).rstrip("/")
-        arm = RosDriverArm(ns, timeout=float(_param("driver_timeout", settings.driver_timeout)))
-        clock = wall
-        if f"{ns}/sim/advance" in _services():
-            from jaco_teach.nodes.ros_clock import RemoteSimClock
-            clock = RemoteSimClock(f"{ns}/sim/advance")
-        return arm, arm, None, clock
-    raise ValueError(f"~arm must be sim, can, driver or kinematic, got {kind!r}")
-
-
-class _Closing:
-    """Closes its parts in order (the rig, then its /clock publisher)."""
-
-    def __init__(self, *parts: Any) -> None:
-        self.parts = parts
-
-    def close(self) -> None:
-        for p in self.parts:
-            p.close()
+    from jaco_teach.ros.arm import RosDriverArm
+    arm = RosDriverArm(p.driver_ns, timeout=p.driver_timeout)
+    clock: Any = WallClock(unix=True)
+    if f"{p.driver_ns}/sim/advance" in _services():
+        from jaco_teach.ros.clock import RemoteSimClock
+        clock = RemoteSimClock(f"{p.driver_ns}/sim/advance")
+    return ArmParts(arm, arm, None, clock)
 
 
 def _services() -> set:
@@ -108,8 +72,8 @@ def publish_joint_states(driver: Any, every: int = 2) -> Any:
     """Publish the in-process driver's joints on /joint_states (every ``every``-th control cycle),
     stamped with the driver's clock."""
     from sensor_msgs.msg import JointState
-    from jaco_teach.kinova.model import ArmModel
-    from jaco_teach.nodes.ros_clock import stamp
+    from jaco_teach.robot.model import ArmModel
+    from jaco_teach.ros.clock import stamp
     names = list(ArmModel.default().joint_names)
     pub = rospy.Publisher("/joint_states", JointState, queue_size=10)
     count = [0]
@@ -125,49 +89,21 @@ def publish_joint_states(driver: Any, every: int = 2) -> Any:
     return pub
 
 
-def build_session(settings: Any) -> Session:
-    """Session from the node's parameters; raises ValueError/ConfigError with a sentence."""
-    participant = str(_param("participant", ""))
-    group = Group.parse(_param("group", settings.group))
-    lang = str(_param("lang", settings.lang))
-    if lang not in ("de", "en"):
-        raise ValueError(f"~lang must be de or en, got {lang!r}")
-    n_trials = int(_param("n_trials", settings.n_trials))
-    if n_trials < 1:
-        raise ValueError(f"~n_trials must be at least 1, got {n_trials}")
-    seed = int(_param("seed", -1 if settings.seed is None else settings.seed))
-    jdir = _param("journal_dir", "") or str(settings.journal_root())
-    learner_kind = _param("learner", "real")
-    if learner_kind == "fake":
-        from jaco_teach.study.fakes import FakeLearnerFactory
-        learners = FakeLearnerFactory()
-        speed_lo, speed_hi = 0.5, 2.0
+def compose(settings: Any) -> TeachParts:
+    """Parameters -> TeachParams -> the ROS-free composition; then the ROS-only parts: the arm over the
+    driver node (``~arm: driver``), /clock for a simulated clock this process owns, /joint_states."""
+    p = TeachParams.read(_param, settings)
+    if p.arm == "driver":
+        parts = compose_teach(p, arm=node_arm(p), log=_log)
     else:
-        from jaco_teach.learning.settings import load_learner_config
-        from jaco_teach.study.ports import RealLearnerFactory
-        path = str(_param("learner_config", "") or "")
-        learners = RealLearnerFactory(load_learner_config(path) if path else None)
-        speed_lo, speed_hi = learners.cfg.speed.min, learners.cfg.speed.max
-    judge = None
-    if _param("judge", settings.judge) == "sim":
-        from jaco_teach.study.judge import MinigolfJudge
-        judge = MinigolfJudge()
-    arm, owner, driver, clock = build_arm(_param("arm", settings.arm), settings)
-    cfg = SessionConfig(participant=participant, group=group, n_trials=n_trials, lang=lang,
-                        seed=None if seed < 0 else seed, speed_min=speed_lo, speed_max=speed_hi,
-                        arm_recovery_timeout=float(_param("arm_recovery_timeout", settings.arm_recovery_timeout)),
-                        submit_waits_for_marks=submit_waits(str(_param("submit_waits_for_marks",
-                                                                       settings.submit_waits_for_marks)).lower(),
-                                                            judge is not None),
-                        snapshot_every=settings.snapshot_every, snapshot_growth=settings.snapshot_growth,
-                        extra={"arm": _param("arm", settings.arm), "judge": judge is not None,
-                               "learner": learner_kind})
-    journal = Journal(journal_path(jdir, participant), clock=clock)
-    session = Session(cfg, learners, arm, journal, judge=judge, clock=clock, log=_log)
-    session.arm_owner = owner
-    if driver is not None:
-        session.joint_state_pub = publish_joint_states(driver)
-    return session
+        from jaco_teach.ros.clock import sim_clock_start
+        parts = compose_teach(p, sim_start=sim_clock_start() if p.arm == "sim" else 0.0, log=_log)
+    if parts.sim_clock is not None:
+        from jaco_teach.ros.clock import ClockPublisher
+        parts.closers.append(ClockPublisher(parts.sim_clock))
+    if parts.arm.driver is not None:
+        publish_joint_states(parts.arm.driver)
+    return parts
 
 
 class TeachNode:
@@ -216,7 +152,7 @@ class TeachNode:
         return rospy.Service(f"~{name}", srv_type, wrapped)
 
     def _on_state(self, st) -> None:
-        from jaco_teach.nodes.ros_clock import stamp
+        from jaco_teach.ros.clock import stamp
         self.state_pub.publish(state_to_msg(st, stamp(self.session.clock)))
         if st.phase == Phase.FINISHED and self.export_on_finish and not self._exported:
             self._exported = True
@@ -253,12 +189,12 @@ def _json(text: str) -> Any:
 def main(argv: list[str] | None = None) -> int:
     rospy.init_node("teach", argv=argv)
     try:
-        settings = load_study_settings()
-        session = build_session(settings)
+        parts = compose(load_study_settings())
     except Exception as exc:
         rospy.logfatal(f"teach: cannot start: {exc}")
         return 1
-    node = TeachNode(session, bool(_param("export_on_finish", settings.export_on_finish)))
+    session = parts.session
+    node = TeachNode(session, parts.params.export_on_finish)
     st = session.state()
     rospy.loginfo(f"teach: participant {st.participant}, group {int(st.group)}, journal {st.journal_path}"
                   + (f"; {st.last_message}" if st.resumed else ""))
@@ -271,10 +207,7 @@ def main(argv: list[str] | None = None) -> int:
                 rospy.logwarn(f"teach: stopping the arm on shutdown: {exc}")
     rospy.on_shutdown(stop_arm)
     rospy.spin()
-    session.close()
-    owner = getattr(session, "arm_owner", None)
-    if owner is not None:
-        owner.close()
+    parts.close()
     del node
     return 0
 

@@ -109,7 +109,7 @@ class SimRig:
         from jaco_teach.clock import SimClock
         from jaco_teach.kinova import settings as ks
         from jaco_teach.kinova.driver import Driver
-        from jaco_teach.kinova.model import ArmModel
+        from jaco_teach.robot.model import ArmModel
         from jaco_teach.kinova.sim import SimArm
         driver_config = driver_config if driver_config is not None else ks.load_driver_config()
         if tracking_tolerance is not None:
@@ -138,7 +138,7 @@ class CanRig:
         from jaco_teach.kinova import settings as ks
         from jaco_teach.kinova.driver import Driver
         from jaco_teach.kinova.link import CanLink, open_can_bus
-        from jaco_teach.kinova.model import ArmModel
+        from jaco_teach.robot.model import ArmModel
         driver_config = driver_config if driver_config is not None else ks.load_driver_config()
         self.model = model or ArmModel.default()
         self.link = CanLink(open_can_bus(interface, channel), accept=[p.HOST], owns_bus=True)

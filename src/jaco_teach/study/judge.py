@@ -1,7 +1,7 @@
 """The simulation's judge: the minigolf model applied to the joint trajectory the arm followed.
 
 The followed joint positions go through forward kinematics (the extension, via ArmModel) to the club
-head, and ``task.minigolf.simulate_putt`` says whether the ball dropped, how close it came and where it
+head, and the task's one judge (``task.execution.judge``, over ``task.minigolf.simulate_putt``) says whether the ball dropped, how close it came and where it
 stopped. Deterministic for a given followed trajectory.
 """
 from __future__ import annotations
@@ -9,6 +9,10 @@ from __future__ import annotations
 from typing import Any, Optional
 
 import numpy as np
+
+from jaco_teach.robot.model import ArmModel
+from jaco_teach.task.execution import club_head_path, judge
+from jaco_teach.task.settings import load_task_config
 
 from .interface import Outcome
 
@@ -22,10 +26,8 @@ class MinigolfJudge:
 
     def __init__(self, task: Any = None, model: Any = None) -> None:
         if task is None:
-            from jaco_teach.task.settings import load_task_config
             task = load_task_config()
         if model is None:
-            from jaco_teach.kinova.model import ArmModel
             model = ArmModel.default()
         self.task = task
         self.model = model
@@ -33,15 +35,14 @@ class MinigolfJudge:
 
     def head_path(self, q: np.ndarray) -> np.ndarray:
         """Club head positions (M, 3) m in the base frame for joint positions ``q`` (M, 6) rad."""
-        return np.asarray(self.model.point_batch(np.asarray(q, float), np.asarray(self.task.club_head, float)))
+        return club_head_path(q, self.model, self.task)
 
     def __call__(self, t: np.ndarray, q: np.ndarray) -> Optional[Outcome]:
-        from jaco_teach.task.minigolf import simulate_putt
         t = np.asarray(t, float)
         q = np.asarray(q, float)
         if t.ndim != 1 or q.ndim != 2 or q.shape != (t.size, 6) or t.size < 2 or not np.all(np.isfinite(q)):
             return None
-        out = simulate_putt(t, self.head_path(q), self.task)
+        out = judge(t, q, self.model, self.task)
         self.last = out
         return Outcome(hit=bool(out.hit), distance=float(out.closest),
                        rest=(float(out.rest[0]), float(out.rest[1])), source="sim",

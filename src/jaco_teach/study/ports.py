@@ -250,8 +250,8 @@ class RealLearnerFactory(LearnerFactory):
     """
 
     def __init__(self, learner_config: Any = None, task: Any = None, arm_model: Any = None) -> None:
-        from jaco_teach.kinova.model import ArmModel
-        from jaco_teach.learning.factory import make_parts
+        from jaco_teach.robot.model import ArmModel
+        from jaco_teach.task.learner_factory import make_parts
         from jaco_teach.learning.settings import load_learner_config
         from jaco_teach.task.settings import load_task_config
         # make_parts fits the initial mean from *this* task's swing, not the shipped one.

@@ -8,9 +8,13 @@ from .minigolf import PuttOutcome, simulate_putt
 from .settings import TaskConfig
 
 
+def club_head_path(q: np.ndarray, arm, task: TaskConfig) -> np.ndarray:
+    """Club head positions (N, 3) m in the base frame for joint positions ``q`` (N, 6) rad, via the
+    forward kinematics of ``arm`` (ArmModel) and the club of ``task``."""
+    return np.asarray(arm.point_batch(np.ascontiguousarray(q, dtype=float), np.asarray(task.club_head, dtype=float)))
+
+
 def judge(t: np.ndarray, q: np.ndarray, arm, task: TaskConfig) -> PuttOutcome:
-    """Outcome of joint trajectory q (N, 6) rad at times t (N,) s with the club of ``task``, via the
-    forward kinematics of ``arm`` (ArmModel)."""
-    head = np.asarray(arm.point_batch(np.ascontiguousarray(q, dtype=float),
-                                      np.asarray(task.club_head, dtype=float)))
-    return simulate_putt(np.asarray(t, dtype=float), head, task)
+    """Outcome of joint trajectory q (N, 6) rad at times t (N,) s with the club of ``task``: the one
+    judge of a movement (the session's MinigolfJudge and the simulated study both use it)."""
+    return simulate_putt(np.asarray(t, dtype=float), club_head_path(q, arm, task), task)

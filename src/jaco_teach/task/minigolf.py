@@ -1,4 +1,4 @@
-"""The minigolf world (design.md, "The minigolf model"): pure, deterministic physics of one putt.
+"""The minigolf world (docs/learner.md, "The minigolf world"): pure, deterministic physics of one putt.
 
 Frames and units: the robot's base frame, metres, seconds. The table is the plane z = ``table_z``;
 ball and hole lie on it. The club head is a point fixed in the end-effector frame; its path comes in as

@@ -225,7 +225,7 @@ def build_world(cfg: WorldsConfig, set_name: str, index: int, base_task: TaskCon
     not vary (ball and cup radius, capture speed, the participants' other constants), ``learner_config``
     the checker and timing (its ``promp.duration`` is replaced by the world's). Raises ValueError when
     ``max_attempts`` draws give no fair world."""
-    from jaco_teach.learning.factory import make_parts
+    from jaco_teach.task.learner_factory import make_parts
     if set_name not in cfg.sets:
         raise ValueError(f"no world set {set_name!r} (config/worlds.yaml has {sorted(cfg.sets)})")
     seed, count = cfg.sets[set_name]
@@ -281,7 +281,7 @@ def build_world(cfg: WorldsConfig, set_name: str, index: int, base_task: TaskCon
 def world(set_name: str, index: int) -> World:
     """World ``index`` of ``set_name`` from the shipped config/worlds.yaml, config/task.yaml and the
     checker of config/learner.yaml (the same worlds for every learner); built once per process."""
-    from jaco_teach.kinova.model import ArmModel
+    from jaco_teach.robot.model import ArmModel
     from jaco_teach.learning.settings import load_learner_config
     from jaco_teach.task.settings import load_task_config
     return build_world(load_worlds_config(), set_name, index, load_task_config(), load_learner_config(),
@@ -291,7 +291,7 @@ def world(set_name: str, index: int) -> World:
 def world_parts(w: World, learner_config, arm):
     """The learner's parts (``learning.factory.Parts``) for world ``w`` and ``learner_config`` (its
     ``promp.duration`` set to the world's): model, checker, the initial swing fitted."""
-    from jaco_teach.learning.factory import make_parts
+    from jaco_teach.task.learner_factory import make_parts
     lcfg = replace(learner_config, promp=replace(learner_config.promp, duration=w.duration))
     return make_parts(lcfg, w.task, arm)
 

@@ -10,7 +10,7 @@ import math
 import threading
 from typing import Any, Callable, Optional, Sequence
 
-from .interface import (CONTROL_NAMES, Controls, Group, Outcome, Phase, Reply, SessionState, TeachClient,
+from jaco_teach.study.interface import (CONTROL_NAMES, Controls, Group, Outcome, Phase, Reply, SessionState, TeachClient,
                         _Subscribers)
 
 SERVICES = {

@@ -23,14 +23,14 @@ import numpy as np
 
 from jaco_teach.config import ConfigError
 from jaco_teach.learning.errors import LearnerError, ProposalError
-from jaco_teach.learning.factory import default_parts, make_learner, make_parts
+from jaco_teach.task.learner_factory import default_parts, make_learner, make_parts
 from jaco_teach.learning.feedback import Feedback
 
 from jaco_teach.study.journal import Journal, JournalError, journal_path
 
-from .execution import judge
-from .participants import SimulatedParticipant, participant_params
-from .stats import compare, describe, first_hit
+from jaco_teach.task.execution import judge
+from jaco_teach.task.participants import SimulatedParticipant, participant_params
+from jaco_teach.task.stats import compare, describe, first_hit
 
 
 class _SimJournal:
@@ -71,12 +71,12 @@ def parts_for(learner_config: Optional[str] = None, world_spec: Optional[str] = 
     process."""
     if learner_config is None and world_spec is None:
         return default_parts()
-    from jaco_teach.kinova.model import ArmModel
+    from jaco_teach.robot.model import ArmModel
     from jaco_teach.learning.settings import load_learner_config
     from jaco_teach.task.settings import load_task_config
     lcfg = load_learner_config(learner_config)
     if world_spec is not None:
-        from .worlds import parse_world, world, world_parts
+        from jaco_teach.task.worlds import parse_world, world, world_parts
         return world_parts(world(*parse_world(world_spec)), lcfg, ArmModel.default())
     return make_parts(lcfg, load_task_config(), ArmModel.default())
 
@@ -309,7 +309,7 @@ def summarise(records: Sequence[dict], n_trials: int, seed: int = 0,
             "share_hitting_per_trial": (per_trial / len(rs)).round(4).tolist(),
             "usage_total": {u: int(sum(r["usage"][u] for r in rs)) for u in rs[0]["usage"]},
         }
-    # The paper's human figures, for the per-movement comparison (design.md, "Counting as the paper counts").
+    # The paper's human figures, for the per-movement comparison (docs/analysis.md, "Counting rules").
     out["paper"] = {"first_hit_attempts": {"group2": {"mean": 17.56, "sd": 13.65, "n": 18},
                                            "group1": {"mean": 34.60, "sd": 27.93, "n": 15}},
                     "first_hit_test": {"Z": 1.7622, "p": 0.0796}, "hits_test": {"Z": -3.24, "p": 0.0007}}
@@ -467,7 +467,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     lcfg = None if a.learner_config is None else str(a.learner_config)
     try:
         if a.world is not None:
-            from .worlds import parse_world, world as make_world
+            from jaco_teach.task.worlds import parse_world, world as make_world
             make_world(*parse_world(a.world))
         parts_for(None if lcfg is None else str(Path(lcfg).resolve()), a.world)
     except (ConfigError, OSError, ValueError) as exc:

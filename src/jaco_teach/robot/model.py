@@ -146,6 +146,17 @@ def _floats(text: str | None, n: int, what: str, default: Sequence[float] | None
     return vals
 
 
+def urdf_moving_joints(path: str | Path | None = None) -> list[str]:
+    """Names of every joint of the URDF (default: the shipped one) that is not fixed, in file order:
+    the six arm joints and the fingers (what /joint_states must name for robot_state_publisher)."""
+    p = Path(path) if path is not None else default_urdf_path()
+    try:
+        root = ET.parse(p).getroot()
+    except (OSError, ET.ParseError) as exc:
+        raise ModelError(f"{p}: cannot read URDF: {exc}") from exc
+    return [j.get("name") for j in root.findall("joint") if j.get("type") != "fixed"]
+
+
 def load_urdf_spec(path: str | Path | None = None, base_link: str = BASE_LINK,
                    tip_link: str = TIP_LINK) -> ChainSpec:
     """Parse the chain ``base_link`` -> ``tip_link`` from a URDF file (default: the shipped one).

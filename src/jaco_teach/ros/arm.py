@@ -11,23 +11,9 @@ from typing import Any, Tuple
 
 import numpy as np
 
-from .ports import Arm, ArmError, Followed
+from jaco_teach.ros.convert import JOINT_NAMES, trajectory_to_msg
+from jaco_teach.study.ports import Arm, ArmError, Followed
 
-JOINT_NAMES = [f"j2n6s300_joint_{i}" for i in range(1, 7)]
-
-
-def trajectory_to_msg(t: np.ndarray, q: np.ndarray, qd: Any = None):
-    """``t`` (N,) s, ``q`` (N, 6) rad, ``qd`` (N, 6) rad/s or None -> trajectory_msgs/JointTrajectory."""
-    import rospy
-    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
-    msg = JointTrajectory(joint_names=list(JOINT_NAMES))
-    for i in range(len(t)):
-        pt = JointTrajectoryPoint(positions=[float(x) for x in q[i]],
-                                  time_from_start=rospy.Duration.from_sec(float(t[i] - t[0])))
-        if qd is not None:
-            pt.velocities = [float(x) for x in qd[i]]
-        msg.points.append(pt)
-    return msg
 
 
 class RosDriverArm(Arm):

@@ -13,7 +13,7 @@ from typing import Optional, Sequence
 import numpy as np
 
 from .simulate import replicate
-from .worlds import load_worlds_config, world
+from jaco_teach.task.worlds import load_worlds_config, world
 
 #: The issue's targets (held-out worlds): Group 2 within 10 trials in 80 % of worlds, more Group 2 hits
 #: at p < .05 in 80 % of studies, Group 1 within 25 trials.

@@ -9,7 +9,7 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint  # noqa: E
 
 from jaco_teach.kinova.driver import ExecutionResult  # noqa: E402
 from jaco_teach.kinova.trajectory import TrajectoryError  # noqa: E402
-from jaco_teach.nodes.driver_node import result_to_msg, trajectory_from_msg  # noqa: E402
+from jaco_teach.ros.convert import result_to_msg, trajectory_from_msg  # noqa: E402
 
 JOINTS = [f"j2n6s300_joint_{i}" for i in range(1, 7)]
 

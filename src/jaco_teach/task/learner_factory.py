@@ -1,4 +1,6 @@
-"""Building a learner from the shipped configuration (config/learner.yaml and config/task.yaml)."""
+"""Building the learner for this task from the shipped configuration (config/learner.yaml, config/task.yaml
+and the arm model): the one place where the learner, the task and the robot model meet. It lives in the task
+layer because the learner itself knows nothing of the task (docs/architecture.md)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -7,10 +9,13 @@ from typing import Optional
 
 import numpy as np
 
-from .checker import TrajectoryChecker
-from .learner import Learner
-from .promp import MovementModel
-from .settings import LearnerConfig, load_learner_config
+from jaco_teach.learning.checker import TrajectoryChecker
+from jaco_teach.learning.learner import Learner
+from jaco_teach.learning.promp import MovementModel
+from jaco_teach.learning.settings import LearnerConfig, load_learner_config
+from jaco_teach.robot.model import ArmModel
+
+from .settings import TaskConfig, load_task_config
 
 
 @dataclass(frozen=True)
@@ -18,8 +23,8 @@ class Parts:
     """The shared, stateless pieces a learner is built from (safe to reuse across learners)."""
 
     config: LearnerConfig
-    task: object              # jaco_teach.task.settings.TaskConfig
-    arm: object               # jaco_teach.kinova.model.ArmModel
+    task: TaskConfig
+    arm: ArmModel
     model: MovementModel
     checker: TrajectoryChecker
     initial_mean: np.ndarray  # (D*K,) rad, the initial swing fitted into the model
@@ -28,12 +33,10 @@ class Parts:
 @lru_cache(maxsize=None)
 def default_parts() -> Parts:
     """Parts from the shipped configuration and arm model (built once per process)."""
-    from jaco_teach.kinova.model import ArmModel
-    from jaco_teach.task.settings import load_task_config
     return make_parts(load_learner_config(), load_task_config(), ArmModel.default())
 
 
-def make_parts(config: LearnerConfig, task, arm) -> Parts:
+def make_parts(config: LearnerConfig, task: TaskConfig, arm: ArmModel) -> Parts:
     """Model, checker and initial mean for ``config``, ``task`` (TaskConfig) and ``arm`` (ArmModel)."""
     model = MovementModel(config.promp)
     checker = TrajectoryChecker.from_config(arm, config.checker, task)
