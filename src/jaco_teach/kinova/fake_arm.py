@@ -169,6 +169,7 @@ class FakeArm:
         self._running = False
         self._lockstep = False
         self.link_error = ""
+        self._handlers = self._command_table()
 
     # -- test and simulation API ----------------------------------------------------------------
     @property
@@ -431,86 +432,110 @@ class FakeArm:
             self._emit(p.nack(msg.destination, msg.command))
 
     def _handle(self, j: int, msg: p.Message) -> None:
-        a = self.actuators[j]
-        C = p.Command
-        cmd = msg.command
-        if cmd == C.GET_ACTUALPOSITION:
-            self._emit(p.encode_state(C.SEND_ACTUALPOSITION, self._state(j)))
-        elif cmd in (C.GET_POSITION_COMMAND, C.GET_POSITION_COMMAND_ALL_VALUES):
-            target = p.decode_position_command(msg) * D2R
-            self.log.commands.append((self._t, j, target))
-            if a.fault != p.ErrorKind.NONE:
-                self._emit(p.error_report(a.address, a.fault))
-            elif j in HARD_STOP_JOINTS and not self.lower[j] <= target <= self.upper[j]:
-                self.log.limit_violations += 1
-                self._emit(p.error_report(a.address, p.ErrorKind.POSITION_LIMITATION))
-            elif not a.torque_mode:
-                if abs(target - self.plant.q_target[j]) > 1e-6:
-                    self.log.last_target_change_t = self._t
-                    self.log.last_target_change_received = self.log.received
-                self._feedforward(j, target)
-                self.plant.q_target[j] = target
-            if cmd == C.GET_POSITION_COMMAND:
-                s = self._state(j)
-                self._emit(p.encode_position_current(a.address, s.current, s.position))
-            else:
-                self._emit_all_values(j)
-        elif cmd == C.SEND_POSITION_AND_TORQUE_COMMAND:
-            tc = p.decode_torque_command(msg)
-            self.log.max_torque_seen[j] = max(self.log.max_torque_seen[j], abs(tc.torque))
-            if a.fault != p.ErrorKind.NONE:
-                self._emit(p.error_report(a.address, a.fault))
-            elif a.torque_mode:
-                a.torque_cmd = min(max(float(tc.torque), -a.max_torque), a.max_torque)
-                a.last_torque_t = self._t
-                self.plant.tau_motor[j] = a.torque_cmd
-            elif (abs(tc.torque) <= self.cfg.zero_torque_threshold
-                  and abs(self.faults.torque_sensor_offset[j]) <= self.cfg.zero_torque_threshold):
-                a.zero_check_t = self._t  # the zero-torque sensor check before a switch
-            else:
-                a.zero_check_t = -1e9
-            self._emit_all_values(j)
-        elif cmd == C.SWITCH_CONTROL_MODE_REQUEST:
-            mode = p.decode_switch_mode_request(msg)
-            if mode == p.ControlMode.POSITION:
-                self._to_position(j, "host request")
-                self._emit(p.switch_mode_reply(a.address, p.ControlModeReply.POSITION))
-            elif a.torque_mode:
-                # already there (the host resends when a reply is lost): confirm again
-                self._emit(p.switch_mode_reply(a.address, p.ControlModeReply.TORQUE))
-            else:
-                ok = (a.fault == p.ErrorKind.NONE
-                      and self._t - a.zero_check_t <= self.cfg.zero_check_validity
-                      and abs(self.plant.qd[j]) <= self.cfg.switch_max_speed)
-                if ok:
-                    if not a.torque_mode:
-                        self.log.mode_events.append((self._t, j, "torque", "host request"))
-                    a.torque_mode = True
-                    a.torque_cmd = 0.0
-                    a.last_torque_t = self._t
-                    self.plant.tau_motor[j] = 0.0
-                    self.plant.torque_joint[j] = True
-                a.zero_check_t = -1e9  # a check is good for one switch
-                self._emit(p.switch_mode_reply(a.address, p.ControlModeReply.TORQUE if ok
-                                               else p.ControlModeReply.REFUSED))
-        elif cmd == C.GET_TORQUE_VALIDATION_REQUEST:
-            self._emit(p.torque_validation_reply(a.address, a.torque_mode))
-        elif cmd == C.SEND_TORQUE_CONFIG_SAFETY:
-            a.max_torque, a.safety_factor = p.decode_torque_safety_config(msg)
-            self._emit(p.ack(a.address, cmd))
-        elif cmd in (C.SEND_TORQUE_CONFIG_FILTERS, C.SEND_TORQUE_CONFIG_CONTROL_LIMITS,
-                     C.SEND_TORQUE_CONFIG_FEEDFORWARD_ADVANCED, C.SEND_TORQUE_CONFIG_CONTROL_PARAM_1,
-                     C.SEND_TORQUE_CONFIG_CONTROL_PARAM_2, C.SET_ZERO_TORQUESENSOR):
-            a.config[cmd] = msg.floats()
-            self._emit(p.ack(a.address, cmd))
-        elif cmd == C.CLEAR_FAULT_FLAG:
-            p.decode_clear_fault(msg)
-            a.fault = p.ErrorKind.NONE
-            self.plant.q_target[j] = self.plant.q[j]
-            self._emit(p.ack(a.address, cmd))
-        else:
+        handler = self._handlers.get(msg.command)
+        if handler is None:
             self.log.refused_commands += 1
-            self._emit(p.nack(a.address, cmd))
+            self._emit(p.nack(self.actuators[j].address, msg.command))
+            return
+        handler(j, self.actuators[j], msg)
+
+    # -- the actuators' command handlers (one per command of the low-level message set) ---------------
+    def _command_table(self) -> dict:
+        C = p.Command
+        table = {
+            C.GET_ACTUALPOSITION: self._on_get_position,
+            C.GET_POSITION_COMMAND: self._on_position_command,
+            C.GET_POSITION_COMMAND_ALL_VALUES: self._on_position_command,
+            C.SEND_POSITION_AND_TORQUE_COMMAND: self._on_torque_command,
+            C.SWITCH_CONTROL_MODE_REQUEST: self._on_switch_mode,
+            C.GET_TORQUE_VALIDATION_REQUEST: self._on_torque_validation,
+            C.SEND_TORQUE_CONFIG_SAFETY: self._on_torque_safety,
+            C.CLEAR_FAULT_FLAG: self._on_clear_fault,
+        }
+        for cmd in (C.SEND_TORQUE_CONFIG_FILTERS, C.SEND_TORQUE_CONFIG_CONTROL_LIMITS,
+                    C.SEND_TORQUE_CONFIG_FEEDFORWARD_ADVANCED, C.SEND_TORQUE_CONFIG_CONTROL_PARAM_1,
+                    C.SEND_TORQUE_CONFIG_CONTROL_PARAM_2, C.SET_ZERO_TORQUESENSOR):
+            table[cmd] = self._on_torque_config
+        return table
+
+    def _on_get_position(self, j: int, a: Actuator, msg: p.Message) -> None:
+        self._emit(p.encode_state(p.Command.SEND_ACTUALPOSITION, self._state(j)))
+
+    def _on_position_command(self, j: int, a: Actuator, msg: p.Message) -> None:
+        target = p.decode_position_command(msg) * D2R
+        self.log.commands.append((self._t, j, target))
+        if a.fault != p.ErrorKind.NONE:
+            self._emit(p.error_report(a.address, a.fault))
+        elif j in HARD_STOP_JOINTS and not self.lower[j] <= target <= self.upper[j]:
+            self.log.limit_violations += 1
+            self._emit(p.error_report(a.address, p.ErrorKind.POSITION_LIMITATION))
+        elif not a.torque_mode:
+            if abs(target - self.plant.q_target[j]) > 1e-6:
+                self.log.last_target_change_t = self._t
+                self.log.last_target_change_received = self.log.received
+            self._feedforward(j, target)
+            self.plant.q_target[j] = target
+        if msg.command == p.Command.GET_POSITION_COMMAND:
+            s = self._state(j)
+            self._emit(p.encode_position_current(a.address, s.current, s.position))
+        else:
+            self._emit_all_values(j)
+
+    def _on_torque_command(self, j: int, a: Actuator, msg: p.Message) -> None:
+        tc = p.decode_torque_command(msg)
+        self.log.max_torque_seen[j] = max(self.log.max_torque_seen[j], abs(tc.torque))
+        if a.fault != p.ErrorKind.NONE:
+            self._emit(p.error_report(a.address, a.fault))
+        elif a.torque_mode:
+            a.torque_cmd = min(max(float(tc.torque), -a.max_torque), a.max_torque)
+            a.last_torque_t = self._t
+            self.plant.tau_motor[j] = a.torque_cmd
+        elif (abs(tc.torque) <= self.cfg.zero_torque_threshold
+              and abs(self.faults.torque_sensor_offset[j]) <= self.cfg.zero_torque_threshold):
+            a.zero_check_t = self._t  # the zero-torque sensor check before a switch
+        else:
+            a.zero_check_t = -1e9
+        self._emit_all_values(j)
+
+    def _on_switch_mode(self, j: int, a: Actuator, msg: p.Message) -> None:
+        mode = p.decode_switch_mode_request(msg)
+        if mode == p.ControlMode.POSITION:
+            self._to_position(j, "host request")
+            self._emit(p.switch_mode_reply(a.address, p.ControlModeReply.POSITION))
+            return
+        if a.torque_mode:
+            # already there (the host resends when a reply is lost): confirm again
+            self._emit(p.switch_mode_reply(a.address, p.ControlModeReply.TORQUE))
+            return
+        ok = (a.fault == p.ErrorKind.NONE
+              and self._t - a.zero_check_t <= self.cfg.zero_check_validity
+              and abs(self.plant.qd[j]) <= self.cfg.switch_max_speed)
+        if ok:
+            self.log.mode_events.append((self._t, j, "torque", "host request"))
+            a.torque_mode = True
+            a.torque_cmd = 0.0
+            a.last_torque_t = self._t
+            self.plant.tau_motor[j] = 0.0
+            self.plant.torque_joint[j] = True
+        a.zero_check_t = -1e9  # a check is good for one switch
+        self._emit(p.switch_mode_reply(a.address, p.ControlModeReply.TORQUE if ok else p.ControlModeReply.REFUSED))
+
+    def _on_torque_validation(self, j: int, a: Actuator, msg: p.Message) -> None:
+        self._emit(p.torque_validation_reply(a.address, a.torque_mode))
+
+    def _on_torque_safety(self, j: int, a: Actuator, msg: p.Message) -> None:
+        a.max_torque, a.safety_factor = p.decode_torque_safety_config(msg)
+        self._emit(p.ack(a.address, msg.command))
+
+    def _on_torque_config(self, j: int, a: Actuator, msg: p.Message) -> None:
+        a.config[msg.command] = msg.floats()
+        self._emit(p.ack(a.address, msg.command))
+
+    def _on_clear_fault(self, j: int, a: Actuator, msg: p.Message) -> None:
+        p.decode_clear_fault(msg)
+        a.fault = p.ErrorKind.NONE
+        self.plant.q_target[j] = self.plant.q[j]
+        self._emit(p.ack(a.address, msg.command))
 
     def _feedforward(self, j: int, target: float) -> None:
         # the stream's speed from the last two commands; it lapses 1.5 intervals after this one, so
