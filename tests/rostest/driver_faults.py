@@ -43,9 +43,10 @@ class DriverFaults(unittest.TestCase):
         self.p.results.clear()
         r = self.p.call("execute", trajectory=msg, approach=False, wait=False)
         self.assertTrue(r.ok, r.message)
-        # a fixed stretch of simulated time into the 1.7 s move (waiting on the velocity topic would let
-        # as much more pass as the topic is late, on a busy host up to the end of the move)
-        self.p.wait_fake_time(0.4)
+        # a fixed stretch of simulated time into the 2.3 s move, where joint 1 turns at about 21 deg/s
+        # (waiting on the velocity topic would let as much more pass as the topic is late, on a busy host
+        # up to the end of the move)
+        self.p.wait_fake_time(0.8)
         self.assertGreater(abs(self.p.fake.velocity[0]), D(10))
         inj = self.p.inject("silent", value=1)
         self.assertTrue(self.p.wait(lambda: any(m.goal_id == r.goal_id for m in self.p.results)))
