@@ -5,6 +5,7 @@ from catkin_pkg.python_setup import generate_distutils_setup
 setup(**generate_distutils_setup(
     packages=[
         "jaco_teach",
+        "jaco_teach.config",
         "jaco_teach.learning",
         "jaco_teach.kinova",
         "jaco_teach.task",

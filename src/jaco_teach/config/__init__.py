@@ -1,8 +1,12 @@
 """Loading and validating the package's YAML configuration (``config/*.yaml``).
 
-Each file is read once per process and cached; values are checked where they are read, and a bad
-value raises :class:`ConfigError` naming the file and the key, so a typo in the lab's YAML fails at
-start-up with a sentence instead of deep inside a control loop.
+Each file is read once per process and cached. The settings modules declare their keys as dataclasses
+and read them with :func:`~jaco_teach.config.reader.read_section` (one reader: units, ranges, unknown keys,
+null, ``file:key`` messages); a bad value raises :class:`ConfigError` naming the file and the key, so a typo
+in the lab's YAML fails at start-up with a sentence instead of deep inside a control loop. The
+``require_*`` helpers below are the older per-key checks, still used by the worlds and participants files.
+
+This package is the bottom of the layer order: it imports nothing else from jaco_teach.
 """
 from __future__ import annotations
 
@@ -14,7 +18,9 @@ from typing import Any, Mapping, Sequence
 
 import yaml
 
-PACKAGE_ROOT = Path(__file__).resolve().parents[2]
+from .reader import D2R, ConfigError, check_value, read_section, setting  # noqa: F401  (the package's API)
+
+PACKAGE_ROOT = Path(__file__).resolve().parents[3]
 """The catkin package's root folder (holds ``config/``, ``urdf/``, ``launch/``)."""
 
 
@@ -34,9 +40,6 @@ def package_path(*parts: str) -> Path:
     """Absolute path of a file shipped with the package, e.g. ``package_path('urdf', 'j2n6s300.urdf')``."""
     return _find_root().joinpath(*parts)
 
-
-class ConfigError(ValueError):
-    """A configuration file is missing, malformed, or holds a value out of range."""
 
 
 def read_yaml(path: os.PathLike | str) -> dict:
@@ -60,6 +63,18 @@ def read_yaml(path: os.PathLike | str) -> dict:
 @lru_cache(maxsize=None)
 def _load_cached(path: str) -> dict:
     return read_yaml(path)
+
+
+def read_settings(cls: type, name: str, path: os.PathLike | str | None = None, *,
+                  overrides: Mapping[str, Any] | None = None) -> Any:
+    """``config/<name>.yaml`` (or ``path``) read into the settings dataclass ``cls``.
+
+    ``overrides`` replace top-level keys before the check (None values are ignored). Messages name the
+    file as ``config/<name>.yaml`` or as ``path`` was given.
+    """
+    raw = load_config(name, path)
+    raw.update({k: v for k, v in (overrides or {}).items() if v is not None})
+    return read_section(cls, raw, str(path) if path is not None else f"config/{name}.yaml")
 
 
 def load_config(name: str, path: os.PathLike | str | None = None) -> dict:
