@@ -17,12 +17,13 @@ def test_defaults_when_empty():
 
 
 @pytest.mark.parametrize("cfg, match", [
-    ({"font_pt": 2}, "'font_pt' = 2 is below"),
-    ({"font_pt": 20.5}, "'font_pt' must be a whole number"),
-    ({"speed_step": 0}, "'speed_step' = 0 is below"),
-    ({"speed_step": float("nan")}, "'speed_step' must be finite"),
-    ({"button_min_height": "big"}, "'button_min_height' must be a number"),
-    ({"fontsize": 20}, r"unknown key\(s\) \['fontsize'\]"),
+    # (issue 14: one reader, messages "file:key: got X; expected Y")
+    ({"font_pt": 2}, r"^config/gui.yaml:font_pt: got 2; expected a whole number in 6\.\.96 \(pt\)$"),
+    ({"font_pt": 20.5}, "font_pt: got 20.5; expected a whole number"),
+    ({"speed_step": 0}, "speed_step: got 0; expected a finite number > 0 and <= 1"),
+    ({"speed_step": float("nan")}, "speed_step: got nan; expected a finite number"),
+    ({"button_min_height": "big"}, "button_min_height: got 'big'; expected a whole number"),
+    ({"fontsize": 20}, r"fontsize: unknown key \(did you mean 'font_pt'\?\)"),
 ])
 def test_bad_values_are_refused_with_the_key(cfg, match):
     with pytest.raises(ConfigError, match=match):

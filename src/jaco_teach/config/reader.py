@@ -255,7 +255,7 @@ def read_section(cls: type, data: Optional[Mapping[str, Any]], where: str, *, pr
 def _refuse_unknown(data: Mapping[str, Any], tree: Mapping[str, Any], where: str, prefix: str) -> None:
     for k in data:
         if k not in tree:
-            close = difflib.get_close_matches(str(k), [str(t) for t in tree], n=1, cutoff=0.6)
+            close = difflib.get_close_matches(str(k), [str(t) for t in tree], n=1, cutoff=0.5)
             hint = f" (did you mean '{close[0]}'?)" if close else ""
             raise ConfigError(f"{where}:{_join(prefix, str(k))}: unknown key{hint}; known keys here: "
                               f"{', '.join(sorted(map(str, tree)))}")
