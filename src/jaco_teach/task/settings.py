@@ -6,34 +6,54 @@ from typing import Any, Mapping, Tuple
 
 import numpy as np
 
-from jaco_teach.config import ConfigError, load_config, reject_unknown, require_number, require_vector
+from jaco_teach.config import read_section, read_settings, setting
 
-_KEYS = ["table_z", "table_extent", "ball", "ball_radius", "hole", "hole_radius", "capture_speed",
-         "deceleration", "restitution", "contact_radius", "club_head", "initial_swing", "participants"]
+_M = dict(unit="m")
 
 
 @dataclass(frozen=True)
 class TaskConfig:
     """Table, ball, hole and club in the base frame (m, m/s, m/s^2), and the initial swing.
 
-    ``swing_times`` (M,) s and ``swing_joints`` (M, 6) rad are the initial swing's waypoints.
-    ``participants`` is the raw section read (and checked) by ``task.participants``.
+    ``swing_times`` (M,) s and ``swing_joints`` (M, 6) rad are the initial swing's waypoints (the file's
+    ``initial_swing.times`` and ``initial_swing.joints``). ``participants`` is the raw section read (and
+    checked) by ``task.participants``.
     """
 
-    table_z: float
-    table_extent: Tuple[float, float, float, float]
-    ball: Tuple[float, float]
-    ball_radius: float
-    hole: Tuple[float, float]
-    hole_radius: float
-    capture_speed: float
-    deceleration: float
-    restitution: float
-    contact_radius: float
-    club_head: Tuple[float, float, float]
-    swing_times: Tuple[float, ...] = ()
-    swing_joints: Tuple[Tuple[float, ...], ...] = ()
-    participants: Any = None
+    table_z: float = setting(lo=-2.0, hi=2.0, **_M)
+    table_extent: Tuple[float, float, float, float] = setting(**_M, doc="[xmin, xmax, ymin, ymax]")
+    ball: Tuple[float, float] = setting(**_M)
+    ball_radius: float = setting(lo=0.0, lo_open=True, hi=0.2, **_M)
+    hole: Tuple[float, float] = setting(**_M)
+    hole_radius: float = setting(lo=0.0, lo_open=True, hi=1.0, **_M)
+    capture_speed: float = setting(lo=0.0, lo_open=True, hi=10.0, unit="m/s")
+    deceleration: float = setting(lo=0.0, lo_open=True, hi=20.0, unit="m/s^2")
+    restitution: float = setting(lo=0.0, lo_open=True, hi=3.0)
+    contact_radius: float = setting(lo=0.0, lo_open=True, hi=0.5, **_M)
+    club_head: Tuple[float, float, float] = setting(**_M)
+    swing_times: Tuple[float, ...] = setting(key="initial_swing.times", min_length=2, unit="s")
+    swing_joints: Tuple[Tuple[float, ...], ...] = setting(key="initial_swing.joints", unit="rad")
+    participants: Any = setting(default_factory=dict, coerce=lambda v: {} if v is None else v)
+
+    def validate(self) -> None:
+        """The ball and hole on the table, the hole wider than the ball, one swing row (6 joints) per time."""
+        ext = self.table_extent
+        if not (ext[0] < ext[1] and ext[2] < ext[3]):
+            raise ValueError(f"'table_extent' must be [xmin, xmax, ymin, ymax] with min < max, got {list(ext)}")
+        for name, p in (("ball", self.ball), ("hole", self.hole)):
+            if not (ext[0] <= p[0] <= ext[1] and ext[2] <= p[1] <= ext[3]):
+                raise ValueError(f"'{name}' {list(p)} lies outside the table_extent {list(ext)}")
+        if not self.hole_radius > self.ball_radius:
+            raise ValueError(f"'hole_radius' ({self.hole_radius}) must be above 'ball_radius' ({self.ball_radius})")
+        t = self.swing_times
+        if any(b <= a for a, b in zip(t, t[1:])):
+            raise ValueError(f"'initial_swing.times' must be strictly increasing, got {list(t)}")
+        if len(self.swing_joints) != len(t):
+            raise ValueError(f"'initial_swing.joints' must be {len(t)} rows (one per time), "
+                             f"got {len(self.swing_joints)}")
+        for i, row in enumerate(self.swing_joints):
+            if len(row) != 6:
+                raise ValueError(f"'initial_swing.joints[{i}]' must have 6 entries (rad), got {len(row)}")
 
     @property
     def hole_distance(self) -> float:
@@ -43,49 +63,9 @@ class TaskConfig:
     @classmethod
     def from_dict(cls, d: Mapping[str, Any], where: str = "config/task.yaml") -> "TaskConfig":
         """Validated task from a mapping shaped like config/task.yaml."""
-        if not isinstance(d, Mapping):
-            raise ConfigError(f"{where}: expected a mapping")
-        reject_unknown(d, _KEYS, where=where)
-        num = lambda k, **kw: require_number(d, k, where=where, **kw)  # noqa: E731
-        ext = require_vector(d, "table_extent", where=where, length=4)
-        if not (ext[0] < ext[1] and ext[2] < ext[3]):
-            raise ConfigError(f"{where}: 'table_extent' must be [xmin, xmax, ymin, ymax] with min < max")
-        ball = require_vector(d, "ball", where=where, length=2)
-        hole = require_vector(d, "hole", where=where, length=2)
-        for name, p in (("ball", ball), ("hole", hole)):
-            if not (ext[0] <= p[0] <= ext[1] and ext[2] <= p[1] <= ext[3]):
-                raise ConfigError(f"{where}: '{name}' {p} lies outside the table_extent {ext}")
-        ball_r = num("ball_radius", lo=0.0, lo_open=True, hi=0.2)
-        hole_r = num("hole_radius", lo=ball_r, lo_open=True, hi=1.0)
-        times, joints = _swing(d.get("initial_swing"), f"{where}: initial_swing")
-        return cls(table_z=num("table_z", lo=-2.0, hi=2.0), table_extent=tuple(ext), ball=tuple(ball),
-                   ball_radius=ball_r, hole=tuple(hole), hole_radius=hole_r,
-                   capture_speed=num("capture_speed", lo=0.0, lo_open=True, hi=10.0),
-                   deceleration=num("deceleration", lo=0.0, lo_open=True, hi=20.0),
-                   restitution=num("restitution", lo=0.0, lo_open=True, hi=3.0),
-                   contact_radius=num("contact_radius", lo=0.0, lo_open=True, hi=0.5),
-                   club_head=tuple(require_vector(d, "club_head", where=where, length=3)),
-                   swing_times=times, swing_joints=joints,
-                   participants=d.get("participants") or {})
-
-
-def _swing(s: Any, where: str):
-    if s is None:
-        raise ConfigError(f"{where}: missing (times and joints of the initial swing)")
-    if not isinstance(s, Mapping):
-        raise ConfigError(f"{where}: must be a mapping with 'times' and 'joints'")
-    reject_unknown(s, ["times", "joints"], where=where)
-    times = require_vector(s, "times", where=where)
-    if len(times) < 2 or any(b <= a for a, b in zip(times, times[1:])):
-        raise ConfigError(f"{where}: 'times' must be at least two strictly increasing values, got {times}")
-    rows = s.get("joints")
-    if not isinstance(rows, list) or len(rows) != len(times):
-        raise ConfigError(f"{where}: 'joints' must be a list of {len(times)} rows (one per time)")
-    joints = tuple(tuple(require_vector({"row": r}, "row", where=f"{where}: joints[{i}]", length=6))
-                   for i, r in enumerate(rows))
-    return tuple(times), joints
+        return read_section(cls, d, where)
 
 
 def load_task_config(path: str | None = None) -> TaskConfig:
     """The validated ``config/task.yaml`` (or ``path``)."""
-    return TaskConfig.from_dict(load_config("task", path), where=path or "config/task.yaml")
+    return read_settings(TaskConfig, "task", path)
