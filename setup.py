@@ -8,6 +8,7 @@ setup(**generate_distutils_setup(
         "jaco_teach.config",
         "jaco_teach.learning",
         "jaco_teach.kinova",
+        "jaco_teach.kinova.sdk",
         "jaco_teach.task",
         "jaco_teach.study",
         "jaco_teach.analysis",

@@ -11,7 +11,8 @@ type cannot say::
 - ``key`` is the file's key when it differs from the field's name; a dotted key (``"session.n_trials"``)
   reads the field from a sub-section, so a flat dataclass can keep a sectioned file.
 - ``unit`` is the unit *in the file*; ``deg``, ``deg/s``, ``deg/s^2`` and ``ms`` are converted once, here,
-  to ``rad``, ``rad/s``, ``rad/s^2`` and ``s`` (see :data:`UNITS`); any other unit is only shown in messages.
+  to ``rad``, ``rad/s``, ``rad/s^2`` and ``s`` (see :data:`UNITS`; float fields only); any other unit is
+  only shown in messages.
 - ``lo``/``hi`` (with ``lo_open``/``hi_open``) are the accepted range in the file's unit, per entry for
   lists; ``choices`` the accepted strings; ``length``/``min_length`` the entries of a list.
 - ``coerce(raw) -> raw`` runs before the type check (say, YAML's ``false`` read as the string "false");
@@ -319,6 +320,8 @@ def _number(integer: bool, spec: Spec, raw: Any, where: str, key: str, expected:
             (hi is not None and (raw > hi or (spec.hi_open and raw == hi))):
         raise _fail(where, key, raw, expected)
     if integer:
+        if spec.unit in UNITS:  # pragma: no cover - a schema bug: an int field cannot hold converted units
+            raise TypeError(f"{key}: unit {spec.unit!r} is converted, so its field must be a float")
         return int(raw)
     v = float(raw)
     conv = UNITS.get(spec.unit or "")
