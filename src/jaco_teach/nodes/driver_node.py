@@ -41,6 +41,7 @@ from jaco_teach.config import ConfigError
 from jaco_teach.kinova import protocol as p
 from jaco_teach.kinova.driver import Driver, DriverError, ExecutionResult, Mode
 from jaco_teach.kinova.link import LinkError
+from jaco_teach.kinova.link_factory import resolve_kind
 from jaco_teach.kinova.settings import load_driver_config, load_fake_arm_config
 from jaco_teach.kinova.trajectory import TrajectoryError, check_request_size
 from jaco_teach.nodes.ros_clock import ClockPublisher, sim_clock_start, stamp
@@ -98,7 +99,7 @@ class DriverNode:
         self.model = ArmModel(load_urdf_spec(), payload=payload)
         self.joint_names = list(self.model.joint_names)
         self.publish_fingers = bool(rospy.get_param("~publish_fingers", True))
-        kind = rospy.get_param("~link", "fake")
+        kind = resolve_kind(rospy.get_param("~link", "fake"))  # "sim" is the older name of "fake"
         self.sim = None
         self.clock_pub = None
         clock = None
