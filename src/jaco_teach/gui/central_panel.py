@@ -10,6 +10,7 @@ from __future__ import annotations
 from PyQt5.QtCore import QEvent, QLocale, Qt, QTimer, pyqtSignal
 from PyQt5.QtWidgets import QFrame, QLabel, QSlider, QVBoxLayout, QWidget
 
+from jaco_teach.config.defaults import SPEED_RANGE
 from jaco_teach.study.interface import EXPLORATION_LEVELS
 
 from .settings import GuiSettings
@@ -60,7 +61,7 @@ class CentralPanel(QFrame):
         for w in (self.speed_title, self.speed, self.speed_value, self.speed_effective):
             lay.addWidget(w)
         lay.addStretch(1)
-        self.set_speed_range(0.5, 2.0)   # until the node reports its range
+        self.set_speed_range(*SPEED_RANGE)   # until the node reports its range
         self.set_speed(1.0)
 
         self._settle = {}
@@ -91,12 +92,12 @@ class CentralPanel(QFrame):
 
     def speed_factor(self) -> float:
         """Speed factor at the slider's position."""
-        lo, hi = self._speed_range or (0.5, 2.0)
+        lo, hi = self._speed_range or SPEED_RANGE
         return round(lo + self.speed.value() * (hi - lo) / max(1, self.speed.maximum()), 6)
 
     def set_speed(self, factor: float) -> None:
         """Show ``factor`` without sending it (state from the node)."""
-        lo, hi = self._speed_range or (0.5, 2.0)
+        lo, hi = self._speed_range or SPEED_RANGE
         pos = int(round((factor - lo) / (hi - lo) * self.speed.maximum()))
         self.speed.blockSignals(True)
         self.speed.setValue(max(0, min(self.speed.maximum(), pos)))

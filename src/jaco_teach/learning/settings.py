@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from typing import Any, Mapping, Tuple
 
 from jaco_teach.config import read_section, read_settings, setting
+from jaco_teach.config.defaults import SPEED_MAX, SPEED_MIN
 
 N_JOINTS = 6
 
@@ -90,14 +91,14 @@ class ExplorationConfig:
 class SpeedConfig:
     """Accepted execution speed factors (1.0 = as generated) and what to do at a velocity limit.
 
-    The paper's range 0.5..2.0 is written here only: the session, the GUI and the simulated participant
-    take ``SpeedConfig.min``/``SpeedConfig.max`` until a learner's configuration tells them otherwise.
+    The paper's range defaults to :data:`jaco_teach.config.defaults.SPEED_RANGE` (0.5..2.0, written there
+    once, as the session, the GUI and the simulated participant need it before a learner is configured).
     ``limit_policy`` ``local_v3``: the local policy of state version 3 (not monotone), for resumed
     version-3 sessions only.
     """
 
-    min: float = setting(0.5, **_POSITIVE)
-    max: float = 2.0
+    min: float = setting(SPEED_MIN, **_POSITIVE)
+    max: float = SPEED_MAX
     default: float = 1.0
     limit_policy: str = setting("local", choices=("local", "clamp", "refuse", "local_v3"))
 

@@ -141,7 +141,8 @@ def build_session(settings: Any) -> Session:
     if learner_kind == "fake":
         from jaco_teach.study.fakes import FakeLearnerFactory
         learners = FakeLearnerFactory()
-        speed_lo, speed_hi = 0.5, 2.0
+        from jaco_teach.config.defaults import SPEED_MAX, SPEED_MIN
+        speed_lo, speed_hi = SPEED_MIN, SPEED_MAX
     else:
         from jaco_teach.learning.settings import load_learner_config
         from jaco_teach.study.ports import RealLearnerFactory

@@ -22,6 +22,8 @@ from dataclasses import dataclass, field, replace
 from enum import Enum, IntEnum
 from typing import Any, Callable, Optional, Sequence, Tuple
 
+from jaco_teach.config.defaults import SPEED_MAX, SPEED_MIN
+
 __all__ = [
     "Phase", "Group", "Controls", "Outcome", "SessionState", "Reply", "TeachClient", "FakeTeachClient",
     "PREFERENCES", "CONTROL_NAMES", "RECORDABLE_CONTROLS", "EXPLORATION_LEVELS",
@@ -165,8 +167,8 @@ class SessionState:
     journal_path: str = ""
     # extensions (all optional, defaults keep older callers working)
     lang: str = "de"
-    speed_min: float = 0.5
-    speed_max: float = 2.0
+    speed_min: float = SPEED_MIN
+    speed_max: float = SPEED_MAX
     n_fallbacks: int = 0
     pair_id: int = -1
     outcomes: Tuple[Optional[Outcome], Optional[Outcome]] = (None, None)

@@ -34,6 +34,7 @@ from typing import Any, Callable, List, Optional, Tuple
 import numpy as np
 
 from ..clock import Clock, WallClock
+from ..config.defaults import SPEED_MAX, SPEED_MIN
 from .interface import (ArgumentError, Controls, Group, Outcome, Phase, RECORDABLE_CONTROLS, Reply,
                         SessionState, _Subscribers, allowed_controls, check_exploration,
                         check_feedback, check_movement, check_speed)
@@ -61,8 +62,8 @@ class SessionConfig:
     seed: Optional[int] = None
     exploration_default: int = 2
     speed_default: float = 1.0
-    speed_min: float = 0.5
-    speed_max: float = 2.0
+    speed_min: float = SPEED_MIN
+    speed_max: float = SPEED_MAX
     arm_recovery_timeout: float = 30.0    # s the session waits for a failed arm to report back
     # Absenden (submit) is refused until both movements of the trial carry a hit mark: with the real
     # arm the experimenter marks by hand, so the next trial cannot start before the marks are in.

@@ -53,6 +53,7 @@ from typing import Any, Mapping, Optional, Tuple
 import numpy as np
 
 from jaco_teach.config import ConfigError, reject_unknown, require_number
+from jaco_teach.config.defaults import SPEED_RANGE
 
 from .minigolf import PuttOutcome
 
@@ -108,7 +109,7 @@ class SimulatedParticipant:
     """One seeded participant of ``group`` (1 or 2); ``task`` is the TaskConfig (hole and ball)."""
 
     def __init__(self, group: int, seed: int, task, params: Optional[dict] = None,
-                 speed_range: Tuple[float, float] = (0.5, 2.0)) -> None:
+                 speed_range: Tuple[float, float] = SPEED_RANGE) -> None:
         if group not in (1, 2):
             raise ValueError(f"group must be 1 or 2, got {group!r}")
         self.group = group
