@@ -163,3 +163,26 @@ def test_read_settings_names_the_file(tmp_path):
     bad.write_text("rate: [1\n", encoding="utf-8")
     with pytest.raises(ConfigError, match="not valid YAML"):
         read_settings(Outer, "bad", bad)
+
+
+def test_a_bad_driver_yaml_stops_the_simulation_rig_with_file_and_key(tmp_path, monkeypatch):
+    """study/arms.py: no fallback to the defaults when config/driver.yaml is wrong (issue 14)."""
+    import shutil
+
+    from jaco_teach.config import config_dir
+    from jaco_teach.study.arms import SimRig
+
+    root = tmp_path / "pkg"
+    shutil.copytree(config_dir(), root / "config")
+    text = (root / "config" / "driver.yaml").read_text(encoding="utf-8")
+    (root / "config" / "driver.yaml").write_text(text.replace("retries: 2", "retries: 2.5"), encoding="utf-8")
+    monkeypatch.setenv("JACO_TEACH_ROOT", str(root))
+    with pytest.raises(ConfigError) as ei:
+        SimRig()
+    assert str(ei.value) == f"{root / 'config' / 'driver.yaml'}:retries: got 2.5; expected a whole number in 0..5"
+    (root / "config" / "driver.yaml").write_text(text.replace("torque:", "torqe:"), encoding="utf-8")
+    shutil.move(root / "config", root / "config2")  # a new path: load_config caches by file
+    monkeypatch.setenv("JACO_TEACH_ROOT", str(tmp_path / "other"))
+    shutil.copytree(root / "config2", tmp_path / "other" / "config")
+    with pytest.raises(ConfigError, match=r"driver.yaml:torqe: unknown key \(did you mean 'torque'\?\)"):
+        SimRig()

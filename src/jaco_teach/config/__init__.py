@@ -70,11 +70,18 @@ def read_settings(cls: type, name: str, path: os.PathLike | str | None = None, *
     """``config/<name>.yaml`` (or ``path``) read into the settings dataclass ``cls``.
 
     ``overrides`` replace top-level keys before the check (None values are ignored). Messages name the
-    file as ``config/<name>.yaml`` or as ``path`` was given.
+    file as ``path`` was given, as ``config/<name>.yaml`` for this checkout's own file, else by its full path
+    (an installed package, ``JACO_TEACH_ROOT``).
     """
     raw = load_config(name, path)
     raw.update({k: v for k, v in (overrides or {}).items() if v is not None})
-    return read_section(cls, raw, str(path) if path is not None else f"config/{name}.yaml")
+    if path is not None:
+        where = str(path)
+    elif config_dir().resolve() == (PACKAGE_ROOT / "config").resolve():
+        where = f"config/{name}.yaml"
+    else:
+        where = str(config_dir() / f"{name}.yaml")
+    return read_section(cls, raw, where)
 
 
 def load_config(name: str, path: os.PathLike | str | None = None) -> dict:
