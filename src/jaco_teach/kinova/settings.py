@@ -7,7 +7,6 @@ with the file and key in the message. Defaults are written once, in SI units.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field, replace
 from typing import Any, Mapping, Optional, Tuple
 
