@@ -65,6 +65,10 @@ def test_unknown_key_is_refused_with_a_close_match():
     assert err({"session": {"n_trial": 3}}).startswith("lab/arm.yaml:session.n_trial: unknown key "
                                                         "(did you mean 'n_trials'?)")
     assert "did you mean" not in err({"zzzz": 1})
+    # every unknown key of the section is named, each with its own hint
+    assert err({"retires": 3, "rat": 5, "zzzz": 1}).startswith(
+        "lab/arm.yaml:retires: unknown key (did you mean 'retries'?); also unknown: rat (did you mean 'rate'?); "
+        "also unknown: zzzz; known keys here: ")
 
 
 def test_wrong_types_name_file_key_value_and_expectation():

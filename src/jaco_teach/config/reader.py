@@ -254,12 +254,16 @@ def read_section(cls: type, data: Optional[Mapping[str, Any]], where: str, *, pr
 
 
 def _refuse_unknown(data: Mapping[str, Any], tree: Mapping[str, Any], where: str, prefix: str) -> None:
-    for k in data:
-        if k not in tree:
-            close = difflib.get_close_matches(str(k), [str(t) for t in tree], n=1, cutoff=0.5)
-            hint = f" (did you mean '{close[0]}'?)" if close else ""
-            raise ConfigError(f"{where}:{_join(prefix, str(k))}: unknown key{hint}; known keys here: "
-                              f"{', '.join(sorted(map(str, tree)))}")
+    unknown = [str(k) for k in data if k not in tree]
+    if unknown:
+        known = [str(t) for t in tree]
+
+        def hint(k: str) -> str:
+            close = difflib.get_close_matches(k, known, n=1, cutoff=0.5)
+            return f" (did you mean '{close[0]}'?)" if close else ""
+        also = "".join(f"; also unknown: {_join(prefix, k)}{hint(k)}" for k in unknown[1:])
+        raise ConfigError(f"{where}:{_join(prefix, unknown[0])}: unknown key{hint(unknown[0])}{also}; "
+                          f"known keys here: {', '.join(sorted(known))}")
     for k, sub in tree.items():
         if isinstance(sub, dict) and data.get(k) is not None:
             if not isinstance(data[k], Mapping):
