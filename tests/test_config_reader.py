@@ -190,3 +190,10 @@ def test_a_bad_driver_yaml_stops_the_simulation_rig_with_file_and_key(tmp_path, 
     shutil.copytree(root / "config2", tmp_path / "other" / "config")
     with pytest.raises(ConfigError, match=r"driver.yaml:torqe: unknown key \(did you mean 'torque'\?\)"):
         SimRig()
+
+
+def test_declared_keys_expand_sections_and_dotted_keys():
+    from jaco_teach.config.reader import declared_keys
+    assert declared_keys(Outer) == ["rate", "retries", "margin_deg", "delay_ms", "home_deg", "masses", "seed",
+                                    "session.n_trials", "session.lang", "inner.gain", "inner.mode", "inner.on",
+                                    "raw"]

@@ -83,6 +83,33 @@ def test_every_shipped_yaml_is_covered():
     assert {p.name for p in config_dir().glob("*.yaml")} == SHIPPED
 
 
+def test_every_declared_key_is_written_in_its_shipped_file():
+    """A setting added to a dataclass is also written (with its unit comment) in the YAML people edit."""
+    from jaco_teach.config import read_yaml
+    from jaco_teach.config.reader import declared_keys
+    from jaco_teach.gui.settings import GuiSettings
+    from jaco_teach.kinova.sdk.settings import SdkLinkConfig
+    from jaco_teach.kinova.settings import DriverConfig, FakeArmConfig
+    from jaco_teach.learning.settings import LearnerConfig
+    from jaco_teach.study.settings import StudySettings
+    from jaco_teach.task.settings import TaskConfig
+
+    def written(d, key):
+        for part in key.split("."):
+            if not isinstance(d, dict) or part not in d:
+                return False
+            d = d[part]
+        return True
+
+    for cls, name in ((DriverConfig, "driver"), (FakeArmConfig, "fake_arm"), (SdkLinkConfig, "sdk_link"),
+                      (LearnerConfig, "learner"), (StudySettings, "study"), (TaskConfig, "task"),
+                      (GuiSettings, "gui")):
+        keys = declared_keys(cls)
+        assert len(keys) == len(set(keys)) and keys, name
+        data = read_yaml(config_dir() / f"{name}.yaml")
+        assert [k for k in keys if not written(data, k)] == [], name
+
+
 def test_loaders_give_what_they_gave_before_the_refactoring():
     want = json.loads(FIXTURE.read_text(encoding="utf-8"))
     got = loaded_values()

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 from typing import Any, Callable, Mapping, Optional
 
 __all__ = ["ConfigError", "D2R", "UNITS", "Spec", "setting", "read_section", "check_value", "spec_of",
-           "file_key"]
+           "file_key", "declared_keys"]
 
 
 class ConfigError(ValueError):
@@ -348,3 +348,16 @@ def check_value(cls: type, name: str, raw: Any, where: str) -> Any:
     """Check one value for field ``name`` of ``cls`` as if it stood in the file ``where`` (converted)."""
     f = next(f for f in dataclasses.fields(cls) if f.name == name)
     return _value(_hints(cls)[name], spec_of(f), raw, where, file_key(f))
+
+
+def declared_keys(cls: type, prefix: str = "") -> list[str]:
+    """Every dotted file key ``cls`` reads, nested sections expanded (``torque.kp``, ``session.n_trials``)."""
+    out: list[str] = []
+    hints = _hints(cls)
+    for f in dataclasses.fields(cls):
+        if not f.init:
+            continue
+        key = _join(prefix, file_key(f))
+        tp = hints[f.name]
+        out.extend(declared_keys(tp, key) if dataclasses.is_dataclass(tp) else [key])
+    return out
