@@ -52,6 +52,7 @@ def loaded_values() -> dict:
                                             load_fake_arm_config)
     from jaco_teach.learning.settings import LearnerConfig, load_learner_config
     from jaco_teach.study.settings import load_study_settings, study_settings_from_dict
+    from jaco_teach.task.participants import participant_params
     from jaco_teach.task.settings import load_task_config
     from jaco_teach.task.worlds import load_worlds_config
 
@@ -75,6 +76,8 @@ def loaded_values() -> dict:
         "study{}": study_settings_from_dict({}),
         "task.yaml": load_task_config(),
         "worlds.yaml": load_worlds_config(),
+        "task.yaml:participants": participant_params(load_task_config().participants),
+        "participants{}": participant_params({}),
     }
     return {k: tagged(v) for k, v in out.items()}
 
