@@ -78,7 +78,9 @@ def test_demonstration_is_a_noisy_recording_of_the_movement():
 def test_bad_participant_constants_are_refused():
     with pytest.raises(ConfigError, match="unknown"):
         participant_params({"courage": 1})
-    with pytest.raises(ConfigError, match="probabilit"):
+    # (issue 14: the one reader names file, key, value and range; was "probabilities must lie in [0, 1]")
+    with pytest.raises(ConfigError, match=r"^config/task.yaml:participants.demo_probability: got 2.0; "
+                                          r"expected a finite number in 0\.\.1$"):
         participant_params({"demo_probability": 2.0})
 
 

@@ -47,38 +47,52 @@ then uses the controls, which act on the next pair.
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Any, Mapping, Optional, Tuple
 
 import numpy as np
 
-from jaco_teach.config import ConfigError, reject_unknown, require_number
+from jaco_teach.config import read_section, setting
 from jaco_teach.config.defaults import SPEED_RANGE
 
 from .minigolf import PuttOutcome
 
-DEFAULTS = {
-    "noise_abs": 0.03, "noise_rel": 0.15, "indifference": 0.03, "propensity_min": 0.5,
-    "guidance_margin": 0.02, "save_margin": 0.05, "correction_margin": 0.25,
-    "speed_deadband": 0.12, "speed_step": 0.1, "speed_gain": 0.5, "speed_step_max": 0.3,
-    "explore_close": 0.12, "explore_patience": 6,
-    "load_patience": 3, "load_margin": 0.15, "demo_after": 10, "demo_probability": 0.05,
-    "demo_tremor": 0.01,
-}
+_NONNEG = dict(lo=0.0)
+_SHARE = dict(lo=0.0, hi=1.0)
+
+
+@dataclass(frozen=True)
+class ParticipantConstants:
+    """``config/task.yaml: participants`` (m, trials, shares; see the module docstring for each rule)."""
+
+    noise_abs: float = setting(0.03, unit="m", **_NONNEG)
+    noise_rel: float = setting(0.15, unit="per m", **_NONNEG)
+    indifference: float = setting(0.03, unit="m", **_NONNEG)
+    propensity_min: float = setting(0.5, **_SHARE)
+    guidance_margin: float = setting(0.02, unit="m", **_NONNEG)
+    save_margin: float = setting(0.05, unit="m", **_NONNEG)
+    correction_margin: float = setting(0.25, unit="m", **_NONNEG)
+    speed_deadband: float = setting(0.12, unit="m", **_NONNEG)
+    speed_step: float = setting(0.1, **_NONNEG)
+    speed_gain: float = setting(0.5, unit="1/m", **_NONNEG)
+    speed_step_max: float = setting(0.3, **_NONNEG)
+    explore_close: float = setting(0.12, unit="m", **_NONNEG)
+    explore_patience: int = setting(6, lo=0, unit="trials")
+    load_patience: int = setting(3, lo=0, unit="trials")
+    load_margin: float = setting(0.15, unit="m", **_NONNEG)
+    demo_after: int = setting(10, lo=0, unit="trial")
+    demo_probability: float = setting(0.05, **_SHARE)
+    demo_tremor: float = setting(0.01, unit="rad", **_NONNEG)
+
+
+DEFAULTS = dataclasses.asdict(ParticipantConstants())
+"""The constants' defaults as the plain dict :func:`participant_params` returns."""
 
 
 def participant_params(section: Optional[Mapping[str, Any]]) -> dict:
-    """Validated participant constants (``config/task.yaml: participants``) with defaults."""
-    s = dict(section or {})
-    where = "config/task.yaml: participants"
-    reject_unknown(s, list(DEFAULTS), where=where)
-    out = {}
-    for k, v in DEFAULTS.items():
-        integer = k in ("explore_patience", "load_patience", "demo_after")
-        out[k] = require_number(s, k, where=where, lo=0.0, default=v, integer=integer)
-    if out["demo_probability"] > 1 or out["propensity_min"] > 1:
-        raise ConfigError(f"{where}: probabilities must lie in [0, 1]")
-    return out
+    """Validated participant constants (``config/task.yaml: participants``) with defaults, as a plain dict."""
+    return dataclasses.asdict(read_section(ParticipantConstants, section, "config/task.yaml", prefix="participants"))
 
 
 @dataclass
