@@ -28,9 +28,9 @@ class Inner:
 class Outer:
     rate: float = setting(100.0, lo=1, hi=333, unit="Hz")
     retries: int = setting(2, lo=0, hi=5)
-    margin: float = setting(1.0 * math.pi / 180, key="margin_deg", unit="deg", lo=0, hi=20)
-    delay: float = setting(0.00125, key="delay_ms", unit="ms", lo=0, hi=50)
-    home: Tuple[float, ...] = setting((0.0, 0.0), key="home_deg", unit="deg", length=2)
+    margin: float = setting(1.0 * math.pi / 180, key="margin_deg", unit="deg", to="rad", lo=0, hi=20)
+    delay: float = setting(0.00125, key="delay_ms", unit="ms", to="s", lo=0, hi=50)
+    home: Tuple[float, ...] = setting((0.0, 0.0), key="home_deg", unit="deg", to="rad", length=2)
     masses: Tuple[Optional[float], ...] = setting((None, 1.0), length=2, lo=0, lo_open=True)
     seed: Optional[int] = setting(None, lo=0)
     trials: int = setting(40, key="session.n_trials", lo=1)
@@ -103,6 +103,13 @@ def test_units_are_converted_once_on_reading():
     assert read_section(Outer, {"rate": 50}, W).rate == 50.0
     # a default is in the field's own unit: not converted again
     assert read_section(Outer, {}, W).margin == Outer().margin
+    # a unit without ``to`` is a label: the value stays as written
+    @dataclass(frozen=True)
+    class KeepsDegrees:
+        heading_sd_deg: float = setting(9.0, unit="deg", lo=0, hi=45)
+    assert read_section(KeepsDegrees, {"heading_sd_deg": 20}, W).heading_sd_deg == 20.0
+    with pytest.raises(ValueError, match="no conversion from 'deg' to 'm'"):
+        setting(1.0, unit="deg", to="m")
 
 
 def test_nested_sections_and_dotted_keys():

@@ -5,14 +5,14 @@ A settings dataclass is the schema. Each field's type says what the file must ho
 section read elsewhere, or another settings dataclass for a nested section); :func:`setting` adds what the
 type cannot say::
 
-    limit_margin: float = setting(10 * D2R, key="limit_margin_deg", unit="deg", lo=0, hi=45)
+    limit_margin: float = setting(10 * D2R, key="limit_margin_deg", unit="deg", to="rad", lo=0, hi=45)
 
 - ``default`` is written once, in the dataclass's own (SI) units; a key left out takes it.
 - ``key`` is the file's key when it differs from the field's name; a dotted key (``"session.n_trials"``)
   reads the field from a sub-section, so a flat dataclass can keep a sectioned file.
-- ``unit`` is the unit *in the file*; ``deg``, ``deg/s``, ``deg/s^2`` and ``ms`` are converted once, here,
-  to ``rad``, ``rad/s``, ``rad/s^2`` and ``s`` (see :data:`UNITS`; float fields only); any other unit is
-  only shown in messages.
+- ``unit`` is the unit *in the file*, shown in messages; ``to`` asks for a conversion, done once, here:
+  ``deg``, ``deg/s``, ``deg/s^2`` and ``ms`` to ``rad``, ``rad/s``, ``rad/s^2`` and ``s`` (see :data:`UNITS`;
+  float fields only). Without ``to`` the value is kept as written (a field that stays in degrees).
 - ``lo``/``hi`` (with ``lo_open``/``hi_open``) are the accepted range in the file's unit, per entry for
   lists; ``choices`` the accepted strings; ``length``/``min_length`` the entries of a list.
 - ``coerce(raw) -> raw`` runs before the type check (say, YAML's ``false`` read as the string "false");
@@ -47,13 +47,13 @@ class ConfigError(ValueError):
 D2R = math.pi / 180.0
 """Radians per degree."""
 
-UNITS: dict[str, tuple[str, Callable[[float], float]]] = {
-    "deg": ("rad", lambda v: v * D2R),
-    "deg/s": ("rad/s", lambda v: v * D2R),
-    "deg/s^2": ("rad/s^2", lambda v: v * D2R),
-    "ms": ("s", lambda v: v / 1e3),
+UNITS: dict[tuple[str, str], Callable[[float], float]] = {
+    ("deg", "rad"): lambda v: v * D2R,
+    ("deg/s", "rad/s"): lambda v: v * D2R,
+    ("deg/s^2", "rad/s^2"): lambda v: v * D2R,
+    ("ms", "s"): lambda v: v / 1e3,
 }
-"""File unit -> (unit of the dataclass field, conversion). Other units are labels for messages only."""
+"""(file unit, field unit) -> conversion: the pairs ``setting(unit=..., to=...)`` accepts."""
 
 _META = "jaco_teach.config"
 
@@ -64,6 +64,7 @@ class Spec:
 
     key: Optional[str] = None
     unit: Optional[str] = None
+    to: Optional[str] = None
     lo: Optional[float] = None
     hi: Optional[float] = None
     lo_open: bool = False
@@ -80,7 +81,8 @@ _PLAIN = Spec()
 
 
 def setting(default: Any = dataclasses.MISSING, *, default_factory: Any = dataclasses.MISSING,
-            key: Optional[str] = None, unit: Optional[str] = None, lo: Optional[float] = None,
+            key: Optional[str] = None, unit: Optional[str] = None, to: Optional[str] = None,
+            lo: Optional[float] = None,
             hi: Optional[float] = None, lo_open: bool = False, hi_open: bool = False,
             choices: Optional[typing.Sequence[str]] = None, length: Optional[int] = None,
             min_length: Optional[int] = None, coerce: Optional[Callable[[Any], Any]] = None,
@@ -89,7 +91,9 @@ def setting(default: Any = dataclasses.MISSING, *, default_factory: Any = datacl
 
     Without ``default`` (and ``default_factory``) the key is required in the file.
     """
-    spec = Spec(key=key, unit=unit, lo=lo, hi=hi, lo_open=lo_open, hi_open=hi_open,
+    if to is not None and (unit, to) not in UNITS:
+        raise ValueError(f"no conversion from {unit!r} to {to!r}; known: {sorted(UNITS)}")
+    spec = Spec(key=key, unit=unit, to=to, lo=lo, hi=hi, lo_open=lo_open, hi_open=hi_open,
                 choices=tuple(choices) if choices is not None else None, length=length, min_length=min_length,
                 coerce=coerce, check=check, doc=doc)
     return dataclasses.field(default=default, default_factory=default_factory, metadata={_META: spec})
@@ -324,12 +328,12 @@ def _number(integer: bool, spec: Spec, raw: Any, where: str, key: str, expected:
             (hi is not None and (raw > hi or (spec.hi_open and raw == hi))):
         raise _fail(where, key, raw, expected)
     if integer:
-        if spec.unit in UNITS:  # pragma: no cover - a schema bug: an int field cannot hold converted units
-            raise TypeError(f"{key}: unit {spec.unit!r} is converted, so its field must be a float")
+        if spec.to is not None:  # pragma: no cover - a schema bug: an int field cannot hold converted units
+            raise TypeError(f"{key}: converted to {spec.to!r}, so its field must be a float")
         return int(raw)
     v = float(raw)
-    conv = UNITS.get(spec.unit or "")
-    return conv[1](v) if conv else v
+    conv = UNITS.get((spec.unit, spec.to)) if spec.to is not None else None
+    return conv(v) if conv else v
 
 
 def _sequence(item: Any, fixed: Optional[tuple], spec: Spec, raw: Any, where: str, key: str, expected: str) -> tuple:

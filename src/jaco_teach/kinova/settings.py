@@ -20,7 +20,7 @@ _FRACTION = dict(lo=0, hi=1, lo_open=True)  # (0, 1]
 
 def _deg(default_deg: float, key: str, lo: float, hi: float, unit: str = "deg") -> Any:
     """A field held in rad (rad/s, rad/s^2) and written in the file in degrees under ``key``."""
-    return setting(default_deg * D2R, key=key, unit=unit, lo=lo, hi=hi)
+    return setting(default_deg * D2R, key=key, unit=unit, to=unit.replace("deg", "rad"), lo=lo, hi=hi)
 
 
 @dataclass(frozen=True)
@@ -63,7 +63,8 @@ class DriverConfig:
     goal_tolerance: float = _deg(1.0, "goal_tolerance_deg", 0.01, 20)
     settle_timeout: float = setting(1.5, lo=0.0, hi=30, unit="s")
     start_tolerance: float = _deg(2.0, "start_tolerance_deg", 0.01, 90)
-    home: Tuple[float, ...] = setting(tuple(np.deg2rad(_HOME_DEG)), key="home_deg", unit="deg", length=6)
+    home: Tuple[float, ...] = setting(tuple(np.deg2rad(_HOME_DEG)), key="home_deg", unit="deg", to="rad",
+                                    length=6)
     home_speed_fraction: float = setting(0.5, **_FRACTION)
     # how fast a stalled trajectory picks up again
     resume_acceleration: float = _deg(200.0, "resume_acceleration_deg", 1, 5000, unit="deg/s^2")
@@ -71,7 +72,7 @@ class DriverConfig:
     max_trajectory_duration: float = setting(120.0, lo=1, hi=3600, unit="s")
     max_trajectory_points: int = setting(20000, lo=2, hi=1_000_000)
     settle_wait: float = setting(1.5, lo=0.0, hi=30.0, unit="s")  # before a point-to-point move, at most
-    still_speed: float = setting(0.02, key="still_speed_deg", unit="deg/s", lo=0.01, hi=90.0)  # rad/s
+    still_speed: float = setting(0.02, key="still_speed_deg", unit="deg/s", to="rad/s", lo=0.01, hi=90.0)
     start_settle_tolerance: float = _deg(0.05, "start_settle_tolerance_deg", 0.001, 10.0)  # approached start
     start_hold: float = setting(0.2, lo=0.0, hi=10.0, unit="s")  # then held this long before the movement
     realtime_priority: int = setting(0, lo=0, hi=99)  # SCHED_FIFO priority of the loop thread, 0 = normal
@@ -118,7 +119,7 @@ class FakeArmConfig:
     position_gain: float = setting(50.0, lo=1, hi=500)
     max_acceleration: float = _deg(200.0, "max_acceleration_deg", 1, 10000, unit="deg/s^2")
     initial_position: Tuple[float, ...] = setting(tuple(np.deg2rad(_HOME_DEG)), key="initial_position_deg",
-                                                  unit="deg", length=6)
+                                                  unit="deg", to="rad", length=6)
     noise_position: float = _deg(0.005, "noise_position_deg", 0, 1)
     noise_velocity: float = _deg(0.05, "noise_velocity_deg", 0, 10, unit="deg/s")
     noise_torque: float = setting(0.05, lo=0, hi=5, unit="N m")

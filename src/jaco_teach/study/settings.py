@@ -32,7 +32,8 @@ class StudySettings:
     snapshot_growth: float = setting(0.25, key="session.snapshot_growth", lo=0, hi=100)
     arm: str = setting("sim", key="execution.arm", choices=("sim", "can", "driver", "kinematic"))
     kinematic_time_scale: float = setting(1.0, key="execution.kinematic_time_scale", lo=0, hi=100)
-    sim_tracking_tolerance_deg: float = setting(5.0, key="execution.sim_tracking_tolerance_deg", lo=0.1, hi=90)
+    sim_tracking_tolerance_deg: float = setting(5.0, key="execution.sim_tracking_tolerance_deg", lo=0.1, hi=90,
+                                                unit="deg")
     real_time: bool = setting(False, key="execution.real_time")
     driver_ns: str = setting("/driver", key="execution.driver_ns")
     driver_timeout: float = setting(5.0, key="execution.driver_timeout", lo=0, lo_open=True, unit="s")

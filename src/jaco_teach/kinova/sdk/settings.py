@@ -53,8 +53,8 @@ class SdkLinkConfig:
     search_dirs: Tuple[str, ...] = setting(("/opt/JACO2SDK/API", "/opt/kinova/API", "/usr/local/lib/kinova",
                                             "/usr/local/lib", "/usr/lib"), check=_folders)
     ethernet: EthernetSettings = field(default_factory=EthernetSettings)
-    read_delay: float = setting(0.00125, key="read_delay_ms", unit="ms", lo=0, hi=50)
-    poll_interval: float = setting(0.0005, key="poll_interval_ms", unit="ms", lo=0.05, hi=20)
+    read_delay: float = setting(0.00125, key="read_delay_ms", unit="ms", to="s", lo=0, hi=50)
+    poll_interval: float = setting(0.0005, key="poll_interval_ms", unit="ms", to="s", lo=0.05, hi=20)
     read_batch: int = setting(RS485_MESSAGE_MAX_COUNT, lo=1, hi=64)
     max_reads_per_poll: int = setting(64, lo=1, hi=1000)
     activation_settle: float = setting(0.2, lo=0, hi=5, unit="s")
