@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Optional, Tuple
+from typing import Any, Dict, Optional, Tuple
 
 import pytest
 
@@ -204,3 +204,24 @@ def test_declared_keys_expand_sections_and_dotted_keys():
     assert declared_keys(Outer) == ["rate", "retries", "margin_deg", "delay_ms", "home_deg", "masses", "seed",
                                     "session.n_trials", "session.lang", "inner.gain", "inner.mode", "inner.on",
                                     "raw"]
+
+
+@dataclass(frozen=True)
+class Entry:
+    seed: int = setting(lo=0)
+    count: int = setting(1, lo=1)
+
+
+@dataclass(frozen=True)
+class Sets:
+    sets: Dict[str, Entry] = setting(default_factory=dict)
+
+
+def test_a_section_of_named_entries():
+    assert read_section(Sets, {"sets": {"dev": {"seed": 3}, "held": {"seed": 4, "count": 2}}}, W).sets == \
+        {"dev": Entry(3, 1), "held": Entry(4, 2)}
+    assert err({"sets": {"dev": {"seed": -1}}}, Sets) == \
+        "lab/arm.yaml:sets.dev.seed: got -1; expected a whole number >= 0"
+    assert err({"sets": {"dev": {"sed": 1}}}, Sets).startswith(
+        "lab/arm.yaml:sets.dev.sed: unknown key (did you mean 'seed'?)")
+    assert err({"sets": [1]}, Sets) == "lab/arm.yaml:sets: got [1]; expected a mapping of names to a mapping (section)"

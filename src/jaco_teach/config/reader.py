@@ -3,7 +3,7 @@
 A settings dataclass is the schema. Each field's type says what the file must hold (``bool``, ``int``,
 ``float``, ``str``, ``Optional[...]``, ``tuple[X, ...]``, a fixed ``Tuple[X, Y]``, ``Any`` for a raw
 section read elsewhere, or another settings dataclass for a nested section); :func:`setting` adds what the
-type cannot say::
+type cannot say (``Dict[str, X]`` reads a section of freely named entries, each an ``X``)::
 
     limit_margin: float = setting(10 * D2R, key="limit_margin_deg", unit="deg", to="rad", lo=0, hi=45)
 
@@ -25,6 +25,7 @@ defaults), a value may be null only where its field's type admits None (``Option
 an error; numbers are finite, whole where the field is an ``int``, never ``true``/``false``. Every refusal
 is a :class:`ConfigError` reading ``<file>:<dotted.key>: got <value>; expected <what>``.
 
+Settings dataclasses live at module level (their field types are resolved from their module's names).
 This module is the bottom of the package's layer order: it imports nothing else from jaco_teach.
 """
 from __future__ import annotations
@@ -162,6 +163,8 @@ def _describe(tp: Any, spec: Spec) -> str:
         return "a finite number" + _range_text(spec)
     if tp is str:
         return _choices_text(spec.choices) if spec.choices else "a string"
+    if _is_dict(tp):
+        return f"a mapping of names to {_describe(typing.get_args(tp)[1], spec)}"
     item, fixed = _sequence_args(tp)
     if item is not None or fixed is not None:
         n = spec.length if spec.length is not None else (len(fixed) if fixed is not None else None)
@@ -195,6 +198,10 @@ def _is_optional(tp: Any) -> bool:
 def _strip_optional(tp: Any) -> Any:
     args = [a for a in typing.get_args(tp) if a is not type(None)]
     return args[0] if len(args) == 1 else typing.Union[tuple(args)]
+
+
+def _is_dict(tp: Any) -> bool:
+    return typing.get_origin(tp) is dict and len(typing.get_args(tp)) == 2
 
 
 def _sequence_args(tp: Any) -> tuple[Any, Optional[tuple]]:
@@ -312,6 +319,11 @@ def _typed(tp: Any, spec: Spec, raw: Any, where: str, key: str, expected: Option
         if not isinstance(raw, str) or (spec.choices is not None and raw not in spec.choices):
             raise _fail(where, key, raw, expected)
         return raw
+    if _is_dict(tp):
+        if not isinstance(raw, Mapping):
+            raise _fail(where, key, raw, expected)
+        inner = dataclasses.replace(spec, coerce=None, check=None)
+        return {str(k): _typed(typing.get_args(tp)[1], inner, v, where, _join(key, str(k))) for k, v in raw.items()}
     item, fixed = _sequence_args(tp)
     if item is not None or fixed is not None:
         return _sequence(item, fixed, spec, raw, where, key, expected)

@@ -19,13 +19,13 @@ the ball really does. Otherwise the draw is repeated with the same generator (``
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from functools import lru_cache
 from typing import Any, Dict, Mapping, Optional, Tuple
 
 import numpy as np
 
-from jaco_teach.config import ConfigError, load_config, reject_unknown, require_number, require_vector
+from jaco_teach.config import read_section, read_settings, setting
 
 from .minigolf import PuttOutcome
 from .participants import participant_params
@@ -60,58 +60,98 @@ class WorldsConfig:
     sets: Dict[str, Tuple[int, int]]
 
 
-def _pair(s: Mapping[str, Any], key: str, where: str) -> Tuple[float, float]:
-    lo, hi = require_vector(s, key, where=where, length=2)
-    a, b = _LIMITS[key]
-    if not (a <= lo <= hi <= b):
-        raise ConfigError(f"{where}: '{key}' must be [lo, hi] with {a} <= lo <= hi <= {b}, got {[lo, hi]}")
-    return float(lo), float(hi)
+def _span(name: str, unit: Optional[str] = None) -> Any:
+    lo, hi = _LIMITS[name]
+    return setting(lo=lo, hi=hi, unit=unit, doc="[lo, hi], drawn uniformly")
+
+
+def _ordered(obj: Any) -> None:
+    for f in fields(obj):
+        lo, hi = getattr(obj, f.name)
+        if lo > hi:
+            raise ValueError(f"'{f.name}' must be [lo, hi] with lo <= hi, got {[lo, hi]}")
+
+
+@dataclass(frozen=True)
+class _Ranges:
+    """config/worlds.yaml ``ranges``: each a [lo, hi] within the field's limits (m, deg, -, m/s^2, s)."""
+
+    ball_distance: Tuple[float, float] = _span("ball_distance", "m")
+    ball_bearing: Tuple[float, float] = _span("ball_bearing", "deg")
+    hole_distance: Tuple[float, float] = _span("hole_distance", "m")
+    hole_direction: Tuple[float, float] = _span("hole_direction", "deg")
+    aim_error: Tuple[float, float] = _span("aim_error", "deg")
+    speed_fraction: Tuple[float, float] = _span("speed_fraction")
+    contact_radius: Tuple[float, float] = _span("contact_radius", "m")
+    deceleration: Tuple[float, float] = _span("deceleration", "m/s^2")
+    restitution: Tuple[float, float] = _span("restitution")
+    shaft: Tuple[float, float] = _span("shaft", "m")
+    duration: Tuple[float, float] = _span("duration", "s")
+    validate = _ordered
+
+
+@dataclass(frozen=True)
+class _People:
+    """config/worlds.yaml ``participants``: [lo, hi] of the participants' drawn constants."""
+
+    perception_sd: Tuple[float, float] = _span("perception_sd", "m")
+    propensity_min: Tuple[float, float] = _span("propensity_min")
+    threshold_scale: Tuple[float, float] = _span("threshold_scale")
+    validate = _ordered
+
+
+@dataclass(frozen=True)
+class _Swing:
+    arc: float = setting(lo=0.0, hi=5.0, unit="1/m")
+    lean: float = setting(lo=0.0, hi=60.0, unit="deg", to="rad")
+    n_waypoints: int = setting(lo=5, hi=500)
+
+
+@dataclass(frozen=True)
+class _Accept:
+    solution_speed: float = setting(lo=0.5, hi=5.0)
+    max_attempts: int = setting(lo=1, hi=100000)
+
+
+@dataclass(frozen=True)
+class _Set:
+    seed: int = setting(lo=0)
+    count: int = setting(lo=1, hi=10000)
+
+
+@dataclass(frozen=True)
+class _WorldsFile:
+    """The file as written; :func:`worlds_config_from_dict` turns it into a :class:`WorldsConfig`."""
+
+    ranges: _Ranges
+    participants: _People
+    swing: _Swing
+    accept: _Accept
+    sets: Dict[str, _Set]
+
+    def validate(self) -> None:
+        if not self.sets:
+            raise ValueError("'sets' names no set of worlds")
+        seeds = [s.seed for s in self.sets.values()]
+        if len(set(seeds)) != len(seeds):
+            raise ValueError("every set needs its own seed (the worlds would repeat)")
 
 
 def worlds_config_from_dict(d: Mapping[str, Any], where: str = "config/worlds.yaml") -> WorldsConfig:
     """Validated :class:`WorldsConfig` from a mapping shaped like config/worlds.yaml."""
-    if not isinstance(d, Mapping):
-        raise ConfigError(f"{where}: expected a mapping")
-    reject_unknown(d, ["ranges", "participants", "swing", "accept", "sets"], where=where)
-    sec = {}
-    for k in ("ranges", "participants", "swing", "accept", "sets"):
-        v = d.get(k)
-        if not isinstance(v, Mapping):
-            raise ConfigError(f"{where}: section '{k}' must be a mapping")
-        sec[k] = v
-    reject_unknown(sec["ranges"], list(_RANGES), where=f"{where}: ranges")
-    reject_unknown(sec["participants"], list(_PEOPLE), where=f"{where}: participants")
-    ranges = {k: _pair(sec["ranges"], k, f"{where}: ranges") for k in _RANGES}
-    people = {k: _pair(sec["participants"], k, f"{where}: participants") for k in _PEOPLE}
-    sw, w = sec["swing"], f"{where}: swing"
-    reject_unknown(sw, ["arc", "lean", "n_waypoints"], where=w)
-    design = StrokeDesign(arc=require_number(sw, "arc", where=w, lo=0.0, hi=5.0),
-                          lean=math.radians(require_number(sw, "lean", where=w, lo=0.0, hi=60.0)),
-                          n_waypoints=int(require_number(sw, "n_waypoints", where=w, lo=5, hi=500, integer=True)))
-    ac, w = sec["accept"], f"{where}: accept"
-    reject_unknown(ac, ["solution_speed", "max_attempts"], where=w)
-    sets = {}
-    for name, v in sec["sets"].items():
-        ws = f"{where}: sets: {name}"
-        if not isinstance(v, Mapping):
-            raise ConfigError(f"{ws}: must be a mapping with 'seed' and 'count'")
-        reject_unknown(v, ["seed", "count"], where=ws)
-        sets[str(name)] = (int(require_number(v, "seed", where=ws, lo=0, integer=True)),
-                           int(require_number(v, "count", where=ws, lo=1, hi=10000, integer=True)))
-    if not sets:
-        raise ConfigError(f"{where}: 'sets' names no set of worlds")
-    seeds = [s for s, _ in sets.values()]
-    if len(set(seeds)) != len(seeds):
-        raise ConfigError(f"{where}: every set needs its own seed (the worlds would repeat)")
-    return WorldsConfig(ranges, people, design,
-                        solution_speed=require_number(ac, "solution_speed", where=w, lo=0.5, hi=5.0),
-                        max_attempts=int(require_number(ac, "max_attempts", where=w, lo=1, hi=100000, integer=True)),
-                        sets=sets)
+    return _to_config(read_section(_WorldsFile, d, where))
+
+
+def _to_config(f: _WorldsFile) -> WorldsConfig:
+    return WorldsConfig({k: getattr(f.ranges, k) for k in _RANGES}, {k: getattr(f.participants, k) for k in _PEOPLE},
+                        StrokeDesign(arc=f.swing.arc, lean=f.swing.lean, n_waypoints=f.swing.n_waypoints),
+                        solution_speed=f.accept.solution_speed, max_attempts=f.accept.max_attempts,
+                        sets={name: (s.seed, s.count) for name, s in f.sets.items()})
 
 
 def load_worlds_config(path: Optional[str] = None) -> WorldsConfig:
     """The validated ``config/worlds.yaml`` (or ``path``)."""
-    return worlds_config_from_dict(load_config("worlds", path), where=path or "config/worlds.yaml")
+    return _to_config(read_settings(_WorldsFile, "worlds", path))
 
 
 @dataclass(frozen=True)
