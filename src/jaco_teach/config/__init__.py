@@ -4,7 +4,8 @@ Each file is read once per process and cached. The settings modules declare thei
 and read them with :func:`~jaco_teach.config.reader.read_section` (one reader: units, ranges, unknown keys,
 null, ``file:key`` messages); a bad value raises :class:`ConfigError` naming the file and the key, so a typo
 in the lab's YAML fails at start-up with a sentence instead of deep inside a control loop. The
-``require_*`` helpers below are the older per-key checks, still used by the worlds and participants files.
+``require_*``/``reject_unknown`` helpers below are the older per-key checks: no module of this package uses
+them any more (every file goes through the reader); they stay for code written against them elsewhere.
 
 This package is the bottom of the layer order: it imports nothing else from jaco_teach.
 """
