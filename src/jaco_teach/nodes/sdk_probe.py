@@ -1,7 +1,7 @@
 """Command line: first contact with a real Jaco2 through Kinova's library (reads the six joints, moves nothing).
 
-``./run.sh python -m jaco_teach.nodes.sdk_probe`` (docs/real_arm.md). No ROS: this is the check to run
-before the driver node, on the PC the arm is plugged into.
+``./run.sh scripts/sdk_probe`` or ``python -m jaco_teach.nodes.sdk_probe`` (docs/real_arm.md). No ROS:
+this is the check to run before the driver node, on the PC the arm is plugged into.
 """
 from __future__ import annotations
 
