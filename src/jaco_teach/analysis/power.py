@@ -1,7 +1,7 @@
 """Power analysis by simulation: how likely a study of n participants per group finds the paper's group
 differences (more hits, an earlier first hit in Group 2) with the tests the report uses.
 
-One task per study seed: the simulated study ``task.simulate.run_study(N, N, seed=seed)`` with the
+One task per study seed: the simulated study ``study.simulate.run_study(N, N, seed=seed)`` with the
 largest N asked for, and for every n the comparison of its first n participants per group. Studies of
 different n with the same seed are therefore nested (the n = 10 study is the first ten participants of
 the n = 20 one; simulate_study seeds participants by their index, so its ``--n1 10 --n2 10`` study is

@@ -13,16 +13,15 @@ from jaco_teach.clock import SimClock
 from jaco_teach.robot.model import ArmModel, load_urdf_spec
 
 from .driver import Driver
-from .settings import DriverConfig, load_driver_config, load_fake_arm_config
-
-LINK_KINDS = ("fake", "can", "sdk")
+from .link_factory import open_link, resolve_kind
+from .settings import DriverConfig, load_driver_config
 
 
 @dataclass(frozen=True)
 class DriverParams:
     """What the driver node is told, checked."""
 
-    link: str              # fake | can | sdk
+    link: str              # fake | can | sdk (kinova.link_factory's registry; sim = fake)
     interface: str         # can: python-can interface ("" = socketcan)
     channel: Optional[str]  # can: channel ("" = can0); fake: the in-process bus's name (None = jaco_sim)
     config: str            # sdk: YAML path ("" = config/sdk_link.yaml)
@@ -39,10 +38,8 @@ class DriverParams:
 
     @classmethod
     def read(cls, get: Callable[[str, Any], Any]) -> "DriverParams":
-        """Parameters from ``get(name, default)``; ValueError names the bad one."""
-        link = str(get("link", "fake"))
-        if link not in LINK_KINDS:
-            raise ValueError(f"~link must be one of {list(LINK_KINDS)}, got {link!r}")
+        """Parameters from ``get(name, default)``; ValueError (ConfigError for the link kind) names the bad one."""
+        link = resolve_kind(str(get("link", "fake")))  # "sim" is the older name of "fake"
         rate = float(get("rate", 0.0))
         if rate < 0:
             raise ValueError(f"~rate must be 0 (driver.yaml's) or a rate in Hz, got {rate}")
@@ -92,17 +89,12 @@ def compose_driver(p: DriverParams, *, sim_start: float = 0.0,
     if p.rate:
         cfg = cfg.with_rate(p.rate)
     model = ArmModel(load_urdf_spec(), payload=p.payload)
-    sim = clock = None
-    if p.link == "fake":
-        from .sim import SimArm
-        fcfg = load_fake_arm_config(p.fake_arm_config or None)
-        clock = SimClock(sim_start, real_time=p.real_time)
-        sim = SimArm(p.channel if p.channel is not None else "jaco_sim", fcfg, driver_model=model, clock=clock)
-        link = sim.host_link()
-    else:
-        from .link_factory import make_link
-        link = make_link(p.link, {"interface": p.interface, "channel": p.channel or "", "config": p.config,
-                                  "transport": p.transport, "library": p.library}, logger=logger)
+    clock = SimClock(sim_start, real_time=p.real_time) if p.link == "fake" else None
+    opened = open_link(p.link, {"interface": p.interface, "channel": p.channel or "", "config": p.config,
+                                "transport": p.transport, "library": p.library,
+                                "fake_arm_config": p.fake_arm_config},
+                       logger=logger, model=model, clock=clock)
+    link, sim = opened.link, opened.sim
     try:
         driver = Driver(link, model, cfg, clock=clock)
         if p.gravity_scale >= 0:

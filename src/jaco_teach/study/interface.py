@@ -6,7 +6,7 @@ validation of command arguments that every implementation shares, the rule sayin
 group may use in which phase, the abstract :class:`TeachClient`, and :class:`FakeTeachClient`, an
 in-process client with no learner and no arm for GUI tests.
 
-Two real implementations exist: the ROS client (services of the teach node, ``study.ros_client``)
+Two real implementations exist: the ROS client (services of the teach node, ``ros.teach_client``)
 and ``study.local_client.LocalTeachClient`` which wraps an in-process ``Session`` directly.
 
 Stability: the GUI is built against this file. Extend it (new optional fields with defaults, new
@@ -21,6 +21,8 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass, field, replace
 from enum import Enum, IntEnum
 from typing import Any, Callable, Optional, Sequence, Tuple
+
+from jaco_teach.config.defaults import SPEED_MAX, SPEED_MIN
 
 __all__ = [
     "Phase", "Group", "Controls", "Outcome", "SessionState", "Reply", "TeachClient", "FakeTeachClient",
@@ -165,8 +167,8 @@ class SessionState:
     journal_path: str = ""
     # extensions (all optional, defaults keep older callers working)
     lang: str = "de"
-    speed_min: float = 0.5
-    speed_max: float = 2.0
+    speed_min: float = SPEED_MIN
+    speed_max: float = SPEED_MAX
     n_fallbacks: int = 0
     pair_id: int = -1
     outcomes: Tuple[Optional[Outcome], Optional[Outcome]] = (None, None)
