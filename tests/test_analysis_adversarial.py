@@ -10,7 +10,7 @@ import pytest
 
 from jaco_teach.analysis import JournalError, load_study
 from jaco_teach.analysis.cli import main
-from jaco_teach.analysis.journals import MAX_TRIALS
+from jaco_teach.study.journal_format import MAX_TRIALS
 from jaco_teach.analysis.questionnaire import MAX_ERRORS, QuestionnaireError, parse_satisfaction, read_sus
 
 FIX = Path(__file__).parent / "fixtures" / "analysis"

@@ -6,7 +6,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from jaco_teach.study import analysis as A
+from jaco_teach.analysis import records as A
+from jaco_teach.analysis.usage import usage_correlations, usage_frequency
+from jaco_teach.study.journal_format import JournalError
 from jaco_teach.study.report import load_study
 
 FIX = Path(__file__).parent / "fixtures" / "analysis"
@@ -76,7 +78,7 @@ def test_torn_last_line_is_dropped_with_a_remark():
 
 
 def _error(text, path="bad.jsonl"):
-    with pytest.raises(A.JournalError) as ei:
+    with pytest.raises(JournalError) as ei:
         A.participant_from_journal(text, path)
     return ei.value
 
@@ -130,9 +132,9 @@ def test_empty_line_inside_and_contradicting_restart():
 def test_load_study_refuses_two_journals_of_one_participant(tmp_path):
     for name in ("a", "b"):
         (tmp_path / f"{name}.jsonl").write_text(_lines(), encoding="utf-8")
-    with pytest.raises(A.JournalError, match="also has journal"):
+    with pytest.raises(JournalError, match="also has journal"):
         load_study(tmp_path)
-    with pytest.raises(A.JournalError, match="no \\*.jsonl"):
+    with pytest.raises(JournalError, match="no \\*.jsonl"):
         load_study(tmp_path / "nothing_here")
 
 
@@ -198,9 +200,9 @@ def test_simulate_study_summary_adapter():
     assert g2.usage["correction"] is None                      # only totals are in the summary
     assert g2.speed.tolist() == [1.0, 1.1]
     assert g2.exploration.tolist() == [2, 1]                   # a trial record holds the next pair's level
-    u = A.usage_frequency([g2])
+    u = usage_frequency([g2])
     assert u.participants_pct["correction"] == 100.0 and u.interactions_pct["correction"] == pytest.approx(100 * 2 / 6)
-    corr = {c.variable: c for c in A.usage_correlations([g2])}
+    corr = {c.variable: c for c in usage_correlations([g2])}
     assert corr["guidance"].note == "per-trial uses not recorded"
 
 

@@ -1,4 +1,4 @@
-"""Textbook cases for study.analysis: every expected value is worked by hand or by an exhaustive
+"""Textbook cases for jaco_teach.stats: every expected value is worked by hand or by an exhaustive
 enumeration written here, never by calling the function under test."""
 import itertools
 import math
@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from jaco_teach.study import analysis as A
+from jaco_teach import stats as A
 
 
 # ---------------------------------------------------------------------------------------- SUS

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from jaco_teach.analysis import labels as L
-from jaco_teach.study import analysis as A
+from jaco_teach.analysis import records as A
 from jaco_teach.study.journal import Journal, JournalError, read_events
 from jaco_teach.study.report import load_study, write_report
 from jaco_teach.task import simulate

@@ -1,11 +1,12 @@
 """The simulated study end to end with a small N: real learner, minigolf, parallel workers, outputs."""
 import csv
 import json
+import math
 
 import pytest
 
 from jaco_teach.task import simulate
-from jaco_teach.task.stats import compare, first_hit
+from jaco_teach.stats import compare, first_hit, sample_sd
 
 
 def test_first_hit_coding():
@@ -23,6 +24,16 @@ def test_compare_handles_ties_with_the_permutation_test():
     # U by hand: each x = 41 ties five y = 41 (2.5) and beats y = 30 (1): 3 * 3.5 = 10.5; 5, 7, 9 add 0.
     assert r["U"] == pytest.approx(10.5)
     assert compare(x, x)["p_permutation"] == pytest.approx(1.0)
+
+
+def test_the_sd_of_one_participant_is_nan_as_in_the_analysis():
+    # One rule (jaco_teach.stats.sample_sd): one value has no sample SD; 0.0 would look measured.
+    rec = simulate.run_participant(2, 1, 123, n_trials=4)
+    g = simulate.summarise([rec], 4)["groups"]["2"]
+    assert g["n"] == 1 and all(math.isnan(g[k]["sd"]) for k in ("first_hit_movement", "first_hit_trial", "hits"))
+    assert g["hits"]["mean"] == rec["hits"]
+    assert math.isnan(sample_sd([3.0])) and math.isnan(sample_sd([]))
+    assert sample_sd([1.0, 3.0]) == math.sqrt(2.0)
 
 
 def test_run_participant_is_deterministic():

@@ -45,7 +45,7 @@ def test_torn_tail_is_dropped_and_cut(tmp_path):
 
 
 @pytest.mark.parametrize("content, match", [
-    (b'{"v":1,"seq":0,"t":1,"type":"session_started","trial":0}\nnot json\n{"v":1}\n', "not a JSON object"),
+    (b'{"v":1,"seq":0,"t":1,"type":"session_started","trial":0}\nnot json\n{"v":1}\n', "line 2, column 1: not valid JSON"),
     (b'{"v":3,"seq":0,"t":1,"type":"session_started","trial":0}\n', "version"),
     (b'{"v":2,"seq":0,"t":1,"type":"session_started","trial":0}\n{"v":1,"seq":1,"t":1,"type":"control","trial":0}\n',
      "version 1 after"),

@@ -366,7 +366,7 @@ def test_damage_before_the_end_is_refused_and_left_alone(tmp_path, damage, line)
     p = tmp_path / "P1.jsonl"
     first = GOOD[:GOOD.index(b"\n") + 1]
     p.write_bytes(first + damage)
-    with pytest.raises(JournalError, match=f":{line}:"):
+    with pytest.raises(JournalError, match=f"P1.jsonl, line {line}, column"):
         read_events(p)
     with pytest.raises(JournalError):
         Journal(p)
@@ -383,12 +383,60 @@ def test_tail_rule_directly():
 
 
 def test_the_analysis_reader_treats_tails_the_same(tmp_path):
-    from jaco_teach.analysis.journals import JournalError as AnalysisError, parse_lines
+    from jaco_teach.study.journal_format import parse_lines
     for tail in (b"\n\n", b"\x00" * 9 + b"\n", b'{"v":2,"se' + b"\x00\x00"):
         lines, notes = parse_lines((GOOD + tail).decode(), "x.jsonl")
         assert len(lines) == 2 and notes and "unacknowledged tail" in notes[0]
-    with pytest.raises(AnalysisError, match="line 2"):
+    with pytest.raises(JournalError, match="line 2"):
         parse_lines((GOOD[:GOOD.index(b"\n") + 1] + b"\x00\x00\n" + GOOD[GOOD.index(b"\n") + 1:]).decode(), "x.jsonl")
+
+
+@pytest.mark.parametrize("line2, at, words", [
+    # ``at``: the field whose opening quote the column points at, or the column itself
+    (b'{"v":2,"seq":1,"t":2,"type":"session_paused","trial":-1}', "trial", "'trial' = -1 is out of range"),
+    (b'{"v":2,"seq":1,"t":null,"type":"session_paused","trial":0}', "t", "'t' must be number"),
+    (b'{"v":true,"seq":1,"t":2,"type":"session_paused","trial":0}', "v", "journal version True"),
+    (b'{"v":2,"seq":1,"t":2,"type":"party","trial":0}', "type", "unknown event type 'party'"),
+    (b'{"v":2,"seq":1,"t":2,"type":"session_paused" "trial":0}', 46, "not valid JSON"),    # the missing comma
+    (b'[1, 2]', 1, "must be a JSON object"),
+    (b'{"v":2,"seq":1,"t":2,"type":"session_paused","trial":0,"who":"J\xf6rg"}', 64, "not UTF-8 (byte 0xf6)"),
+])
+def test_writer_and_analysis_refuse_alike_with_line_and_column(tmp_path, line2, at, words):
+    """One reader: reopening for writing, read_events and the analysis name the same line and column."""
+    column = at if isinstance(at, int) else line2.index(b'"%s"' % at.encode()) + 1
+    first = GOOD[:GOOD.index(b"\n") + 1]
+    p = tmp_path / "P1.jsonl"
+    p.write_bytes(first + line2 + b"\n" + first.replace(b'"seq":0', b'"seq":2'))
+    from jaco_teach.study.journal_format import parse_lines, read_journal_text
+    errors = []
+    for read in (lambda: Journal(p), lambda: read_events(p), lambda: parse_lines(read_journal_text(p), str(p))):
+        with pytest.raises(JournalError) as ei:
+            read()
+        errors.append(ei.value)
+    assert {(e.path, e.line, e.column) for e in errors} == {(str(p), 2, column)}
+    assert all(str(e).startswith(f"{p}, line 2, column {column}: ") and words in str(e) for e in errors), errors
+    assert p.read_bytes().startswith(first + line2)                  # nothing repaired away
+
+
+def test_a_torn_multibyte_character_is_a_tail_for_every_reader(tmp_path):
+    """A crash can tear a line inside a UTF-8 sequence; the analysis drops that tail as the writer does."""
+    from jaco_teach.study.journal_format import parse_lines, read_journal_text
+    p = tmp_path / "P1.jsonl"
+    p.write_bytes(GOOD + '{"v":2,"seq":2,"t":3,"type":"control","trial":0,"name":"J\u00f6'.encode()[:-1])
+    lines, notes = parse_lines(read_journal_text(p), str(p))
+    assert len(lines) == 2 and "torn line" in notes[0]
+    assert len(read_events(p)) == 2
+    j = Journal(p)
+    assert p.read_bytes() == GOOD and any("torn line" in n for n in j.notes)
+    j.close()
+
+
+def test_a_journal_error_keeps_its_place_across_processes():
+    import pickle
+    e = pickle.loads(pickle.dumps(JournalError("x.jsonl", 3, 7, "not valid JSON")))
+    assert (e.path, e.line, e.column, str(e)) == ("x.jsonl", 3, 7, "x.jsonl, line 3, column 7: not valid JSON")
+    w = pickle.loads(pickle.dumps(JournalWriteError("disk full")))
+    assert isinstance(w, JournalError) and (w.path, w.line, str(w)) == ("", 0, "disk full")
 
 
 def test_version_2_round_trip(tmp_path):

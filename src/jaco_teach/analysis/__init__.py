@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from .journals import JournalError
+from jaco_teach.study.journal_format import JournalError
 from .records import Participant, participant_from_journal, read_journal
 
 __all__ = ["JournalError", "Participant", "participant_from_journal", "read_journal", "load_study", "Study",

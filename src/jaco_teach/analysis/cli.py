@@ -13,9 +13,10 @@ import sys
 from pathlib import Path
 from typing import Optional, Sequence
 
+from jaco_teach.study.journal_format import JournalError
+
 from .effects import DEFAULT_RESAMPLES
 from .figures import FORMATS
-from .journals import JournalError
 from .labels import LANGUAGES
 from .questionnaire import META_MODALITIES, QuestionnaireError
 from .report import SUS_EXCLUDED_DEFAULT, write_report

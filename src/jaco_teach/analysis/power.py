@@ -7,7 +7,7 @@ different n with the same seed are therefore nested (the n = 10 study is the fir
 the n = 20 one; simulate_study seeds participants by their index, so its ``--n1 10 --n2 10`` study is
 exactly that one): common random numbers, which keep the power curve smooth; each n's power is still
 the share over independent seeds. Per study and n: the Mann-Whitney comparison of hits (movements,
-0..2T) and of the first hit (per movement, never = 2T + 1) by ``analysis.stats.compare_groups`` (the
+0..2T) and of the first hit (per movement, never = 2T + 1) by ``jaco_teach.stats.compare_groups`` (the
 report's permutation test, seeded with the study seed), and Cliff's delta of Group 2 against Group 1.
 
 Power at n = share of studies with p < alpha *and* the effect in the paper's direction (Group 2 more
@@ -36,8 +36,9 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 from scipy import stats
 
+from jaco_teach.stats import compare_groups
+
 from .effects import cliffs_delta
-from .stats import compare_groups
 
 __all__ = ["PowerConfig", "study_rows", "run_power", "summarise", "fingerprint", "PowerError", "local_cluster"]
 

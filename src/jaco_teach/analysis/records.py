@@ -29,7 +29,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .journals import MAX_TRIALS, JournalError, Line, _short, parse_lines
+from jaco_teach.study.journal_format import MAX_TRIALS, JournalError, Line, _short, parse_lines
 
 __all__ = ["USAGE_MODALITIES", "Participant", "JournalRecord", "read_journal", "participant_from_journal",
            "first_hit_movement", "first_hit_trial", "total_hits", "trials_with_hit",

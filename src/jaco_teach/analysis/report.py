@@ -15,11 +15,13 @@ from typing import Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 
+from jaco_teach import stats as S
+
 from . import effects as E
 from . import figures as F
 from . import labels as L
 from . import records as R
-from . import stats as S
+from . import usage as U
 from .markdown import ci, f, figure_links, p, table
 from .questionnaire import META_MODALITIES
 from .tables import Study, write_tables
@@ -335,7 +337,7 @@ def _usage(ctx: _Ctx) -> List[str]:
     g2 = ctx.by_group[2]
     if not g2:
         return md + ["No Group 2 journals.", ""]
-    u = S.usage_frequency(g2)
+    u = U.usage_frequency(g2)
     md += ["Participants: share of Group 2 who used the modality at least once. Uses: share of all "
            "meta-modality uses (guidance, correction and fallback save counted as marks in submitted "
            "feedback; fallback load, demonstration as events; exploration and speed as changes).", ""]
@@ -350,7 +352,7 @@ def _usage(ctx: _Ctx) -> List[str]:
            "factor and exploration level in effect) against the number of hit movements (0..2). "
            "Trials of one participant are not independent, so the p-values are optimistic.", ""]
     md += table(["variable", "n", "rho", "p", "note"],
-                [[L.modality(c.variable), c.n, f(c.rho, 4), p(c.p), c.note or "-"] for c in S.usage_correlations(g2)])
+                [[L.modality(c.variable), c.n, f(c.rho, 4), p(c.p), c.note or "-"] for c in U.usage_correlations(g2)])
     return md
 
 

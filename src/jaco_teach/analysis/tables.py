@@ -18,12 +18,13 @@ from typing import Dict, List, Optional, Sequence, Union
 import numpy as np
 import pandas as pd
 
+from jaco_teach.stats import sus_score
+from jaco_teach.study.journal_format import MAX_TRIALS, JournalError, read_journal_text
+
 from . import records as R
 from .columns import EXECUTION_COLUMNS, PARTICIPANT_COLUMNS, TRIAL_COLUMNS, codebook
 from .crosscheck import FileCheck, cross_check
-from .journals import MAX_TRIALS, JournalError, read_journal_text
 from .questionnaire import (QuestionnaireError, RankingRow, SatisfactionRow, SusRow, read_questionnaire)
-from .stats import sus_score
 
 __all__ = ["Study", "load_study", "write_tables", "frame"]
 

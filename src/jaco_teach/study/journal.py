@@ -1,9 +1,9 @@
-"""The session journal: one JSON object per line, appended and fsynced before anyone is told "accepted".
+"""The session journal's writer: one JSON object per line, appended and fsynced before anyone is told
+"accepted".
 
-Format (version 2; docs/journal.md): every line is
-``{"v": 2, "seq": int, "t": unix seconds, "type": str, "trial": int, ...type-specific fields}``.
-``seq`` counts from 0 without gaps. Version 1 lines (a snapshot of the learner after every change) are
-still read, and a version-1 journal resumed by this writer goes on with version-2 lines.
+The format (version 2) and the reader are :mod:`.journal_format`'s; this module writes it. Version 1
+lines (a snapshot of the learner after every change) are still read, and a version-1 journal resumed by
+this writer goes on with version-2 lines.
 
 Guarantees of :meth:`Journal.append`: it returns only once the line is written and fsynced; when the
 write or the fsync fails (disk full, I/O error) the file is cut back to the end of the last good
@@ -25,28 +25,12 @@ import time
 from pathlib import Path
 from typing import Any, Callable, Iterator, List, Optional, Tuple
 
-JOURNAL_VERSION = 2
-READABLE_VERSIONS = (1, 2)
-"""Versions this reader accepts; a journal's versions never decrease from line to line."""
+# The format's names stay importable from here (the writer's callers import them with Journal).
+from .journal_format import (CONTROL_EVENT_NAMES, EVENT_TYPES, JOURNAL_VERSION,  # noqa: F401
+                             READABLE_VERSIONS, JournalError, parse_journal, unacknowledged_tail)
 
 FILE_MODE = 0o600
 DIR_MODE = 0o700
-
-EVENT_TYPES = (
-    "session_started", "pair_proposed", "execution", "control", "feedback", "hit_mark",
-    "demonstration", "learner_state", "session_paused", "session_resumed", "session_finished", "arm_status",
-    "hit_correction",
-)
-"""Types a journal may hold (the same in versions 1 and 2)."""
-
-CONTROL_EVENT_NAMES = (
-    "exploration", "speed", "demonstration_start", "demonstration_stop", "load_fallback", "replay",
-    "heart", "guidance", "correction", "save_fallback", "emergency_stop", "mark_hit",
-)
-
-
-class JournalError(ValueError):
-    """The journal file is malformed (not JSON, wrong version, seq gap) or cannot be written."""
 
 
 class JournalWriteError(JournalError):
@@ -107,66 +91,17 @@ def open_private(path: os.PathLike | str, flags: int) -> int:
     return fd
 
 
-def unacknowledged_tail(rest: bytes) -> Optional[str]:
-    """What a journal's end ``rest`` (from the first line that does not parse) is, if it is a tail no
-    writer acknowledged: a torn line (no newline after it), NUL padding (a crash after the file grew
-    but before its blocks were written; newlines may follow the NULs) and blank lines, in any mix.
-    None: it is damage (a line with content after it, or a complete line that is not an event)."""
-    stop = min([i for i in (rest.find(b"\n"), rest.find(b"\x00")) if i >= 0], default=len(rest))
-    fragment, after = rest[:stop], rest[stop:]
-    if after.replace(b"\x00", b"").strip(b" \t\r\n"):
-        return None                           # a line with content follows: damage in the middle
-    torn = bool(fragment.strip(b" \t\r"))
-    if torn and after.startswith(b"\n"):
-        return None                           # a complete line that is not an event: damage
-    parts = [f"a torn line of {len(fragment)} bytes"] if torn else []
-    if b"\x00" in after:
-        parts.append(f"{after.count(bytes(1))} NUL bytes")
-    n_lines = after.count(b"\n")
-    if n_lines:
-        parts.append(f"{n_lines} line ends")
-    return ", ".join(parts) or "blanks"
-
-
 def scan(data: bytes, where: str = "journal") -> Tuple[List[dict], int, str]:
-    """Parse a journal's bytes: (events, length of the good part, note on the tail past it or '').
+    """Parse a journal's bytes with :func:`~.journal_format.parse_journal`: (events, length of the good
+    part, a note on the unacknowledged tail past it or '').
 
-    Raises JournalError naming the line on damage that is not an unacknowledged tail: a malformed line
-    with good lines after it, an unknown version, a version lower than the line before, a seq gap, an
-    unknown type."""
-    events: List[dict] = []
-    pos, lineno, good_end, last_v = 0, 0, 0, 0
-    while pos < len(data):
-        nl = data.find(b"\n", pos)
-        last = nl < 0
-        raw = data[pos:] if last else data[pos:nl]
-        lineno += 1
-        try:
-            ev = json.loads(raw.decode("utf-8")) if raw.strip() and b"\x00" not in raw else None
-            if not isinstance(ev, dict):
-                raise ValueError("not an object" if ev is not None else "an empty line or NUL bytes")
-        except (ValueError, UnicodeDecodeError) as exc:
-            kind = unacknowledged_tail(data[pos:])
-            if kind is not None:
-                return events, good_end, f"{where}: cut {len(data) - pos} bytes at the end from line " \
-                                         f"{lineno} on ({kind}): written by no acknowledged append"
-            raise JournalError(f"{where}:{lineno}: not a JSON object: {exc}") from None
-        v = ev.get("v")
-        if v not in READABLE_VERSIONS:
-            raise JournalError(f"{where}:{lineno}: journal version {v!r}, this reader knows {list(READABLE_VERSIONS)}")
-        if v < last_v:
-            raise JournalError(f"{where}:{lineno}: version {v} after a version-{last_v} line")
-        last_v = v
-        if ev.get("seq") != len(events):
-            raise JournalError(f"{where}:{lineno}: seq {ev.get('seq')!r} where {len(events)} was expected")
-        if ev.get("type") not in EVENT_TYPES:
-            raise JournalError(f"{where}:{lineno}: unknown event type {ev.get('type')!r}")
-        events.append(ev)
-        # Complete JSON without its newline: the write got that far, the fsync perhaps not. It is a
-        # whole event, so it is kept (and the newline added on repair).
-        pos = len(data) if last else nl + 1
-        good_end = pos
-    return events, good_end, ""
+    Raises JournalError with the line and column on damage that is not such a tail."""
+    parsed = parse_journal(data, where)
+    note = ""
+    if parsed.tail:
+        note = (f"{where}: cut {parsed.tail_bytes} bytes at the end from line {parsed.tail_line} on "
+                f"({parsed.tail}): written by no acknowledged append")
+    return parsed.events, parsed.good_end, note
 
 
 def read_events(path: os.PathLike | str, *, repair: bool = False) -> List[dict]:

@@ -30,7 +30,7 @@ from jaco_teach.study.journal import Journal, JournalError, journal_path
 
 from .execution import judge
 from .participants import SimulatedParticipant, participant_params
-from .stats import compare, describe, first_hit
+from jaco_teach.stats import compare, first_hit, sample_sd, summary_dict
 
 
 class _SimJournal:
@@ -302,10 +302,10 @@ def summarise(records: Sequence[dict], n_trials: int, seed: int = 0,
             per_trial += np.array([t["hit"] for t in r["trials"]], dtype=float)
         out["groups"][str(k)] = {
             "n": len(rs),
-            "first_hit_movement": describe([r["first_hit_movement"] for r in rs]),
-            "first_hit_trial": describe([r["first_hit_trial"] for r in rs]),
+            "first_hit_movement": summary_dict([r["first_hit_movement"] for r in rs]),
+            "first_hit_trial": summary_dict([r["first_hit_trial"] for r in rs]),
             "never_hit": int(sum(r["first_hit_trial"] > n_trials for r in rs)),
-            "hits": describe([r["hits"] for r in rs]), "total_hits": int(sum(r["hits"] for r in rs)),
+            "hits": summary_dict([r["hits"] for r in rs]), "total_hits": int(sum(r["hits"] for r in rs)),
             "share_hitting_per_trial": (per_trial / len(rs)).round(4).tolist(),
             "usage_total": {u: int(sum(r["usage"][u] for r in rs)) for u in rs[0]["usage"]},
         }
@@ -396,7 +396,7 @@ def replicate(n1: int, n2: int, n_trials: int, seeds: Sequence[int], jobs: Optio
            "over_studies": {}}
     for key in [k for k in (rows[0] if rows else {}) if k not in ("seed", "g2_more_hits")]:
         v = np.array([r[key] for r in rows], dtype=float)
-        out["over_studies"][key] = {"mean": float(v.mean()), "sd": float(v.std(ddof=1)) if v.size > 1 else 0.0,
+        out["over_studies"][key] = {"mean": float(v.mean()), "sd": sample_sd(v),
                                     "min": float(v.min()), "max": float(v.max())}
     if rows and "g2_first_hit_trial" in rows[0]:
         out["share_g2_first_hit_within_10_trials"] = float(np.mean([r["g2_first_hit_trial"] <= 10 for r in rows]))

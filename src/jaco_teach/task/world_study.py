@@ -12,6 +12,8 @@ from typing import Optional, Sequence
 
 import numpy as np
 
+from jaco_teach.stats import sample_sd
+
 from .simulate import replicate
 from .worlds import load_worlds_config, world
 
@@ -68,7 +70,7 @@ def summarise_worlds(rows: Sequence[dict], n1: int = 15, n2: int = 18) -> dict:
 
     def spread(v):
         return {"mean": float(v.mean()), "median": float(np.median(v)), "min": float(v.min()), "max": float(v.max()),
-                "sd": float(v.std(ddof=1)) if v.size > 1 else 0.0}
+                "sd": sample_sd(v)}
 
     out = {"n_worlds": len(rows), "n_studies": len(studies),
            "g2_first_hit_trial_per_world": spread(g2), "g1_first_hit_trial_per_world": spread(g1),

@@ -1,28 +1,45 @@
-"""The study's tests, as the paper's Results section reports them (effect sizes: ``analysis.effects``).
+"""Sample statistics and the tests the study reports: one module for the simulated study
+(``task.simulate``), the analysis and the power analysis (effect sizes: ``analysis.effects``).
 
-Pure functions over numbers, :class:`~jaco_teach.analysis.records.Participant` records and
-questionnaire rows. Every statistic comes from ``scipy.stats``; the only procedure written here is
-Holm's step-down adjustment, which SciPy 1.10 lacks (it is four lines and tested against a worked
-example).
+Pure functions over numbers; numpy and scipy only, nothing else of the package, so that every layer may
+use it. Every test statistic comes from ``scipy.stats``; the only procedure written here is Holm's
+step-down adjustment, which SciPy 1.10 lacks (it is four lines and tested against a worked example).
+
+One rule for undefined figures: a statistic that a sample cannot give is NaN, never a number that
+looks measured: the SD of one value (:func:`sample_sd`), the normal score Z of two groups whose values
+are all tied (:func:`compare_groups`), Kruskal-Wallis over equal answers.
+
+First-hit coding (design.md, "Counting as the paper counts"): index 1..2T of the first movement that
+sank the ball (movement m of trial k is 2(k-1)+m); a participant who never hits is coded 2T+1 (81 for
+40 trials). Per trial: 1..T, never = T+1 (41).
 """
 from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
-from typing import Dict, List, Mapping, Optional, Sequence, Tuple
+from dataclasses import asdict, dataclass
+from typing import Dict, Mapping, Sequence, Tuple
 
 import numpy as np
 from scipy import stats
 
-from .records import USAGE_MODALITIES, Participant
-
 __all__ = [
-    "Summary", "describe", "GroupComparison", "compare_groups", "KruskalResult", "kruskal_groups",
-    "sus_score", "FriedmanResult", "PairwiseResult", "friedman_with_posthoc", "holm",
-    "ranking_distribution", "usage_frequency", "UsageFrequency", "CorrelationResult",
-    "usage_correlations",
+    "sample_sd", "Summary", "describe", "first_hit", "GroupComparison", "compare_groups", "compare",
+    "KruskalResult", "kruskal_groups", "sus_score", "FriedmanResult", "PairwiseResult",
+    "friedman_with_posthoc", "holm", "ranking_distribution", "summary_dict",
 ]
+
+
+def sample_sd(values: Sequence[float]) -> float:
+    """Sample standard deviation (ddof = 1, Bessel's correction) of ``values``, in their unit.
+
+    NaN for fewer than two values: the sample SD divides by n - 1, so one value gives no estimate of
+    the spread at all, and 0.0 would claim that the values agree perfectly (a report would print
+    "SD 0.00" as if it had been measured). NaN prints as "nan" and stays NaN through any arithmetic, so
+    the gap cannot turn into a figure unnoticed.
+    """
+    a = np.asarray(values, float)
+    return float(np.std(a, ddof=1)) if a.size > 1 else math.nan
 
 
 @dataclass(frozen=True)
@@ -41,8 +58,13 @@ def describe(values: Sequence[float]) -> Summary:
     a = np.asarray(values, float)
     if a.size == 0:
         return Summary(0, *(math.nan,) * 5)
-    sd = float(np.std(a, ddof=1)) if a.size > 1 else math.nan
-    return Summary(int(a.size), float(a.mean()), sd, float(np.median(a)), float(a.min()), float(a.max()))
+    return Summary(int(a.size), float(a.mean()), sample_sd(a), float(np.median(a)), float(a.min()), float(a.max()))
+
+
+def first_hit(hits: Sequence[bool], never: int) -> int:
+    """1-based index of the first True in ``hits``, or ``never`` when there is none."""
+    idx = np.flatnonzero(np.asarray(hits, dtype=bool))
+    return int(idx[0]) + 1 if idx.size else int(never)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -54,7 +76,8 @@ class GroupComparison:
     """Wilcoxon-Mann-Whitney comparison of x (group 1) and y (group 2), two-sided.
 
     ``u``: U statistic of x (scipy's). ``z``: normal score with tie correction, no continuity
-    correction, > 0 when x tends to be larger. ``p_asymptotic``: its p-value.
+    correction, > 0 when x tends to be larger (NaN when every value is tied: the normal approximation
+    then has no variance). ``p_asymptotic``: its p-value.
     ``p_scipy_exact``: scipy's exact p (method='exact'), which treats the data as if untied.
     ``p_permutation``: permutation test of the same U (scipy.stats.permutation_test), which handles
     ties; ``permutation_exact`` says whether every relabelling was enumerated (otherwise
@@ -81,6 +104,16 @@ def _mann_whitney_u(x: np.ndarray, y: np.ndarray, axis: int = -1) -> np.ndarray:
     return (x > y).sum(axis=(-2, -1)) + 0.5 * (x == y).sum(axis=(-2, -1))
 
 
+def _z_score(u: float, x: np.ndarray, y: np.ndarray) -> float:
+    # (U - n1 n2 / 2) / sd(U) with the tie-corrected variance, the Z a paper reports; computed from U
+    # itself rather than back from the p-value, which loses digits where p is tiny.
+    n1, n2 = x.size, y.size
+    n = n1 + n2
+    _, counts = np.unique(np.concatenate([x, y]), return_counts=True)
+    var = n1 * n2 / 12.0 * ((n + 1) - np.sum(counts ** 3 - counts) / (n * (n - 1))) if n > 1 else 0.0
+    return float((u - n1 * n2 / 2.0) / np.sqrt(var)) if var > 0 else math.nan
+
+
 def compare_groups(x: Sequence[float], y: Sequence[float], *, exact_limit: int = 200_000,
                    n_resamples: int = 100_000, seed: int = 0) -> GroupComparison:
     """Compare samples ``x`` and ``y`` (two-sided) by Mann-Whitney U three ways (see the class).
@@ -96,9 +129,8 @@ def compare_groups(x: Sequence[float], y: Sequence[float], *, exact_limit: int =
         warnings.simplefilter("ignore", RuntimeWarning)     # all values tied: Z and its p are NaN
         mw_asym = stats.mannwhitneyu(x, y, alternative="two-sided", method="asymptotic", use_continuity=False)
     u = float(mw_exact.statistic)
-    centre = x.size * y.size / 2.0
     p_asym = float(mw_asym.pvalue)
-    z = float(np.sign(u - centre) * stats.norm.isf(p_asym / 2.0)) if p_asym == p_asym else math.nan
+    z = _z_score(u, x, y)
     ties = np.unique(np.concatenate([x, y])).size < x.size + y.size
     n_total = math.comb(x.size + y.size, x.size)
     exact = n_total <= exact_limit
@@ -116,6 +148,17 @@ def compare_groups(x: Sequence[float], y: Sequence[float], *, exact_limit: int =
         ci = (float(min(1.0, 2 * lo)), float(min(1.0, 2 * hi)))
     return GroupComparison(int(x.size), int(y.size), u, z, p_asym, float(mw_exact.pvalue), bool(ties), p,
                            exact, int(n_total if exact else n_resamples), ci)
+
+
+def compare(x: Sequence[float], y: Sequence[float], *, n_resamples: int = 20000, seed: int = 0) -> dict:
+    """:func:`compare_groups` of x against y as the simulated study's summary.json records it: ``U``,
+    ``Z``, ``p_exact_mwu`` (scipy's exact, ties ignored), ``p_asymptotic_tie_corrected``,
+    ``p_permutation`` (exact when there are at most ``n_resamples`` relabellings, else Monte Carlo with
+    ``n_resamples`` seeded ones) and ``p_permutation_method`` saying which."""
+    r = compare_groups(x, y, exact_limit=n_resamples, n_resamples=n_resamples, seed=seed)
+    method = "exact" if r.permutation_exact else f"monte carlo ({n_resamples} resamples, seed {seed})"
+    return {"U": r.u, "Z": r.z, "p_exact_mwu": r.p_scipy_exact, "p_asymptotic_tie_corrected": r.p_asymptotic,
+            "p_permutation": r.p_permutation, "p_permutation_method": method}
 
 
 @dataclass(frozen=True)
@@ -259,73 +302,6 @@ def ranking_distribution(ranks: Mapping[str, Sequence[int]], positions: int) -> 
     return out
 
 
-@dataclass(frozen=True)
-class UsageFrequency:
-    """Modality usage over participants: ``participants_pct`` (used at least once, % of participants),
-    ``interactions_pct`` (% of all meta-modality uses), ``uses`` (total count), ``n_participants``."""
-    participants_pct: Dict[str, float]
-    interactions_pct: Dict[str, float]
-    uses: Dict[str, int]
-    n_participants: int
-
-
-def usage_frequency(ps: Sequence[Participant], modalities: Sequence[str] = USAGE_MODALITIES) -> UsageFrequency:
-    """Both of the paper's usage measures over ``ps`` (normally Group 2)."""
-    uses = {m: int(sum(p.usage_totals[m] for p in ps)) for m in modalities}
-    total = sum(uses.values())
-    n = len(ps)
-    part = {m: (100.0 * sum(1 for p in ps if p.usage_totals[m] > 0) / n if n else math.nan) for m in modalities}
-    inter = {m: (100.0 * uses[m] / total if total else math.nan) for m in modalities}
-    return UsageFrequency(part, inter, uses, n)
-
-
-@dataclass(frozen=True)
-class CorrelationResult:
-    """Spearman's rho between ``variable`` per trial and hits per trial (0..2), over ``n`` trials;
-    ``note`` says why rho is NaN when it is."""
-    variable: str
-    n: int
-    rho: float
-    p: float
-    note: str = ""
-
-
-def usage_correlations(ps: Sequence[Participant], modalities: Sequence[str] = USAGE_MODALITIES
-                       ) -> List[CorrelationResult]:
-    """Spearman correlations over all completed trials of ``ps`` pooled: uses of each modality in the
-    trial, and the speed factor and exploration level in effect, against the trial's hit movements.
-
-    Trials of one participant are not independent, so the p-values are optimistic (as in the paper).
-    A constant variable gives rho = p = NaN.
-    """
-    rows_hits: List[float] = []
-    cols: Dict[str, Optional[List[float]]] = {m: [] for m in modalities}
-    cols["speed factor"], cols["exploration level"] = [], []
-    for p in ps:
-        k = p.feedback_trials
-        rows_hits.extend(p.hits[:k].sum(axis=1).tolist())
-        for m in modalities:
-            if p.usage[m] is None or cols[m] is None:
-                cols[m] = None                  # one participant without per-trial uses spoils the pool
-            else:
-                cols[m].extend(p.usage[m][:k].tolist())
-        # the speed in effect (the arm runs slower than asked where the joints' limits require it)
-        cols["speed factor"].extend((p.speed if p.speed_effective is None else p.speed_effective)[:k].tolist())
-        cols["exploration level"].extend(p.exploration[:k].tolist())
-    y = np.asarray(rows_hits, float)
-    out = []
-    for name, xs in cols.items():
-        if xs is None:
-            out.append(CorrelationResult(name, 0, math.nan, math.nan, "per-trial uses not recorded"))
-            continue
-        x = np.asarray(xs, float)
-        ok = np.isfinite(x)
-        if ok.sum() < 3:
-            out.append(CorrelationResult(name, int(ok.sum()), math.nan, math.nan, "fewer than 3 trials"))
-            continue
-        if np.ptp(x[ok]) == 0 or np.ptp(y[ok]) == 0:
-            out.append(CorrelationResult(name, int(ok.sum()), math.nan, math.nan, "no variation (variable or hits)"))
-            continue
-        r = stats.spearmanr(x[ok], y[ok])
-        out.append(CorrelationResult(name, int(ok.sum()), float(r.correlation), float(r.pvalue)))
-    return out
+def summary_dict(values: Sequence[float]) -> dict:
+    """:func:`describe` as a plain dict (n, mean, sd, median, min, max), for JSON records."""
+    return asdict(describe(values))
