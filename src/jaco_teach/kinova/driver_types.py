@@ -9,10 +9,16 @@ from typing import Callable, Optional
 import numpy as np
 
 from . import protocol as p
+from .stream import TrajectoryClock
 from .trajectory import JointTrajectory
 
 ADDR = p.JOINT_ADDRESSES
 STATE_CMDS = (p.Command.SEND_ALL_VALUES_1, p.Command.SEND_ACTUALPOSITION)
+
+
+def joint_names(joints) -> str:
+    """``joint 2 (0x11), joint 5 (0x14)``: joints (0-based indices) as an operator reads them."""
+    return ", ".join(f"joint {j + 1} (0x{ADDR[j]:02X})" for j in joints)
 
 
 class DriverError(RuntimeError):
@@ -53,7 +59,7 @@ class ExecutionResult:
     max_tracking_error: float = 0.0  # rad
     held_back: float = 0.0
     """s by which the trajectory's own clock fell behind the driver's: a late control cycle does not
-    advance it by more than 1.5 periods (see ``Driver._advance_clock``)."""
+    advance it by more than 1.5 periods (see :class:`~jaco_teach.kinova.stream.TrajectoryClock`)."""
     t_start: float = 0.0
     """Driver clock s at which the execution began: ``t`` counts from here."""
     q_true: Optional[np.ndarray] = None
@@ -89,11 +95,8 @@ class DriverStatus:
 class _Execution:
     traj: JointTrajectory
     on_progress: Callable | None
+    clock: TrajectoryClock  # the trajectory's own clock, which stalls do not advance
     done: threading.Event = field(default_factory=threading.Event)
-    t0: float | None = None
-    t_traj: float = 0.0  # s: the trajectory's own clock, which stalls do not advance
-    last_now: float = 0.0  # s: driver time of the previous cycle
-    rate: float = 1.0  # trajectory seconds per second of the driver's clock, 0..1
     cancel: bool = False
     finished_t: float | None = None
     ts: list = field(default_factory=list)
