@@ -24,33 +24,31 @@ loop sleeps to its schedule; on a :class:`~jaco_teach.clock.SimClock` (the locks
 is the simulation's stepper: it advances simulated time one period per cycle when there is work (an
 execution, a queued request, a caller waiting on the clock) and stands still otherwise.
 
-Parts, one job each: :mod:`.cycle_loop` (the loop thread: scheduling, calls queued into it),
-:mod:`.bus` (request/reply transactions with the actuators, the readings they bring), :mod:`.stream`
-(pure: the trajectory's own clock and the command limiter), :mod:`.torque_mode` (the demonstration's
-handshakes, gravity command and recording). This module is the API callers use and what each cycle
-does with the arm's state: mode, hold pose, executions, link loss, faults.
+Parts, one job each: this module is the API callers use (:class:`Driver`, blocking calls queued into
+the loop); :mod:`.cycle_loop` the loop thread (scheduling on the clock, the call queue);
+:mod:`.control` what each cycle does with the arm's state (mode, hold pose, executions, link loss,
+faults); :mod:`.bus` the request/reply transactions with the actuators and the readings they bring;
+:mod:`.stream` (pure) the trajectory's own clock and the command limiter; :mod:`.torque_mode` the
+demonstration's handshakes, gravity command and recording.
 
 Units: rad, rad/s, N m, s; arrays of joints have shape (6,) in joint order 1..6.
 """
 from __future__ import annotations
 
 import logging
-import threading
-from collections import deque
 from typing import Callable
 
 import numpy as np
 
 from ..clock import Clock, WallClock
 from . import protocol as p
-from .bus import Bus, Readings
+from .control import Control
 from .cycle_loop import CycleLoop
 from .driver_types import (ADDR, STATE_CMDS as _STATE_CMDS, DriverError, DriverStatus, ExecutionResult,
                            JointSample, Mode, Recording, _Execution, joint_names)
 from .link import Link, LinkError
 from .settings import DriverConfig
-from .stream import Limiter, TrajectoryClock
-from .torque_mode import SwitchRefused, TorqueMode
+from .stream import TrajectoryClock
 from .trajectory import JointTrajectory, TrajectoryError, min_jerk_move, validate_trajectory
 
 __all__ = ["Driver", "DriverError", "DriverStatus", "ExecutionResult", "JointSample", "Mode", "Recording"]
@@ -74,46 +72,27 @@ class Driver:
         self.model = model
         self.cfg = config or DriverConfig()
         self.clock: Clock = clock if clock is not None else WallClock()
-        lo = np.asarray(model.lower, float)
-        hi = np.asarray(model.upper, float)
-        self.lower = lo
-        self.upper = hi
-        self.vmax_joint = np.asarray(model.max_velocity, float)  # the joints' own limits (URDF)
-        self.vmax = self.vmax_joint * self.cfg.speed_fraction
-        self.tau_max = np.minimum(np.asarray(self.cfg.torque.max_torque, float), np.asarray(model.max_effort, float))
-        self._lock = threading.RLock()
-        self._mode = Mode.DISCONNECTED
-        self._link_ok = False
-        self._fault = False
-        self._message = "not connected"
-        # the parts, each with its one job: the readings and the traffic that brings them, the position
-        # stream's limiter, torque mode, and the loop thread that schedules the cycles
-        self._readings = Readings(self._lock)
-        self._bus = Bus(link, self.clock, model, self._readings, trusted=lambda: self._link_ok,
-                        on_error=self._on_error, on_torque_lost=self._on_torque_lost)
-        self._limiter = Limiter(lo, hi, self.cfg.joint_limit_margin, self.vmax, self.cfg.period)
-        self._torque = TorqueMode(self.cfg.torque, self.cfg.period, model, lo, hi, self.vmax_joint, self.tau_max,
-                                  self._bus, self._readings, self.clock)
-        self._loop = CycleLoop(self.clock, self.cfg.period, self._cycle, busy=lambda: self._mode == Mode.EXECUTING,
-                               on_failure=self._cycle_failed, after=self._notify_listeners,
+        # the state and what each cycle does with it, and the loop thread that schedules the cycles
+        self._ctl = Control(link, model, self.cfg, self.clock)
+        self._loop = CycleLoop(self.clock, self.cfg.period, self._ctl.cycle, busy=self._ctl.executing,
+                               on_failure=self._ctl.cycle_failed, after=self._notify_listeners,
                                realtime_priority=self.cfg.realtime_priority)
-        self._silent = np.zeros(6, int)
-        self._answering_cycles = 0
-        self._hold = np.zeros(6)
-        self._exec: _Execution | None = None
-        self.missed = 0
-        self.link_losses = 0
-        # age (s) of the oldest of the six readings the cycle acted on: how long it had waited on the host
-        self.reading_ages: deque = deque(maxlen=100000)
+        c = self._ctl
+        self.lower, self.upper, self.vmax_joint, self.vmax, self.tau_max = c.lower, c.upper, c.vmax_joint, c.vmax, \
+            c.tau_max
         self._listeners: list[Callable[[JointSample], None]] = []
 
     # -- what the parts count and measure, under the driver's old names ---------------------------
-    q = property(lambda self: self._readings.q, doc="Latest measured joints (6,) rad (the loop's array).")
-    qd = property(lambda self: self._readings.qd, doc="Latest measured joint speeds (6,) rad/s.")
-    tau = property(lambda self: self._readings.tau, doc="Latest measured joint torques (6,) N m.")
-    rejected = property(lambda self: self._bus.rejected, doc="Replies refused (corrupt or implausible).")
-    stale_replies = property(lambda self: self._bus.stale_replies,
+    q = property(lambda self: self._ctl.readings.q, doc="Latest measured joints (6,) rad (the loop's array).")
+    qd = property(lambda self: self._ctl.readings.qd, doc="Latest measured joint speeds (6,) rad/s.")
+    tau = property(lambda self: self._ctl.readings.tau, doc="Latest measured joint torques (6,) N m.")
+    rejected = property(lambda self: self._ctl.bus.rejected, doc="Replies refused (corrupt or implausible).")
+    stale_replies = property(lambda self: self._ctl.bus.stale_replies,
                              doc="State replies that came in after their cycle (drained, not lost).")
+    missed = property(lambda self: self._ctl.missed, doc="Replies missing at the end of their cycle.")
+    link_losses = property(lambda self: self._ctl.link_losses, doc="Times the feedback was lost.")
+    reading_ages = property(lambda self: self._ctl.reading_ages,
+                            doc="Age (s) of the oldest of the six readings each of the last cycles acted on.")
     cycles = property(lambda self: self._loop.cycles, doc="Control cycles run.")
     overruns = property(lambda self: self._loop.overruns, doc="Cycles more than one period late.")
     cycle_starts = property(lambda self: self._loop.cycle_starts, doc="Start times (driver s) of the last cycles.")
@@ -130,7 +109,7 @@ class Driver:
         if self._loop.running:
             raise DriverError("connect() while the control loop runs; the loop reconnects by itself")
         try:
-            got = self._bus.transact({j: p.position_request(a) for j, a in enumerate(ADDR)}, _STATE_CMDS,
+            got = self._ctl.bus.transact({j: p.position_request(a) for j, a in enumerate(ADDR)}, _STATE_CMDS,
                                  self.cfg.connect_timeout, retries=2)
         except LinkError as exc:
             raise DriverError(f"cannot reach the arm: {exc}") from exc
@@ -139,20 +118,14 @@ class Driver:
             raise DriverError(f"actuators {joint_names(missing)} did not answer a position request within "
                               f"{self.cfg.connect_timeout:.2f} s: is the arm on, and are the link's interface "
                               "and channel right?")
-        self._as_driver_error(lambda: self._bus.transact(
+        self._as_driver_error(lambda: self._ctl.bus.transact(
             {j: p.switch_mode_request(a, p.ControlMode.POSITION) for j, a in enumerate(ADDR)},
             (p.Command.SWITCH_CONTROL_MODE_REPLY,), self.cfg.torque.handshake_timeout))
-        with self._lock:
-            self._hold = self._limiter.clip(self.q)
-            self._limiter.prev_cmd = self.q.copy()
-            self._limiter.prev_t = self.clock()
-            self._mode = Mode.HOLD
-            self._link_ok = True
-            self._message = "connected; holding"
+        self._ctl.connected()
 
     def start(self) -> None:
         """Start the control loop thread (after :meth:`connect`)."""
-        if self._mode == Mode.DISCONNECTED:
+        if self._ctl.mode == Mode.DISCONNECTED:
             raise DriverError("start() before connect()")
         self._loop.start()
 
@@ -160,7 +133,7 @@ class Driver:
         """Leave torque mode if needed, stop the loop (the link stays open: its owner closes it)."""
         if not self._loop.running:
             return
-        if self._torque.demo is not None:
+        if self._ctl.torque.demo is not None:
             try:
                 self.stop_demonstration()
             except DriverError as exc:
@@ -173,14 +146,13 @@ class Driver:
 
     def joint_state(self) -> JointSample:
         """The latest measured joints."""
-        with self._lock:
-            r = self._readings
-            return JointSample(r.sample_t, r.q.copy(), r.qd.copy(), r.tau.copy())
+        return self._ctl.joint_state()
 
     def status(self) -> DriverStatus:
         """Mode, link health, fault and the latest reason, with counters."""
-        with self._lock:
-            return DriverStatus(self._mode, self._link_ok, self._fault, self._message, self.cycles,
+        c = self._ctl
+        with c.lock:
+            return DriverStatus(c.mode, c.link_ok, c.fault, c.message, self.cycles,
                                 self.missed, self.rejected, self.overruns, self.achieved_rate())
 
     def achieved_rate(self, window: int = 200) -> float:
@@ -227,14 +199,9 @@ class Driver:
         then ``start_hold`` s more, on the driver's clock."""
         tol, still = self.cfg.start_settle_tolerance, self.cfg.still_speed
 
-        def hold_the_start() -> None:
-            # hold exactly the start, not a reading near it: a hold taken from a reading (after connect
-            # or a reconnect) is off by the sensor noise, and the movement would start from there
-            with self._lock:
-                if self._mode == Mode.HOLD:
-                    self._hold = self._limiter.clip(np.asarray(q0, float))
-
-        self._call(hold_the_start)
+        # hold exactly the start, not a reading near it: a hold taken from a reading (after connect
+        # or a reconnect) is off by the sensor noise, and the movement would start from there
+        self._call(lambda: self._ctl.hold_at(q0))
 
         def resting() -> bool:
             s = self.joint_state()
@@ -257,7 +224,7 @@ class Driver:
             raise TrajectoryError(f"speed fraction must be in (0, 1], got {speed_fraction}")
         # an arm still catching up with the end of a fast swing would trip the tracking check here
         self.wait_until_still()
-        q_goal = self._limiter.clip(q_goal)
+        q_goal = self._ctl.limiter.clip(q_goal)
         jt = min_jerk_move(self.joint_state().q, q_goal, self.vmax * frac, rate_hz=self.cfg.rate_hz)
         return self._run_execution(jt, None)
 
@@ -279,7 +246,7 @@ class Driver:
 
     def cancel(self) -> None:
         """Stop a running execution where the arm is (its result says cancelled)."""
-        ex = self._exec
+        ex = self._ctl.exec
         if ex is not None:
             ex.cancel = True
 
@@ -287,10 +254,10 @@ class Driver:
         """Stop everything and hold the current pose: cancels an execution, ends a demonstration
         (its recording is kept for :meth:`stop_demonstration`)."""
         self.cancel()
-        if self._torque.demo is not None:
-            self._call(lambda: self._end_demo("stopped by request"))
+        if self._ctl.torque.demo is not None:
+            self._call(lambda: self._ctl.end_demo("stopped by request"))
         else:
-            self._call(self._hold_here)
+            self._call(self._ctl.hold_here)
 
     def start_demonstration(self) -> None:
         """Enter torque mode through the arm's handshake and float the arm on our gravity model.
@@ -301,15 +268,20 @@ class Driver:
         """
         self._require_mode("start a demonstration")
         self.wait_until_still()
-        self._call(self._enter_torque_mode)
+
+        def enter() -> None:
+            self._require_mode("start a demonstration")
+            self._ctl.enter_torque_mode()
+
+        self._call(enter)
 
     def stop_demonstration(self) -> Recording:
         """Back to position mode holding the pose; returns the recording (also one that ended by
         itself, e.g. on a drop-out, and was not collected yet)."""
-        if self._torque.demo is not None:
-            self._call(lambda: self._end_demo("stopped by request"))
-        with self._lock:
-            rec = self._torque.take_recording()
+        if self._ctl.torque.demo is not None:
+            self._call(lambda: self._ctl.end_demo("stopped by request"))
+        with self._ctl.lock:
+            rec = self._ctl.torque.take_recording()
         if rec is None:
             raise DriverError("no demonstration to stop: none was started, or its recording was already returned")
         return rec
@@ -318,19 +290,19 @@ class Driver:
         """Scale of our gravity torques in demonstration (1 = full compensation; tests use 0)."""
         if not (isinstance(scale, (int, float)) and 0.0 <= scale <= 1.5):
             raise ValueError(f"gravity scale must be within 0..1.5, got {scale!r}")
-        self._torque.gravity_scale = float(scale)
+        self._ctl.torque.gravity_scale = float(scale)
 
     def clear_fault(self) -> None:
         """Clear every actuator's fault flag and hold the current pose; DriverError if one does not ack."""
-        self._call(self._clear_fault)
+        self._call(self._ctl.clear_fault)
 
     # -- helpers for the API ---------------------------------------------------------------------
     def _require_mode(self, what: str) -> None:
         if not self._loop.running:
             raise DriverError(f"cannot {what}: the control loop is not running (connect() and start() first)")
-        mode = self._mode
+        mode = self._ctl.mode
         if mode != Mode.HOLD:
-            raise DriverError(f"cannot {what} while the driver is in {mode.value} mode: {self._message}")
+            raise DriverError(f"cannot {what} while the driver is in {mode.value} mode: {self._ctl.message}")
 
     def _call(self, fn, timeout: float = 5.0):
         """Run ``fn`` in the loop thread before its next cycle and return its result (or raise its error;
@@ -349,9 +321,7 @@ class Driver:
 
         def begin():
             self._require_mode("execute a trajectory")
-            self._exec = ex
-            self._mode = Mode.EXECUTING
-            self._message = f"executing a {jt.duration:.2f} s trajectory"
+            self._ctl.begin_execution(ex)
 
         self._call(begin)
         limit = jt.duration + self.cfg.settle_timeout + 5.0
@@ -363,46 +333,6 @@ class Driver:
                                    False, "the control loop did not finish the execution")
         return ex.result
 
-    # -- the loop's cycle ----------------------------------------------------------------------------
-    def _cycle(self, now: float) -> None:
-        """One control cycle at driver time ``now`` (s), in the loop thread: the commands of the mode,
-        one transaction with the six actuators, then what the replies mean."""
-        mode = self._mode
-        ex = self._exec
-        extra = []
-        if mode == Mode.DEMONSTRATION:
-            cmds = self._torque.commands()
-            extra.append(self._torque.poll_request())
-        else:
-            target = self._hold
-            if mode == Mode.EXECUTING and ex is not None:
-                t = ex.clock.advance(ex.traj, now)
-                target = ex.traj.sample(t) if not ex.cancel else self._limiter.prev_cmd
-            q_cmd = self._limiter.limit(target, now)
-            cmds = {j: p.position_command(a, float(q_cmd[j] * R2D)) for j, a in enumerate(ADDR)}
-        budget = self.cfg.period * 0.7 / (self.cfg.retries + 1)
-        got = self._bus.transact(cmds, _STATE_CMDS, budget, retries=self.cfg.retries, extra=extra)
-        self._account(got, now)
-        if self._mode == Mode.EXECUTING:
-            self._step_execution(now)
-        elif self._mode == Mode.DEMONSTRATION and len(got) == 6:
-            self._torque.record(now)
-            too_fast = self._torque.too_fast()
-            if too_fast:
-                self._end_demo(too_fast)
-                log.warning("%s", too_fast)
-            elif now - self._torque.demo.t0 > self.cfg.torque.max_duration:
-                self._end_demo(f"demonstration reached its maximum of {self.cfg.torque.max_duration:.0f} s")
-
-    def _cycle_failed(self, exc: BaseException) -> None:
-        # called by the loop inside its except block
-        if isinstance(exc, LinkError):
-            self._lost(f"link error: {exc}")
-            return
-        log.exception("driver cycle failed")
-        with self._lock:
-            self._message = f"internal error in the control loop: {exc!r}"
-
     def _notify_listeners(self) -> None:
         sample = self.joint_state()
         for fn in self._listeners:
@@ -411,194 +341,3 @@ class Driver:
             except Exception:
                 log.exception("driver listener failed")
 
-    # -- torque mode: its state changes of the driver ------------------------------------------------
-    def _enter_torque_mode(self) -> None:
-        """In the loop thread: the handshake (:meth:`TorqueMode.enter`), then demonstration mode; on a
-        refused switch, hold where the arm is and say why."""
-        self._require_mode("start a demonstration")
-        try:
-            self._torque.enter()
-        except SwitchRefused as exc:
-            with self._lock:
-                self._message = str(exc)
-                self._hold = self._limiter.clip(self.q)
-                self._limiter.prev_cmd = self.q.copy()
-            raise
-        with self._lock:
-            self._mode = Mode.DEMONSTRATION
-            self._message = "demonstration: the arm floats on gravity compensation"
-
-    def _end_demo(self, why: str) -> None:
-        if self._torque.demo is None:
-            return
-        with self._lock:
-            self._torque.store_recording(why)
-            self._hold = self._limiter.clip(self.q)
-            self._limiter.prev_cmd = self.q.copy()
-            self._limiter.prev_t = self.clock()
-            if self._mode == Mode.DEMONSTRATION:
-                self._mode = Mode.HOLD
-            self._message = why if why != "stopped by request" else "demonstration stopped; holding"
-        unconfirmed = self._torque.leave()
-        if unconfirmed:
-            with self._lock:
-                self._message += (f" ({joint_names(unconfirmed)} did not confirm position mode; their "
-                                  "watchdog returns them to it within 200 ms)")
-
-    def _on_torque_lost(self, j: int) -> None:
-        if self._mode == Mode.DEMONSTRATION:
-            self._end_demo(f"{joint_names([j])} left torque mode by itself (its inactivity watchdog "
-                           "fires after 200 ms without torque commands, or its speed safety); "
-                           "holding in position mode")
-
-    # -- bookkeeping of each cycle -----------------------------------------------------------------
-    def _account(self, got: dict, now: float) -> None:
-        self.reading_ages.append(max(0.0, self.clock() - float(self._readings.birth.min())))
-        answered = np.zeros(6, bool)
-        answered[list(got)] = True
-        self.missed += int(6 - answered.sum())
-        self._silent = np.where(answered, 0, self._silent + 1)
-        if self._link_ok:
-            if self._silent.max() >= self.cfg.silent_cycles:
-                silent = [int(j) for j in np.flatnonzero(self._silent >= self.cfg.silent_cycles)]
-                n = self.cfg.silent_cycles
-                self._lost(f"no feedback from {joint_names(silent)} for {n} cycles "
-                           f"({n * self.cfg.period * 1000:.0f} ms)")
-        else:
-            self._answering_cycles = self._answering_cycles + 1 if answered.all() else 0
-            if self._answering_cycles >= self.cfg.reconnect_cycles and self._mode == Mode.LOST:
-                self._reconnect(now)
-
-    def _lost(self, why: str) -> None:
-        with self._lock:
-            if not self._link_ok and self._mode == Mode.LOST:
-                return
-            self._link_ok = False
-            self.link_losses += 1
-            self._answering_cycles = 0
-            was = self._mode
-            self._hold = self._limiter.prev_cmd.copy() if was != Mode.DEMONSTRATION else self._limiter.clip(self.q)
-            msg = f"{why}: stopped and holding; will reconnect when the arm answers"
-            if was == Mode.DEMONSTRATION:
-                self._torque.store_recording(f"demonstration ended: {why}")
-            self._finish_execution(False, f"{why}: execution stopped")
-            self._mode = Mode.LOST
-            self._message = msg
-        log.error("%s", msg)
-
-    def _reconnect(self, now: float) -> None:
-        # whatever mode the actuators fell back to, ask for position mode and hold where the arm is
-        try:
-            self._bus.transact({j: p.switch_mode_request(a, p.ControlMode.POSITION) for j, a in enumerate(ADDR)},
-                           (p.Command.SWITCH_CONTROL_MODE_REPLY,), self.cfg.torque.handshake_timeout)
-        except LinkError:
-            return
-        with self._lock:
-            self._link_ok = True
-            self._readings.rejects[:] = 0
-            self._hold = self._limiter.clip(self.q)
-            self._limiter.prev_cmd = self.q.copy()
-            self._limiter.prev_t = now
-            self._mode = Mode.FAULT if self._fault else Mode.HOLD
-            self._message = "feedback restored; holding the current pose"
-        log.warning("feedback restored; holding")
-
-    def _on_error(self, j: int, kind: p.ErrorKind) -> None:
-        why = f"{joint_names([j])} reported error {kind.name}"
-        with self._lock:
-            if self._fault and why in self._message:
-                return
-            # state first: the traffic below may bring more reports, which must find it set
-            self._fault = True
-            self._message = f"{why}; holding. Clear the fault once the cause is removed"
-            was_demo = self._torque.demo is not None
-            self._torque.store_recording(f"demonstration ended: {why}")
-            self._finish_execution(False, f"{why}: execution stopped")
-            self._hold = self._limiter.clip(self.q)
-            self._limiter.prev_cmd = self.q.copy()
-            if self._mode != Mode.LOST:
-                self._mode = Mode.FAULT
-        log.error("%s", why)
-        if was_demo:
-            self._torque.leave()
-
-    def _hold_here(self) -> None:
-        with self._lock:
-            self._hold = self._limiter.clip(self._limiter.prev_cmd)
-            if self._mode == Mode.EXECUTING and self._exec is None:
-                self._mode = Mode.HOLD
-
-    def _step_execution(self, now: float) -> None:
-        ex = self._exec
-        if ex is None:
-            self._mode = Mode.HOLD
-            return
-        t = ex.clock.t_traj
-        ex.ts.append(now - ex.clock.t0)
-        ex.qs.append(self.q.copy())
-        ex.cmds.append(self._limiter.prev_cmd.copy())
-        err = np.abs(self.q - self._limiter.prev_cmd)
-        ex.max_err = max(ex.max_err, float(err.max()))
-        if ex.on_progress is not None:
-            try:
-                ex.on_progress(min(1.0, t / max(ex.traj.duration, 1e-9)), self.joint_state())
-            except Exception:
-                log.exception("progress callback failed")
-        if ex.cancel:
-            self._hold = self._limiter.prev_cmd.copy()
-            self._finish_execution(False, "cancelled", cancelled=True)
-            self._message = "execution cancelled; holding"
-            return
-        if err.max() > self.cfg.tracking_tolerance:
-            j = int(np.argmax(err))
-            why = (f"tracking error {err[j] * R2D:.1f} deg on joint {j + 1} exceeded "
-                   f"{self.cfg.tracking_tolerance * R2D:.1f} deg")
-            self._hold = self._limiter.clip(self.q)
-            self._limiter.prev_cmd = self.q.copy()
-            self._finish_execution(False, why)
-            self._message = f"{why}; stopped and holding"
-            return
-        if t >= ex.traj.duration:
-            goal = self._limiter.clip(ex.traj.q[-1])
-            off = np.abs(self.q - goal)
-            if ex.finished_t is None:
-                ex.finished_t = now
-            if off.max() <= self.cfg.goal_tolerance:
-                self._hold = goal
-                self._finish_execution(True, "")
-                self._message = "trajectory done; holding"
-            elif now - ex.finished_t > self.cfg.settle_timeout:
-                j = int(np.argmax(off))
-                why = (f"arm did not settle: joint {j + 1} is {off[j] * R2D:.1f} deg from the goal after "
-                       f"{self.cfg.settle_timeout:.1f} s")
-                self._hold = goal
-                self._finish_execution(False, why)
-                self._message = f"{why}; holding"
-
-    def _finish_execution(self, ok: bool, error: str, cancelled: bool = False) -> None:
-        ex = self._exec
-        if ex is None:
-            return
-        self._exec = None
-        if self._mode == Mode.EXECUTING:
-            self._mode = Mode.HOLD
-        ex.result = ExecutionResult(np.array(ex.ts), np.array(ex.qs).reshape(-1, 6),
-                                    np.array(ex.cmds).reshape(-1, 6), ok, error, cancelled, ex.max_err,
-                                    ex.clock.held_back,
-                                    t_start=ex.clock.t0 if ex.clock.t0 is not None else 0.0)
-        ex.done.set()
-
-    def _clear_fault(self) -> None:
-        got = self._bus.transact({j: p.clear_fault(a) for j, a in enumerate(ADDR)}, (p.Command.ACK, p.Command.NACK),
-                             self.cfg.torque.handshake_timeout, retries=2)
-        missing = [j for j in range(6) if j not in got or got[j].command != p.Command.ACK]
-        if missing:
-            raise DriverError(f"{joint_names(missing)} did not acknowledge clearing the fault")
-        with self._lock:
-            self._fault = False
-            self._hold = self._limiter.clip(self.q)
-            self._limiter.prev_cmd = self.q.copy()
-            self._limiter.prev_t = self.clock()
-            if self._mode == Mode.FAULT:
-                self._mode = Mode.HOLD
-            self._message = "fault cleared; holding"

@@ -1,12 +1,12 @@
 """Torque mode for kinesthetic demonstration: the arm's entry handshake, the gravity command of every
 cycle, the speed check, the way back to position mode, and the recording of the demonstration.
 
-A part the :class:`~jaco_teach.kinova.driver.Driver` composes, run only in its loop thread. Its
-interface is what it is given, nothing else of the driver: the torque settings, the arm model, the
-limits, the :class:`~jaco_teach.kinova.bus.Bus` to talk over, the joint
+A part the driver composes (:class:`~jaco_teach.kinova.control.Control` holds it), run only in the
+loop thread. Its interface is what it is given, nothing else of the driver: the torque settings, the
+arm model, the limits, the :class:`~jaco_teach.kinova.bus.Bus` to talk over, the joint
 :class:`~jaco_teach.kinova.bus.Readings` and the clock. The driver keeps its mode, hold pose and
-message: it calls :meth:`TorqueMode.enter`, :meth:`commands` and :meth:`leave`, and changes its own
-state from what they return or raise.
+message: it calls :meth:`TorqueMode.enter`, :meth:`~TorqueMode.commands` and :meth:`~TorqueMode.leave`,
+and changes its own state from what they return or raise.
 
 Units: rad, rad/s, N m, s; joint arrays have shape (6,).
 """
