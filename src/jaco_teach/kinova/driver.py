@@ -77,9 +77,9 @@ class Driver:
         self._loop = CycleLoop(self.clock, self.cfg.period, self._ctl.cycle, busy=self._ctl.executing,
                                on_failure=self._ctl.cycle_failed, after=self._notify_listeners,
                                realtime_priority=self.cfg.realtime_priority)
-        c = self._ctl
-        self.lower, self.upper, self.vmax_joint, self.vmax, self.tau_max = c.lower, c.upper, c.vmax_joint, c.vmax, \
-            c.tau_max
+        # limits (rad, rad/s, N m), as the control computed them from the model and the config
+        self.lower, self.upper = self._ctl.lower, self._ctl.upper
+        self.vmax_joint, self.vmax, self.tau_max = self._ctl.vmax_joint, self._ctl.vmax, self._ctl.tau_max
         self._listeners: list[Callable[[JointSample], None]] = []
 
     # -- what the parts count and measure, under the driver's old names ---------------------------
@@ -110,7 +110,7 @@ class Driver:
             raise DriverError("connect() while the control loop runs; the loop reconnects by itself")
         try:
             got = self._ctl.bus.transact({j: p.position_request(a) for j, a in enumerate(ADDR)}, _STATE_CMDS,
-                                 self.cfg.connect_timeout, retries=2)
+                                         self.cfg.connect_timeout, retries=2)
         except LinkError as exc:
             raise DriverError(f"cannot reach the arm: {exc}") from exc
         missing = [j for j in range(6) if j not in got]
