@@ -17,7 +17,7 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src"
 PKG = SRC / "jaco_teach"
 
-# layer -> the layers it may import (besides itself). "foundation" is config.py, clock.py, the package's
+# layer -> the layers it may import (besides itself). "foundation" is config/, clock.py, stats.py, the package's
 # __init__ and the compiled kernels; "robot" the arm model every part uses.
 ALLOWED: Dict[str, Set[str]] = {
     "foundation": set(),
@@ -42,7 +42,7 @@ ROS_MODULES = {"rospy", "rosgraph", "rosgraph_msgs", "roslib", "roslaunch", "ros
 def layer_of(module: str) -> str:
     """The layer of ``jaco_teach[.x[.y]]``."""
     parts = module.split(".")
-    if len(parts) == 1 or parts[1] in ("config", "clock", "kinova_kdl_ext"):
+    if len(parts) == 1 or parts[1] in ("config", "clock", "stats", "kinova_kdl_ext"):
         return "foundation"
     if parts[1] in ("msg", "srv"):
         return "ros-messages"
