@@ -48,6 +48,19 @@ class TeachCase(unittest.TestCase):
     def events(self):
         return read_events(self.journal)
 
+    def events_with_final_snapshot(self, timeout: float = 60.0):
+        """The journal once the snapshot after the last feedback is on disk. The session writes it off
+        the reply path, so the finished state can be published before it (the wall-clock wait is only
+        a guard against a dead node; a snapshot that never comes fails the caller's checks)."""
+        end = time.monotonic() + timeout
+        while True:
+            ev = self.events()
+            last_fb = max((e["seq"] for e in ev if e["type"] == "feedback"), default=-1)
+            if any(e["type"] == "learner_state" and e["after_seq"] >= last_fb for e in ev) \
+                    or time.monotonic() > end:
+                return ev
+            time.sleep(0.1)
+
     def wait(self, pred, timeout=TRIAL_TIMEOUT):
         return self.client.wait_for(pred, timeout)
 
@@ -256,7 +269,7 @@ class Resume(TeachCase):
             r = c.submit_feedback(pref, guidance=guid)
             self.assertTrue(r.ok, r.message)
         self.wait(DONE)
-        ev = self.events()
+        ev = self.events_with_final_snapshot()
         self.assertEqual([e["seq"] for e in ev], list(range(len(ev))))
         self.assertEqual(sum(e["type"] == "feedback" for e in ev), 5)
         # Same learner state, bit for bit: the same participant on a ROS-free session with the same
