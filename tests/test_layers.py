@@ -165,3 +165,15 @@ def test_setup_py_installs_every_package():
     listed = set(ast.literal_eval(text[text.index("packages=") + len("packages="): text.index("]", text.index("packages=")) + 1]))
     found = {module_name(p) for p in PKG.rglob("__init__.py")}
     assert found == listed, f"in src but not in setup.py: {sorted(found - listed)}; listed but absent: {sorted(listed - found)}"
+
+
+def test_angle_units_are_defined_once():
+    """R2D and D2R live in config/units.py; a second definition is how "10.0" and "10 * D2R" drifted."""
+    where = []
+    for path in sorted(PKG.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            if isinstance(node, ast.Assign):
+                names = {t.id for t in node.targets if isinstance(t, ast.Name)}
+                if names & {"R2D", "D2R"}:
+                    where.append(f"{path.relative_to(SRC)}:{node.lineno}")
+    assert [w.split(":")[0] for w in where] == ["jaco_teach/config/units.py"] * 2, where

@@ -45,7 +45,7 @@ class ConfigError(ValueError):
     """A configuration file is missing, malformed, or holds a value out of range."""
 
 
-D2R = math.pi / 180.0
+from .units import D2R
 """Radians per degree."""
 
 UNITS: dict[tuple[str, str], Callable[[float], float]] = {

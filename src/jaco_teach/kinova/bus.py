@@ -24,7 +24,7 @@ from .link import Link
 
 __all__ = ["Readings", "Bus"]
 
-D2R = np.pi / 180.0
+from jaco_teach.config.units import D2R
 _IGNORED_CMDS = (p.Command.SEND_ALL_VALUES_2, p.Command.SEND_ALL_VALUES_3, p.Command.SEND_POSITION_CURRENT)
 
 log = logging.getLogger("jaco_teach.kinova.driver")

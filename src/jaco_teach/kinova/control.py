@@ -28,7 +28,7 @@ from .torque_mode import SwitchRefused, TorqueMode
 
 __all__ = ["Control"]
 
-R2D = 180.0 / np.pi
+from jaco_teach.config.units import R2D
 
 log = logging.getLogger("jaco_teach.kinova.driver")
 

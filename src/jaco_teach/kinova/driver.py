@@ -53,7 +53,7 @@ from .trajectory import JointTrajectory, TrajectoryError, min_jerk_move, validat
 
 __all__ = ["Driver", "DriverError", "DriverStatus", "ExecutionResult", "JointSample", "Mode", "Recording"]
 
-R2D = 180.0 / np.pi
+from jaco_teach.config.units import R2D
 
 log = logging.getLogger("jaco_teach.kinova.driver")
 

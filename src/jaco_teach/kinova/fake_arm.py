@@ -35,8 +35,7 @@ TRUTH_SAMPLES = 60000
 """Advances of the truth record kept (each one clock advance, a driver cycle in lockstep)."""
 from .settings import FakeArmConfig
 
-R2D = 180.0 / np.pi
-D2R = np.pi / 180.0
+from jaco_teach.config.units import D2R, R2D
 HARD_STOP_JOINTS = (1, 2)  # joints 2 and 3 have hard stops; the others are continuous
 IDLE_WAKE = 0.02  # s
 MOVING_SPEED = 0.01  # rad/s (0.57 deg/s): faster than this a joint counts as moving in the log

@@ -24,8 +24,7 @@ from .driver_types import ADDR, STATE_CMDS, DriverError, Recording, _Demo, joint
 
 __all__ = ["TorqueMode", "SwitchRefused"]
 
-R2D = 180.0 / np.pi
-D2R = np.pi / 180.0
+from jaco_teach.config.units import D2R, R2D
 log = logging.getLogger("jaco_teach.kinova.driver")
 
 

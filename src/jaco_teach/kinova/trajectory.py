@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-R2D = 180.0 / np.pi
+from jaco_teach.config.units import R2D
 
 
 class TrajectoryError(ValueError):
