@@ -177,3 +177,19 @@ def test_angle_units_are_defined_once():
                 if names & {"R2D", "D2R"}:
                     where.append(f"{path.relative_to(SRC)}:{node.lineno}")
     assert [w.split(":")[0] for w in where] == ["jaco_teach/config/units.py"] * 2, where
+
+
+LONG = 450  # lines; "about 400" with room for a docstring
+
+
+def test_a_long_module_says_why():
+    """One module, one job: a module over LONG lines says in its docstring why it is one module."""
+    bad = []
+    for path in sorted(PKG.rglob("*.py")):
+        text = path.read_text()
+        n = text.count("\n")
+        if n > LONG:
+            doc = ast.get_docstring(ast.parse(text)) or ""
+            if "Why one module:" not in doc:
+                bad.append(f"{path.relative_to(SRC)}: {n} lines")
+    assert not bad, "modules over {} lines without 'Why one module:' in their docstring:\n".format(LONG) + "\n".join(bad)

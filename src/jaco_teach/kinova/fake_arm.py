@@ -16,6 +16,10 @@ one of two ways:
   simulated instant it arrives (or ``latency`` later) whatever the host's load;
 - *threaded* (:meth:`start`, for a fake arm behind a socket or another process): a thread integrates the
   plant up to the wall clock's "now" whenever a frame arrives.
+
+Why one module: the actuators' bus side, their command handlers (one table) and the arm's timing share
+one lock and one clock. The physics is kinova/plant.py (a C++ kernel), fault requests
+kinova/fault_requests.py, the socket server kinova/fake_arm_server.py.
 """
 from __future__ import annotations
 

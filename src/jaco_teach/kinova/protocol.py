@@ -8,6 +8,9 @@ radians is the driver's job, so that what is encoded here is exactly what travel
 Every function here is pure: it builds or reads one :class:`Message` and raises
 :class:`ProtocolError` (a ``ValueError``) for a malformed one, so a corrupted frame is refused with a
 sentence rather than turned into a wild joint angle.
+
+Why one module: the whole low-level message set, each command's encoder beside its decoder, checked
+against golden bytes in tests/test_kinova_protocol.py; split by command it would scatter one table.
 """
 from __future__ import annotations
 

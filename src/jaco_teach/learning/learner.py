@@ -11,6 +11,10 @@ Covariance: draws use ``levels[exploration] * cov_scale * S``; ``cov_scale`` is 
 is Sigma0 (``MovementModel.base_chol``), as in the paper, unless ``exploration.shape_rate`` > 0: then
 it adapts to the mean's steps at Sigma0's trace (:mod:`shape`; reset by a demonstration or fallback
 load). Pairs are mirrored (mean +- one draw) unless ``proposal.mirrored`` is false.
+
+Why one module: the learner's one class, whose proposal, feedback, speed and fallback rules act on one
+state. The pure weighting is learning/pibb.py, the state format learning/state.py, the speed policy
+learning/timing.py, the exploration's size learning/spread.py.
 """
 from __future__ import annotations
 

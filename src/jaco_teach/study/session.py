@@ -20,6 +20,10 @@ written off the reply path, study/snapshots.py) restores the learner, and the le
 are applied again (study/resume.py), bit for bit: the pair of the interrupted trial is proposed again
 (checked against the journal) with the controls used since. The resumed session waits, paused, until
 ``start_session``, then shows the pair again.
+
+Why one module: the study's one state machine. Every command's phase rule, its journal event and its
+reply are read together, and the trial worker shares the session's lock and phase. Snapshots
+(study/snapshots.py), resume (study/resume.py), idempotency and the interface's checks live apart.
 """
 from __future__ import annotations
 

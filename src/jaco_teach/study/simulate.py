@@ -5,6 +5,9 @@ one session journal per participant (docs/contracts.md format) for ``analyze_stu
 Run: ``scripts/simulate_study --n1 15 --n2 18`` (writes results/sim_study/, journals in
 results/sim_study/journals/); ``--replications 40`` runs 40 such studies and reports how their figures
 scatter. See docs/learner.md.
+
+Why one module: one simulated study from participant to report: the trial loop, its journal in the
+session's format and the summary, which must change together. The world family is study/world_study.py.
 """
 from __future__ import annotations
 
