@@ -38,6 +38,12 @@ GOOD_Q = np.radians([180, 180, 180, 180, 0, 90])
     (lambda a: a.ik(np.eye(4), GOOD_Q, 1e-5, 0.01, 0, 0), "max_iterations"),
     (lambda a: a.fk_batch(np.full((9, 6), np.nan)), "q"),
     (lambda a: a.point_batch(np.zeros((3, 6)), [0, 0, np.inf]), "point"),
+    # The batch calls screen q with the vector path's range check; a lone bad angle anywhere, among
+    # large but finite ones too, is still found and named.
+    (lambda a: a.fk_batch(np.vstack([np.zeros((6, 6)), [[0, 0, 0, 0, 0, np.inf]]])), "q"),
+    (lambda a: a.fk_batch(np.vstack([np.full((5, 6), 3e6), [[0, 0, 0, 0, 0, np.nan]]])), "q"),
+    (lambda a: a.point_batch(np.vstack([np.zeros((2, 6)), [[np.nan, 0, 0, 0, 0, 0]]]), [0, 0, 0]), "q"),
+    (lambda a: a.point_batch(np.vstack([np.zeros((2, 6)), [[-np.inf, 0, 0, 0, 0, 0]]]), [0, 0, 0]), "q"),
 ])
 def test_arm_model_rejects_bad_input(arm, call, arg):
     with pytest.raises(ValueError, match=rf"^{arg}: "):

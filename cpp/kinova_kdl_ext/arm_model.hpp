@@ -65,11 +65,19 @@ class ArmModel {
   Mat4 fk(const Vec& q) const;
   // Tip position and rotation for q[0..dof) (no allocation; the batch kernels' scalar path).
   void fk_tip(const double* q, Mat3& r, Vec3& p) const { fk_raw(q, static_cast<int>(steps_.size()), r, p); }
+  // True when every one of the n x dof angles q is within the vector sincos's range (so finite: a
+  // NaN or infinity is not); the batch kernels' vector path needs it. One branch-free pass.
+  bool batch_in_range(const double* q, long n) const;
   // Batch FK over n configurations q (n x dof, row-major), SIMD across configurations where the CPU
   // allows (fk_batch.cpp): tip positions pos (n x 3) m and rotations rot (n x 3 x 3), both row-major.
-  void fk_batch(const double* q, long n, double* pos, double* rot) const;
+  // in_range is batch_in_range(q, n), for a caller that has it already (the bindings screen with it).
+  void fk_batch(const double* q, long n, double* pos, double* rot) const { fk_batch(q, n, pos, rot, batch_in_range(q, n)); }
+  void fk_batch(const double* q, long n, double* pos, double* rot, bool in_range) const;
   // Base-frame positions out (n x 3) m of a point (m) fixed in the tip frame.
-  void point_batch(const double* q, long n, const Vec3& point, double* out) const;
+  void point_batch(const double* q, long n, const Vec3& point, double* out) const {
+    point_batch(q, n, point, out, batch_in_range(q, n));
+  }
+  void point_batch(const double* q, long n, const Vec3& point, double* out, bool in_range) const;
   Mat4 fk_link(const Vec& q, const std::string& link) const;
   // Tip pose and 6xdof geometric Jacobian (rows vx vy vz wx wy wz) in one pass, own Eigen code.
   void fk_jacobian(const Vec& q, Mat4& pose, Eigen::Matrix<double, 6, Eigen::Dynamic>& jac) const;

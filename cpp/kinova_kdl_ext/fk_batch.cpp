@@ -7,7 +7,9 @@
 // tip towards the base: x <- A_k (Z_k x) for two columns of the rotation and the position (for
 // point_batch, the point alone), each a 3-vector; the third column is the cross product of the two.
 // It works on 16 blocks at a time, segment by segment, with their state in a small buffer: a
-// segment's kind is looked at once per chunk, and the loops over blocks are branch-free. An origin by
+// segment's kind is looked at once per chunk, and the loops over blocks are branch-free. A chunk's
+// angles are transposed once (a vector per joint and block), and a joint's sines and cosines are
+// taken for all its blocks before any is used, so the CPU overlaps their long FMA chains. An origin by
 // multiples of 90 degrees (a signed permutation) moves no data at all: the chunk keeps which buffer
 // slot holds which coordinate, and with which sign, so only a joint's rotation (two coordinates) and
 // an origin's translation touch memory.
@@ -29,6 +31,20 @@ using V = __m256d;
 JACO_AVX2_INLINE V bc(double x) { return _mm256_set1_pd(x); }
 
 constexpr int kChunk = 16;  // blocks of four configurations per pass: the state stays in L1
+// Joints of a chain whose angles a chunk holds transposed (one vector per joint and block); longer
+// chains gather each joint's four angles as they need them.
+constexpr int kMaxDof = 8;
+
+// 4x4 transpose: out[l] holds entry l of each of a, b, c, d.
+JACO_AVX2_INLINE void transpose4(V a, V b, V c, V d, V out[4]) {
+  const V t0 = _mm256_unpacklo_pd(a, b), t1 = _mm256_unpackhi_pd(a, b);
+  const V t2 = _mm256_unpacklo_pd(c, d), t3 = _mm256_unpackhi_pd(c, d);
+  out[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+  out[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  out[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+  out[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
 
 // Chunk state: NV 3-vectors per block, vector NV - 1 the position (it alone gets translations).
 // Coordinate r of every vector lives in slot slot[r], negated when neg[r]: shared by all vectors and
@@ -39,13 +55,41 @@ struct Chunk {
   int blocks = 0;
   int slot[3] = {0, 1, 2};
   bool neg[3] = {false, false, false};
+  bool transposed = false;  // qt holds the angles (dof <= kMaxDof)
   alignas(32) V x[kChunk][NV][3];
+  alignas(32) V sn[kChunk], cs[kChunk];  // one joint's sin and cos per block (sincos_joint)
+  alignas(32) V qt[kMaxDof][kChunk];     // joint j of block b's four configurations
 
-  JACO_AVX2_INLINE V joint(int b, int j) const {
+  JACO_AVX2_INLINE V gather(int b, int j) const {
     return _mm256_set_pd(rows[b][3][j], rows[b][2][j], rows[b][1][j], rows[b][0][j]);
+  }
+  JACO_AVX2_INLINE V joint(int b, int j) const { return transposed ? qt[j][b] : gather(b, j); }
+  // qt from the rows: four joints at a time by one 4x4 transpose of four row loads (a quarter of
+  // the loads and inserts of gathering them one by one), the rest gathered.
+  JACO_AVX2_INLINE void transpose_angles(int dof) {
+    transposed = dof <= kMaxDof;
+    if (!transposed) return;
+    for (int b = 0; b < blocks; ++b) {
+      int j = 0;
+      for (; j + 4 <= dof; j += 4) {
+        V t[4];
+        transpose4(_mm256_loadu_pd(rows[b][0] + j), _mm256_loadu_pd(rows[b][1] + j), _mm256_loadu_pd(rows[b][2] + j),
+                   _mm256_loadu_pd(rows[b][3] + j), t);
+        for (int k = 0; k < 4; ++k) qt[j + k][b] = t[k];
+      }
+      for (; j < dof; ++j) qt[j][b] = gather(b, j);
+    }
   }
   double sign(int r) const { return neg[r] ? -1.0 : 1.0; }
 };
+
+// sin and cos of joint j for every block of the chunk, before any block uses them: each sincos is a
+// long chain of dependent FMAs, and in a loop of nothing else the CPU overlaps those of several blocks
+// (interleaved with the rotation that uses them, about three fit in the reorder window).
+template <int NV>
+JACO_AVX2_INLINE void sincos_joint(Chunk<NV>& ch, int j) {
+  for (int b = 0; b < ch.blocks; ++b) avx2::sincos4(ch.joint(b, j), &ch.sn[b], &ch.cs[b]);
+}
 
 // Coordinates u, v <- (a u + b v, c u + d v) of every vector, with a..d per block (a joint about z)
 // or constant (an origin about a coordinate axis). The slots' signs are folded into the coefficients
@@ -65,9 +109,9 @@ template <int NV>
 JACO_AVX2 void joint_z(Chunk<NV>& ch, int j) {
   const V f0 = bc(ch.neg[0] ? -0.0 : 0.0), f1 = bc(ch.neg[1] ? -0.0 : 0.0);
   const int i0 = ch.slot[0], i1 = ch.slot[1];
+  sincos_joint(ch, j);
   for (int b = 0; b < ch.blocks; ++b) {
-    V s, c;
-    avx2::sincos4(ch.joint(b, j), &s, &c);
+    const V s = ch.sn[b], c = ch.cs[b];
     const V ms1 = _mm256_xor_pd(s, _mm256_xor_pd(f1, bc(-0.0)));
     turn<NV>(ch.x[b], i0, i1, _mm256_xor_pd(c, f0), ms1, _mm256_xor_pd(s, f0), _mm256_xor_pd(c, f1));
   }
@@ -85,9 +129,9 @@ JACO_AVX2 void joint_general(Chunk<NV>& ch, const Op& op) {
     ks[e] = op.as[e] * f;
   }
   const int* sl = ch.slot;
+  sincos_joint(ch, op.q_index);
   for (int b = 0; b < ch.blocks; ++b) {
-    V s, c;
-    avx2::sincos4(ch.joint(b, op.q_index), &s, &c);
+    const V s = ch.sn[b], c = ch.cs[b];
     V m[9];
     for (int e = 0; e < 9; ++e) m[e] = _mm256_fmadd_pd(c, bc(kc[e]), _mm256_fmadd_pd(s, bc(ks[e]), bc(k0[e])));
     for (int v = 0; v < NV; ++v) {
@@ -166,6 +210,7 @@ JACO_AVX2_INLINE void start_chunk(Chunk<NV>& ch, const double* q, long i, long n
     const long first = i + 4 * b, last = std::min<long>(first + 3, n - 1);
     for (int l = 0; l < 4; ++l) ch.rows[b][l] = q + static_cast<size_t>(std::min<long>(first + l, last)) * dof;
   }
+  ch.transpose_angles(dof);
   for (int r = 0; r < 3; ++r) {
     ch.slot[r] = r;
     ch.neg[r] = false;
@@ -177,16 +222,6 @@ template <int NV>
 JACO_AVX2_INLINE V coord(const Chunk<NV>& ch, int b, int v, int r) {
   const V x = ch.x[b][v][ch.slot[r]];
   return ch.neg[r] ? _mm256_xor_pd(x, bc(-0.0)) : x;
-}
-
-// 4x4 transpose: out[l] holds entry l of each of a, b, c, d.
-JACO_AVX2_INLINE void transpose4(V a, V b, V c, V d, V out[4]) {
-  const V t0 = _mm256_unpacklo_pd(a, b), t1 = _mm256_unpackhi_pd(a, b);
-  const V t2 = _mm256_unpacklo_pd(c, d), t3 = _mm256_unpackhi_pd(c, d);
-  out[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
-  out[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
-  out[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
-  out[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
 }
 
 // Four lanes' 3-vectors to rows out[l * 3 + 0..2], l < lanes. With room behind the block (`spare`)
@@ -363,9 +398,11 @@ std::vector<ArmModel::BatchOp> ArmModel::make_batch_ops(const std::vector<Step>&
   return ops;
 }
 
-void ArmModel::fk_batch(const double* q, long n, double* pos, double* rot) const {
+bool ArmModel::batch_in_range(const double* q, long n) const { return in_sincos_range(q, n * dof_); }
+
+void ArmModel::fk_batch(const double* q, long n, double* pos, double* rot, bool in_range) const {
 #if JACO_X86
-  if (simd_level() >= 1 && in_sincos_range(q, n * dof_)) {
+  if (simd_level() >= 1 && in_range) {
     fk_batch_avx2(batch_ops_, q, n, dof_, pos, rot);
     return;
   }
@@ -381,9 +418,9 @@ void ArmModel::fk_batch(const double* q, long n, double* pos, double* rot) const
   }
 }
 
-void ArmModel::point_batch(const double* q, long n, const Vec3& point, double* out) const {
+void ArmModel::point_batch(const double* q, long n, const Vec3& point, double* out, bool in_range) const {
 #if JACO_X86
-  if (simd_level() >= 1 && in_sincos_range(q, n * dof_)) {
+  if (simd_level() >= 1 && in_range) {
     const double pt[3] = {point.x(), point.y(), point.z()};
     point_batch_avx2(batch_ops_, q, n, dof_, pt, out);
     return;

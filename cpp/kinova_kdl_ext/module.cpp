@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,6 +20,7 @@
 #include "py_args.hpp"
 #include "simd.hpp"
 #include "timing.hpp"
+#include "vec_math.hpp"
 
 namespace py = pybind11;
 using jaco::ArmModel;
@@ -135,8 +137,12 @@ void bind_arm(py::module_& m) {
            py::arg("q"))
       .def("fk_batch",
            [](const ArmModel& a, const py::object& qs) {
-             const Arr q = checked(qs, "q", {-1, a.dof()});
+             // One pass screens q: the vector path's range check fails on any NaN or infinity, and
+             // only then is q searched for the index to report.
+             const Arr q = checked_shape(qs, "q", {-1, a.dof()});
              const py::ssize_t n = q.shape(0);
+             const bool in_range = a.batch_in_range(q.data(), n);
+             if (!in_range) check_finite(q, "q");
              Arr pos = new_array({n, 3});
              Arr rot = new_array({n, 3, 3});
              const double* qp = q.data();
@@ -145,29 +151,31 @@ void bind_arm(py::module_& m) {
              {
                std::optional<py::gil_scoped_release> release;
                if (n * 12 >= kReleaseGil) release.emplace();
-               a.fk_batch(qp, n, pp, rp);
+               a.fk_batch(qp, n, pp, rp, in_range);
              }
              return py::make_tuple(pos, rot);
            },
-           py::arg("q"), "Batch FK: q (N, dof) -> positions (N, 3) m, rotations (N, 3, 3).")
+           py::arg("q"), "Batch FK: q (N, dof) rad -> positions (N, 3) m, rotations (N, 3, 3), base frame.")
       .def("point_batch",
            [](const ArmModel& a, const py::object& qs, const py::object& point) {
-             const Arr q = checked(qs, "q", {-1, a.dof()});
+             const Arr q = checked_shape(qs, "q", {-1, a.dof()});
+             const py::ssize_t n = q.shape(0);
+             const bool in_range = a.batch_in_range(q.data(), n);
+             if (!in_range) check_finite(q, "q");
              const Arr pt = checked(point, "point", {3});
              const jaco::Vec3 p(pt.data()[0], pt.data()[1], pt.data()[2]);
-             const py::ssize_t n = q.shape(0);
              Arr out = new_array({n, 3});
              const double* qp = q.data();
              double* op = out.mutable_data();
              {
                std::optional<py::gil_scoped_release> release;
                if (n * 3 >= kReleaseGil) release.emplace();
-               a.point_batch(qp, n, p, op);
+               a.point_batch(qp, n, p, op, in_range);
              }
              return out;
            },
            py::arg("q"), py::arg("point"),
-           "Base-frame positions (N, 3) of a point (3,) fixed in the end-effector frame, for q (N, dof).")
+           "Base-frame positions (N, 3) m of a point (3,) m fixed in the end-effector frame, for q (N, dof) rad.")
       .def("gravity",
            [](const ArmModel& a, const py::object& q) { return a.gravity(as_vec(checked(q, "q", {a.dof()}))); },
            py::arg("q"), "Holding torques g(q) (dof,) N m.")
@@ -432,6 +440,18 @@ PYBIND11_MODULE(kinova_kdl_ext, m) {
   m.def("simd_level", &jaco::simd_level,
         "Kernel path in use: 0 portable C++, 1 AVX2+FMA, 2 AVX-512F (ProMP evaluation; batch FK uses AVX2 at 1 "
         "and above).");
+  m.def("_sincos",
+        [](const py::object& x) {
+          const Arr a = checked(x, "x", {-1});
+          if (a.shape(0) > std::numeric_limits<int>::max()) fail("x: too long");
+          const int n = static_cast<int>(a.shape(0));
+          Arr s = new_array({n}), c = new_array({n});
+          jaco::sincos_n(a.data(), n, s.mutable_data(), c.mutable_data());
+          return py::make_tuple(s, c);
+        },
+        py::arg("x"),
+        "Testing aid: (sin, cos) of x (N,) rad through the kernels' sincos (vector path at simd_level >= 1 "
+        "within 1e6 rad).");
   m.def("_set_simd_level", &jaco::set_simd_level, py::arg("level"),
         "Testing aid: cap the kernel path (0, 1 or 2); the CPU's best path below the cap is used.");
   bind_promp(m);

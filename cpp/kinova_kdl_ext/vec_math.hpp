@@ -6,7 +6,8 @@
 // the low mantissa bits, so no conversion is needed) and pi/2 split into three doubles (Cody-Waite),
 // each product taken by an FMA so r is exact to far below one ulp; |r| <= pi/4. There
 // sin r = r + r^3 P(r^2) and cos r = 1 - r^2/2 + r^4 Q(r^2) with P, Q of degree 5: Chebyshev fits
-// (mpmath.chebyfit, 50 digits) whose error is below 1e-17 on the interval. The quadrant k mod 4 then
+// (mpmath.chebyfit, 50 digits) whose error is below 1e-17 on the interval, evaluated by Estrin's
+// scheme (1.54 ulp at worst against long double, tests/test_ext_sincos.py). The quadrant k mod 4 then
 // swaps and negates.
 #pragma once
 
@@ -30,23 +31,23 @@ JACO_AVX2_INLINE void sincos4(__m256d x, __m256d* sin_out, __m256d* cos_out) {
   r = _mm256_fnmadd_pd(kd, _mm256_set1_pd(6.123233995736766e-17), r);
   r = _mm256_fnmadd_pd(kd, _mm256_set1_pd(-1.4973849048591698e-33), r);
   const __m256d z = _mm256_mul_pd(r, r);
-
-  __m256d ps = _mm256_set1_pd(1.5918115263265974e-10);
-  ps = _mm256_fmadd_pd(ps, z, _mm256_set1_pd(-2.505113165023518e-08));
-  ps = _mm256_fmadd_pd(ps, z, _mm256_set1_pd(2.7557316101617874e-06));
-  ps = _mm256_fmadd_pd(ps, z, _mm256_set1_pd(-0.00019841269836756774));
-  ps = _mm256_fmadd_pd(ps, z, _mm256_set1_pd(0.008333333333330948));
-  ps = _mm256_fmadd_pd(ps, z, _mm256_set1_pd(-0.16666666666666666));
+  const __m256d z2 = _mm256_mul_pd(z, z);
+  // Both polynomials by Estrin's scheme, (c0 + c1 z) + z^2 ((c2 + c3 z) + z^2 (c4 + c5 z)): the same
+  // number of FMAs as Horner's but three deep instead of five, so the batch kernels, which overlap
+  // many of these, wait less on each.
+  const auto estrin = [&](double c0, double c1, double c2, double c3, double c4, double c5) JACO_AVX2_LAMBDA {
+    const __m256d lo = _mm256_fmadd_pd(_mm256_set1_pd(c1), z, _mm256_set1_pd(c0));
+    const __m256d mid = _mm256_fmadd_pd(_mm256_set1_pd(c3), z, _mm256_set1_pd(c2));
+    const __m256d hi = _mm256_fmadd_pd(_mm256_set1_pd(c5), z, _mm256_set1_pd(c4));
+    return _mm256_fmadd_pd(_mm256_fmadd_pd(hi, z2, mid), z2, lo);
+  };
+  const __m256d ps = estrin(-0.16666666666666666, 0.008333333333330948, -0.00019841269836756774,
+                            2.7557316101617874e-06, -2.505113165023518e-08, 1.5918115263265974e-10);
   const __m256d sr = _mm256_fmadd_pd(_mm256_mul_pd(ps, z), r, r);
-
-  __m256d pc = _mm256_set1_pd(-1.1382623647474604e-11);
-  pc = _mm256_fmadd_pd(pc, z, _mm256_set1_pd(2.087614614655861e-09));
-  pc = _mm256_fmadd_pd(pc, z, _mm256_set1_pd(-2.7557317271145144e-07));
-  pc = _mm256_fmadd_pd(pc, z, _mm256_set1_pd(2.480158729876456e-05));
-  pc = _mm256_fmadd_pd(pc, z, _mm256_set1_pd(-0.0013888888888887398));
-  pc = _mm256_fmadd_pd(pc, z, _mm256_set1_pd(0.041666666666666664));
+  const __m256d pc = estrin(0.041666666666666664, -0.0013888888888887398, 2.480158729876456e-05,
+                            -2.7557317271145144e-07, 2.087614614655861e-09, -1.1382623647474604e-11);
   // The leading 1 - z/2 is added last, so its rounding is the only one at full size.
-  const __m256d cr = _mm256_fmadd_pd(pc, _mm256_mul_pd(z, z), _mm256_fnmadd_pd(z, _mm256_set1_pd(0.5), _mm256_set1_pd(1.0)));
+  const __m256d cr = _mm256_fmadd_pd(pc, z2, _mm256_fnmadd_pd(z, _mm256_set1_pd(0.5), _mm256_set1_pd(1.0)));
 
   // k mod 4 from kb's low bits: bit 0 swaps sin and cos (as a blend mask in the sign position),
   // bit 1 negates sin, bit 0 xor bit 1 negates cos.
