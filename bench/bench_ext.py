@@ -81,7 +81,7 @@ def bench_promp_learner(results: dict, rows: list) -> None:
             _agree("model", model.trajectory(w)[2], qd_ref, 1e-12)]
     for eps in (e1, e2):
         w_r, q_r, qd_r = ref.promp_sample(w, chol, eps, D, n, dur, sigma)
-        for got in (kernel.sample(w, chol, eps), np_sample(eps)):
+        for got in (kernel.sample(w, chol, eps), np_sample(eps), model.sample(w, chol, eps)):
             errs += [_agree("sample w", got[0], w_r, 1e-12), _agree("sample q", got[1], q_r, 1e-12),
                      _agree("sample qd", got[2], qd_r, 1e-12)]
     load0 = load_average()
@@ -288,18 +288,53 @@ def bench_ik(results: dict, rows: list, model: ArmModel, kdl_arm) -> None:
     results["ik"] = out
 
 
+def targets(results: dict) -> list:
+    """Issue 20's targets against this run's figures: (target, figure, met) for each one measured."""
+    out = []
+    pl = results.get("promp_learner_size")
+    if pl:
+        for key, what in (("pos", "mean positions"), ("posvel", "mean positions + velocities"),
+                          ("sample", "one sample"), ("pair", "a pair")):
+            r = pl["numpy_over_ext"][key]
+            out.append((f"ProMP K=10 N=151 {what} >= 2x cached numpy", f"{r:.2f}x", r >= 2.0))
+    fk = results.get("fk_batch", {}).get("1000")
+    if fk:
+        t = fk["seconds"]
+        out.append(("Batch FK 1000 >= 20x vectorised numpy", f"{t['numpy'] / t['ext']:.2f}x", t["numpy"] / t["ext"] >= 20))
+        if "pykdl" in t:
+            out.append(("Batch FK 1000 >= 100x PyKDL loop", f"{t['pykdl'] / t['ext']:.2f}x", t["pykdl"] / t["ext"] >= 100))
+    for label, sec in results.get("ik", {}).items():
+        r = sec["extension (LM + restarts)"]["success"]
+        out.append((f"IK {label}: >= 99.9 % verified", f"{100 * r:.2f} %", r >= 0.999))
+    return out
+
+
 def main(results: dict) -> None:
     model = ArmModel()
     kdl_arm = ref.PyKdlArm(load_urdf_spec())
     rows: list = []
     print(f"load average at start: {load_average():.2f} (2 cores, shared)")
-    bench_promp_learner(results, rows)
-    bench_promp_peer(results, rows)
-    bench_fk(results, rows, model, kdl_arm)
-    bench_gravity(results, rows, model, kdl_arm)
-    bench_ik(results, rows, model, kdl_arm)
+    failed = []
+    for name, fn, args in (("ProMP at the learner's size", bench_promp_learner, ()),
+                           ("ProMP against movement_primitives", bench_promp_peer, ()),
+                           ("batch FK", bench_fk, (model, kdl_arm)), ("gravity", bench_gravity, (model, kdl_arm)),
+                           ("IK", bench_ik, (model, kdl_arm))):
+        try:
+            fn(results, rows, *args)
+        except AssertionError as exc:
+            # Outputs that disagree are not timed: the row is dropped, loudly, and the module fails at
+            # the end (make bench exits non-zero), after the rows that did agree are printed.
+            failed.append(f"{name}: {exc}")
+            print(f"*** {name}: NOT TIMED, outputs disagree: {exc}", flush=True)
+            rows.append((name, "NOT TIMED: outputs disagree", "-", "-"))
     print(table(rows, ("kernel", "implementation", "time", "ratio")))
+    goals = targets(results)
+    print(table([(g, fig, "met" if ok else "NOT MET") for g, fig, ok in goals], ("target (issue 20)", "this run", "")))
+    results["targets"] = [{"target": g, "figure": fig, "met": ok} for g, fig, ok in goals]
+    results["comparison_failures"] = failed
     print(f"load average at end: {load_average():.2f}")
+    if failed:
+        raise AssertionError("outputs disagree, rows not timed: " + "; ".join(failed))
 
 
 if __name__ == "__main__":

@@ -6,11 +6,20 @@ first development worlds of config/worlds.yaml; the judge's minigolf time is not
 
 Also the stale history (issue 16, measured, not timed): the share of the mean's weight held by samples
 more than 20 updates old after 400 and 4000 updates of one simulated Group-2 participant in the shipped
-world, for the paper's rule (keep all) and the bounded histories of pibb.history."""
+world, for the paper's rule (keep all) and the bounded histories of pibb.history.
+
+And the same latency as the study has it (issue 20): through the Session, from submit_feedback to the
+next pair's publication (feedback journaled and fsynced, learner update, the learner snapshot when one
+is due, the draw and check, pair_proposed journaled and fsynced), on an ext4 folder beside the
+checkout, with an instant arm (KinematicArm) and the minigolf judge rating what it followed."""
 from __future__ import annotations
 
+import os
 import statistics
+import tempfile
+import threading
 import time
+from pathlib import Path
 from dataclasses import replace
 
 import numpy as np
@@ -50,6 +59,95 @@ def _session(parts, seed: int, lat: list, upd: list, prop: list, redraws: list, 
             lr.set_speed(ans.speed)     # the pending pair is retimed; not part of the measured path
         if ans.exploration is not None:
             lr.set_exploration(ans.exploration)
+
+
+SESSION_PATH_SESSIONS = 3
+
+
+def _through_session(seed: int, folder: Path, learners, lat: list, submit: list, fsyncs: list) -> None:
+    """One 40-trial Group-2 session through the Session with an fsynced journal; appends per trial the
+    seconds from submit_feedback to the next pair's publication (lat) and of the call itself (submit)."""
+    from jaco_teach.nodes.demo import to_putt
+    from jaco_teach.study.interface import Group, Phase
+    from jaco_teach.study.journal import Journal
+    from jaco_teach.study.judge import MinigolfJudge
+    from jaco_teach.study.ports import KinematicArm
+    from jaco_teach.study.session import Session, SessionConfig
+
+    task = learners.task
+    syncs = [0]
+
+    def counted_fsync(fd: int) -> None:
+        syncs[0] += 1
+        os.fsync(fd)
+
+    pid = f"B{seed % 1000:03d}"
+    journal = Journal(folder / f"{pid}.jsonl", sync=counted_fsync)
+    s = Session(SessionConfig(pid, Group(2), n_trials=TRIALS, seed=seed), learners, KinematicArm(), journal,
+                judge=MinigolfJudge(task, learners.arm_model))
+    ready: dict = {}
+    published = threading.Condition()
+
+    def on_state(st) -> None:
+        # Called on the thread that publishes: the moment the participant's screen would be told.
+        if st.phase == Phase.EXECUTING_1 and st.pair_id not in ready:
+            with published:
+                ready[st.pair_id] = (time.perf_counter(), syncs[0])
+                published.notify_all()
+
+    s.subscribe(on_state)
+    person = SimulatedParticipant(2, seed + 1, task, participant_params(task.participants))
+    await_fb = lambda st: st.phase in (Phase.AWAITING_FEEDBACK, Phase.PAUSED, Phase.FINISHED)  # noqa: E731
+    try:
+        if not s.start_session().ok:
+            raise RuntimeError("session refused to start")
+        for trial in range(1, TRIALS + 1):
+            st = s.wait_for(await_fb, 120)
+            if st.phase != Phase.AWAITING_FEEDBACK:
+                raise RuntimeError(f"trial {trial}: {st.phase.value}: {st.last_error}")
+            outs = [to_putt(o, task) for o in st.outcomes]
+            # Speed and exploration requests are left out: they fall between the timed stretches.
+            ans, _ = person.answer((outs[0], outs[1]), trial, st.n_fallbacks > 0)
+            old = st.pair_id
+            before = syncs[0]
+            t0 = time.perf_counter()
+            r = s.submit_feedback(ans.preference, ans.guidance, ans.correction, ans.save_fallback)
+            t1 = time.perf_counter()
+            if not r.ok:
+                raise RuntimeError(f"trial {trial}: feedback refused: {r.message}")
+            submit.append(t1 - t0)
+            if trial == TRIALS:
+                break
+            with published:
+                if not published.wait_for(lambda: any(k != old and v[0] >= t0 for k, v in ready.items()), 120):
+                    raise RuntimeError(f"trial {trial}: no next pair within 120 s")
+                when, n_sync = max(v for k, v in ready.items() if k != old and v[0] >= t0)
+            lat.append(when - t0)
+            fsyncs.append(n_sync - before)   # up to the publication (the executions journal after it)
+    finally:
+        s.close()
+
+
+def _session_rows(results: dict) -> list:
+    from jaco_teach.study.ports import RealLearnerFactory
+
+    learners = RealLearnerFactory()      # the model, checker and swing fit built outside the measurement
+    lat, submit, fsyncs = [], [], []
+    # The journal on the checkout's own disk (ext4 here; a tmpfs would make every fsync free).
+    root = Path(__file__).resolve().parents[1] / ".build"
+    root.mkdir(exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=root, prefix="bench_session_") as d:
+        for k in range(SESSION_PATH_SESSIONS):
+            _through_session(2000 + 11 * k, Path(d), learners, lat, submit, fsyncs)
+    results["through_session"] = {
+        "feedback_to_pair_median_ms": statistics.median(lat) * 1e3,
+        "feedback_to_pair_p90_ms": float(np.quantile(lat, 0.9)) * 1e3,
+        "feedback_to_pair_p99_ms": float(np.quantile(lat, 0.99)) * 1e3,
+        "feedback_to_pair_max_ms": max(lat) * 1e3, "submit_feedback_median_ms": statistics.median(submit) * 1e3,
+        "fsyncs_per_trial_mean": float(np.mean(fsyncs)), "n": len(lat), "sessions": SESSION_PATH_SESSIONS}
+    return [(f"through the Session, fsynced journal ({SESSION_PATH_SESSIONS} sessions)", str(len(lat)),
+             fmt(statistics.median(lat)), fmt(float(np.quantile(lat, 0.9))), fmt(float(np.quantile(lat, 0.99))),
+             fmt(max(lat)), fmt(statistics.median(submit)), f"{np.mean(fsyncs):.2f}")]
 
 
 def _stale_share(parts, mode: str, n_updates: int, seed: int = 1000, old: int = 20) -> float:
@@ -124,6 +222,9 @@ def main(results: dict) -> None:
     # Wall time is what a participant waits; the process's own CPU time shows how much of it a busy host
     # added (on an idle core the two agree).
     print("target: median feedback -> pair under 5 ms (wall); 'cpu median' is this process's CPU time")
+    print(table(_session_rows(results), ("feedback -> next pair published", "n", "median", "p90", "p99", "max",
+                                         "submit_feedback call", "fsyncs per trial")))
+    print("(the Session path adds the journal's fsyncs, the learner snapshot when due and the worker hand-off)")
     parts = default_parts()
     pols = _speed_policies(parts)
     print("speed policies on the first pairs of 40 learners (shipped world), asked 1.00..2.00 in steps of 0.05:")
