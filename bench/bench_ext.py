@@ -274,15 +274,23 @@ def bench_ik(results: dict, rows: list, model: ArmModel, kdl_arm) -> None:
                    ("KDL NR_JL (PyKDL, maxiter 100)", kdl_solve))
         section = {"load_before": load_average()}
         for name, solve in solvers:
-            ok, spent = 0, 0.0
+            ok, spent, cpu, late = 0, 0.0, 0.0, 0
             for i, (T, s) in enumerate(zip(targets, seeds)):
-                t0 = time.perf_counter()
+                c0, t0 = time.thread_time(), time.perf_counter()
                 q = solve(i, T, s)
-                spent += time.perf_counter() - t0
-                ok += verified(q, T)
-            section[name] = {"success": ok / IK_POSES, "mean_s": spent / IK_POSES}
+                wall = time.perf_counter() - t0
+                spent += wall
+                cpu += time.thread_time() - c0
+                good = verified(q, T)
+                ok += good
+                # A failure after the whole budget of wall time: on a loaded host, often time the
+                # process spent descheduled (cpu_s below wall_s says how much).
+                late += (not good) and wall >= timeout
+            section[name] = {"success": ok / IK_POSES, "mean_s": spent / IK_POSES, "cpu_mean_s": cpu / IK_POSES,
+                             "failures_at_timeout": late}
             rows.append((f"IK, {IK_POSES} poses, 1e-5, {label}" if name == solvers[0][0] else "", name,
-                         f"{fmt(spent / IK_POSES)} mean", f"success {100 * ok / IK_POSES:.2f} %"))
+                         f"{fmt(spent / IK_POSES)} mean", f"success {100 * ok / IK_POSES:.2f} %"
+                         + (f" ({IK_POSES - ok} failed, {late} of them at the timeout)" if ok < IK_POSES else "")))
         section["load_after"] = load_average()
         out[label] = section
     results["ik"] = out

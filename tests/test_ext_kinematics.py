@@ -174,6 +174,26 @@ def test_batch_fk_of_a_chain_with_tilted_axes_and_dense_origins(simd_mode):
         np.testing.assert_allclose(arm.jacobian(q), arm.jacobian_kdl(q), rtol=0, atol=1e-12)
 
 
+@pytest.mark.parametrize("n_joints", [3, 5, 8, 9, 12])
+def test_batch_fk_of_chains_of_other_lengths(simd_mode, n_joints):
+    # The vector path reads a chunk's angles four joints at a time with the rest gathered, and gathers
+    # all of them beyond eight joints: chains shorter and longer than the Jaco's, held to KDL.
+    spec = load_urdf_spec()
+    mov = [s.as_ext_dict() for s in spec.segments if s.movable]
+    tip = [s.as_ext_dict() for s in spec.segments if not s.movable]
+    segs = [dict(mov[i % len(mov)], joint=f"j{i}", link=f"l{i}", limited=False) for i in range(n_joints)] + tip
+    arm = ext.ArmModel(segs)
+    assert arm.dof == n_joints
+    Q = np.random.default_rng(26 + n_joints).uniform(-3, 3, (23, n_joints))
+    pos, rot = arm.fk_batch(Q)
+    pts = arm.point_batch(Q, [0.0, 0.05, 0.1])
+    for i, q in enumerate(Q):
+        T = arm.fk_kdl(q)
+        np.testing.assert_allclose(pos[i], T[:3, 3], rtol=0, atol=1e-13)
+        np.testing.assert_allclose(rot[i], T[:3, :3], rtol=0, atol=1e-13)
+        np.testing.assert_allclose(pts[i], T[:3, :3] @ [0.0, 0.05, 0.1] + T[:3, 3], rtol=0, atol=1e-13)
+
+
 def _far_seed(model, q, rng):
     # A seed at least 3 rad (joint-space distance, turns of continuous joints folded) from q.
     lo = np.where(model.limited, model.lower, -np.pi)
