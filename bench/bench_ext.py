@@ -276,15 +276,16 @@ def bench_ik(results: dict, rows: list, model: ArmModel, kdl_arm) -> None:
         for name, solve in solvers:
             ok, spent, cpu, late = 0, 0.0, 0.0, 0
             for i, (T, s) in enumerate(zip(targets, seeds)):
-                c0, t0 = time.thread_time(), time.perf_counter()
+                c0, t0 = time.process_time(), time.perf_counter()
                 q = solve(i, T, s)
                 wall = time.perf_counter() - t0
                 spent += wall
-                cpu += time.thread_time() - c0
+                cpu += time.process_time() - c0
                 good = verified(q, T)
                 ok += good
                 # A failure after the whole budget of wall time: on a loaded host, often time the
-                # process spent descheduled (cpu_s below wall_s says how much).
+                # process spent descheduled (the process's CPU time, all threads, below the wall time
+                # says how much; TRAC-IK runs two solver threads).
                 late += (not good) and wall >= timeout
             section[name] = {"success": ok / IK_POSES, "mean_s": spent / IK_POSES, "cpu_mean_s": cpu / IK_POSES,
                              "failures_at_timeout": late}

@@ -24,7 +24,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from timing import fmt, table
+from timing import fmt, load_average, table
 
 from jaco_teach.learning.factory import default_parts, make_learner
 from jaco_teach.learning.feedback import Feedback
@@ -200,6 +200,8 @@ def _speed_policies(parts, learners: int = 40):
 def main(results: dict) -> None:
     from jaco_teach.task.simulate import parts_for
     rows = []
+    print(f"load average at start: {load_average():.2f} (2 cores, shared)")
+    results["load_before"] = load_average()
     for label, spec in [("shipped world", None)] + [(w, w) for w in WORLDS]:
         parts = parts_for(None, spec)   # build the model, fit the swing outside the measurement
         lat, upd, prop, redraws, cpu = [], [], [], [], []
@@ -240,6 +242,8 @@ def main(results: dict) -> None:
         results[f"stale_weight_{mode}"] = vals
     print("share of the mean's weight on samples more than 20 updates old (one simulated Group-2 participant):")
     print(table(stale, ("pibb.history", "after 400 updates", "after 4000 updates")))
+    results["load_after"] = load_average()
+    print(f"load average at end: {results['load_after']:.2f}")
 
 
 if __name__ == "__main__":

@@ -103,19 +103,33 @@ JACO_AVX2_INLINE void turn(V x[][3], int iu, int iv, V a, V b, V c, V d) {
   }
 }
 
-// Joint about z: coordinates 0 and 1 turn by q. With stored values m = sign * x:
-// x0' = c x0 - s x1 = (c f0) m0 - (s f1) m1, x1' = (s f0) m0 + (c f1) m1.
+// Joint about z: coordinates 0 and 1 turn by q. With stored values m0 = f0 x0, m1 = f1 x1 (f = -1
+// where the slot is negated) the stored values after the turn keep their signs: for f0 = f1 they are
+// the stored ones turned by q, for f0 != f1 turned by -q (x0' = c x0 - s x1 gives f0 x0' = c m0 -
+// (f0 f1 s) m1, and alike for x1'). So no sign is applied here, and s enters through fmadd or fnmadd.
+template <int NV, bool kBack>
+JACO_AVX2_INLINE void turn_z(V x[][3], int i0, int i1, V s, V c) {
+  for (int v = 0; v < NV; ++v) {
+    const V m0 = x[v][i0], m1 = x[v][i1];
+    if (kBack) {
+      x[v][i0] = _mm256_fmadd_pd(s, m1, _mm256_mul_pd(c, m0));
+      x[v][i1] = _mm256_fnmadd_pd(s, m0, _mm256_mul_pd(c, m1));
+    } else {
+      x[v][i0] = _mm256_fnmadd_pd(s, m1, _mm256_mul_pd(c, m0));
+      x[v][i1] = _mm256_fmadd_pd(s, m0, _mm256_mul_pd(c, m1));
+    }
+  }
+}
+
 template <int NV>
 JACO_AVX2 void joint_z(Chunk<NV>& ch, int j) {
-  const V f0 = bc(ch.neg[0] ? -0.0 : 0.0), f1 = bc(ch.neg[1] ? -0.0 : 0.0);
   const int i0 = ch.slot[0], i1 = ch.slot[1];
   sincos_joint(ch, j);
-  for (int b = 0; b < ch.blocks; ++b) {
-    const V s = ch.sn[b], c = ch.cs[b];
-    const V ms1 = _mm256_xor_pd(s, _mm256_xor_pd(f1, bc(-0.0)));
-    turn<NV>(ch.x[b], i0, i1, _mm256_xor_pd(c, f0), ms1, _mm256_xor_pd(s, f0), _mm256_xor_pd(c, f1));
+  if (ch.neg[0] == ch.neg[1]) {
+    for (int b = 0; b < ch.blocks; ++b) turn_z<NV, false>(ch.x[b], i0, i1, ch.sn[b], ch.cs[b]);
+  } else {
+    for (int b = 0; b < ch.blocks; ++b) turn_z<NV, true>(ch.x[b], i0, i1, ch.sn[b], ch.cs[b]);
   }
-  ch.neg[0] = ch.neg[1] = false;
 }
 
 // Joint about any axis: x <- (a0 + c ac + s as) x, the slots' signs folded into the matrix columns.
