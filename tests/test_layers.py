@@ -42,7 +42,7 @@ ROS_MODULES = {"rospy", "rosgraph", "rosgraph_msgs", "roslib", "roslaunch", "ros
 def layer_of(module: str) -> str:
     """The layer of ``jaco_teach[.x[.y]]``."""
     parts = module.split(".")
-    if len(parts) == 1 or parts[1] in ("config", "clock", "stats", "kinova_kdl_ext"):
+    if len(parts) == 1 or parts[1] in ("config", "clock", "stats", "kernels", "kinova_kdl_ext"):
         return "foundation"
     if parts[1] in ("msg", "srv"):
         return "ros-messages"

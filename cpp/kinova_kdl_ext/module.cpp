@@ -99,7 +99,7 @@ void bind_arm(py::module_& m) {
       .def_readonly("rot_error", &jaco::IkResult::rot_error);
 
   py::class_<ArmModel>(m, "ArmModel",
-                       "Serial arm built from URDF segments (see jaco_teach.kinova.model). Metres, radians, "
+                       "Serial arm built from URDF segments (see jaco_teach.robot.model). Metres, radians, "
                        "kg, N m; poses in the chain's base frame.")
       .def(py::init([](const py::list& segments, double payload, const py::object& gravity) {
              const Arr g = checked(gravity, "gravity", {3});

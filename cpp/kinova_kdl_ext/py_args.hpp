@@ -36,7 +36,7 @@ void check_lower_finite(const Arr& a, const char* name);
 void check_positive(double v, const char* name);
 void check_count(long v, const char* name, long lo);
 inline Eigen::VectorXd as_vec(const Arr& a) { return Eigen::Map<const Eigen::VectorXd>(a.data(), a.size()); }
-// URDF segments as dicts (jaco_teach.kinova.model.SegmentSpec.as_ext_dict).
+// URDF segments as dicts (jaco_teach.robot.model.SegmentSpec.as_ext_dict).
 std::vector<SegmentSpec> parse_segments(const py::list& segs);
 
 }  // namespace jaco::py_args

@@ -91,7 +91,7 @@ def fingerprint() -> Dict[str, str]:
     builds (the SIMD level of the compiled kernels changes floating-point results in the last bits)."""
     import scipy
 
-    from jaco_teach import kinova_kdl_ext as ext
+    from jaco_teach import kernels as ext
     from jaco_teach.config import package_path
     out = {}
     for rel in (("config", "task.yaml"), ("config", "learner.yaml"), ("urdf", "j2n6s300.urdf")):

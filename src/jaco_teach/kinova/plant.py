@@ -59,7 +59,7 @@ class ArmPlant:
     def __init__(self, model, q0: np.ndarray, *, friction: Friction, lower: np.ndarray, upper: np.ndarray,
                  max_velocity: np.ndarray, max_acceleration: np.ndarray, position_gain: float = 50.0,
                  dt: float = 1e-3, model_rate_hz: float = 1000.0) -> None:
-        from jaco_teach import kinova_kdl_ext as ext
+        from jaco_teach import kernels as ext
 
         self.model = model
         self.friction = friction

@@ -11,7 +11,7 @@ from typing import Sequence, Tuple
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from jaco_teach import kinova_kdl_ext as ext
+from jaco_teach import kernels as ext
 
 from .errors import FeedbackError
 from .settings import N_JOINTS, PrompConfig

@@ -17,7 +17,7 @@ from typing import Optional
 
 import numpy as np
 
-from jaco_teach import kinova_kdl_ext as ext
+from jaco_teach import kernels as ext
 
 #: Codes of :attr:`RateCeiling.cause`.
 CAP, VELOCITY, ACCELERATION = 0, 1, 2

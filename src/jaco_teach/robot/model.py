@@ -252,7 +252,7 @@ class ArmModel:
 
     def __init__(self, spec: ChainSpec | None = None, payload: float = 0.0,
                  gravity: Sequence[float] = (0.0, 0.0, -9.81)) -> None:
-        from jaco_teach import kinova_kdl_ext as ext
+        from jaco_teach import kernels as ext
 
         self.spec = spec if spec is not None else load_urdf_spec()
         self.payload = float(payload)
