@@ -1,11 +1,11 @@
-"""The GUI over ROS against the real teach node (rostest suite tests/gui/rostest/gui_ros.test)."""
+"""The GUI over ROS against the real teach node (rostest suite tests/rostest/gui_ros.test)."""
 from pathlib import Path
 
 import pytest
 
 from rostest_support import rostest_available, run_rostest
 
-SUITE = Path(__file__).resolve().parent / "rostest" / "gui_ros.test"
+SUITE = Path(__file__).resolve().parents[1] / "rostest" / "gui_ros.test"
 
 
 @pytest.mark.skipif(not rostest_available(), reason="needs rostest and the built package (./run.sh)")
