@@ -34,8 +34,8 @@ session:
 execution:
   # What executes the movements (param ~arm):
   #   sim       = fake arm + driver inside the teach node on a python-can virtual bus (real protocol bytes)
-  #   can       = the driver inside the teach node on a real bus (params ~can_interface, ~can_channel)
-  #   driver    = the driver node's ROS interface (~driver_ns)
+  #   driver    = the driver node's ROS interface (~driver_ns): the one path to the real arm (the
+  #               driver node's link:=can or link:=sdk; launch/study.launch and lab.launch)
   #   kinematic = an ideal in-process arm, no driver (tests and quick desk runs)
   arm: sim
   kinematic_time_scale: 1.0     # [s/s] wall seconds per trajectory second for the kinematic arm (0 = instant)

@@ -26,7 +26,8 @@ def test_defaults_come_from_config_study_yaml(tmp_path):
 @pytest.mark.parametrize("name,value,pattern", [
     ("lang", "fr", "~lang must be de or en"),
     ("n_trials", 0, "~n_trials must be at least 1"),
-    ("arm", "gazebo", "~arm must be sim, can, driver or kinematic"),
+    ("arm", "gazebo", "~arm must be sim, driver or kinematic"),
+    ("arm", "can", "the real arm is ~arm: driver"),
     ("judge", "human", "~judge must be sim or none"),
     ("learner", "clever", "~learner must be real or fake"),
     ("submit_waits_for_marks", "sometimes", "auto, true or false"),

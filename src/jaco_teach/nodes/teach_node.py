@@ -7,8 +7,7 @@ Topics: ~state (jaco_teach/SessionState, latched, on every change), ~outcome
 (jaco_teach/MovementOutcome, every judged execution).
 
 Parameters (defaults from config/study.yaml): ~participant (required), ~group (1|2), ~lang (de|en),
-~n_trials, ~seed (-1 = from the participant id), ~journal_dir, ~arm (sim|can|driver|kinematic),
-~can_interface, ~can_channel (arm can),
+~n_trials, ~seed (-1 = from the participant id), ~journal_dir, ~arm (sim|driver|kinematic),
 ~kinematic_time_scale, ~driver_ns, ~judge (sim|none), ~learner (real|fake; fake only for tests),
 ~real_time (arm sim: pace the simulation at wall-clock speed, for a person at the GUI),
 ~submit_waits_for_marks (auto|true|false: submit_feedback refused until both movements of the trial are

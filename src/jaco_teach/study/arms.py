@@ -128,25 +128,3 @@ class SimRig:
     def close(self) -> None:
         self.driver.close()
         self.sim.close()
-
-
-class CanRig:
-    """The driver on a real python-can bus (lab): ``interface`` e.g. socketcan, ``channel`` e.g. can0."""
-
-    def __init__(self, interface: str, channel: str, driver_config: Any = None, model: Any = None) -> None:
-        from jaco_teach.kinova import protocol as p
-        from jaco_teach.kinova import settings as ks
-        from jaco_teach.kinova.driver import Driver
-        from jaco_teach.kinova.link import CanLink, open_can_bus
-        from jaco_teach.robot.model import ArmModel
-        driver_config = driver_config if driver_config is not None else ks.load_driver_config()
-        self.model = model or ArmModel.default()
-        self.link = CanLink(open_can_bus(interface, channel), accept=[p.HOST], owns_bus=True)
-        self.driver = Driver(self.link, self.model, driver_config)
-        self.driver.connect()
-        self.driver.start()
-        self.arm = DriverArm(self.driver)
-
-    def close(self) -> None:
-        self.driver.close()
-        self.link.close()

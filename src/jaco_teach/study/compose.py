@@ -20,7 +20,7 @@ from .ports import Arm
 from .session import Session, SessionConfig
 from .settings import StudySettings, submit_waits
 
-ARM_KINDS = ("sim", "can", "driver", "kinematic")
+ARM_KINDS = ("sim", "driver", "kinematic")
 
 
 @dataclass(frozen=True)
@@ -36,12 +36,10 @@ class TeachParams:
     learner: str                       # real | fake (fake: tests only)
     learner_config: str                # a learner YAML, or "" for config/learner.yaml
     judge: str                         # sim | none
-    arm: str                           # sim | can | driver | kinematic
+    arm: str                           # sim | driver | kinematic
     kinematic_time_scale: float
     sim_tracking_tolerance_deg: float  # [deg] arm sim: the driver's tracking tolerance
     real_time: bool                    # arm sim: pace the simulated clock at wall-clock speed
-    can_interface: str                 # arm can: python-can interface
-    can_channel: str
     driver_ns: str                     # arm driver: the driver node's namespace
     driver_timeout: float              # [s] arm driver: waiting for its services
     arm_recovery_timeout: float        # [s]
@@ -68,7 +66,8 @@ class TeachParams:
             raise ValueError(f"~judge must be sim or none, got {judge!r}")
         arm = str(get("arm", settings.arm))
         if arm not in ARM_KINDS:
-            raise ValueError(f"~arm must be sim, can, driver or kinematic, got {arm!r}")
+            raise ValueError(f"~arm must be sim, driver or kinematic (the real arm is ~arm: driver, through the "
+                             f"driver node), got {arm!r}")
         waits = str(get("submit_waits_for_marks", settings.submit_waits_for_marks)).lower()
         if waits not in ("auto", "true", "false"):
             raise ValueError(f"~submit_waits_for_marks must be auto, true or false, got {waits!r}")
@@ -80,7 +79,6 @@ class TeachParams:
                    sim_tracking_tolerance_deg=float(get("sim_tracking_tolerance_deg",
                                                         settings.sim_tracking_tolerance_deg)),
                    real_time=bool(get("real_time", settings.real_time)),
-                   can_interface=str(get("can_interface", "socketcan")), can_channel=str(get("can_channel", "can0")),
                    driver_ns=str(get("driver_ns", settings.driver_ns)).rstrip("/"),
                    driver_timeout=float(get("driver_timeout", settings.driver_timeout)),
                    arm_recovery_timeout=float(get("arm_recovery_timeout", settings.arm_recovery_timeout)),
@@ -120,10 +118,9 @@ class TeachParts:
 
 
 def build_arm(p: TeachParams, sim_start: float) -> ArmParts:
-    """The arm for ``p.arm`` in sim, can or kinematic (``driver`` is the node's: it needs ROS).
+    """The arm for ``p.arm`` sim or kinematic (``driver`` is the node's: it needs ROS).
     sim: fake arm + driver in this process on an in-process bus (real protocol bytes), lockstep on a
-    SimClock starting at ``sim_start`` (unix s); can: the driver on a real python-can bus; kinematic:
-    an ideal arm, no driver."""
+    SimClock starting at ``sim_start`` (unix s); kinematic: an ideal arm, no driver."""
     if p.arm == "kinematic":
         from .ports import KinematicArm
         return ArmParts(KinematicArm(time_scale=p.kinematic_time_scale), None, None, WallClock(unix=True))
@@ -132,10 +129,6 @@ def build_arm(p: TeachParams, sim_start: float) -> ArmParts:
         clock = SimClock(sim_start, real_time=p.real_time)
         rig = SimRig(tracking_tolerance=math.radians(p.sim_tracking_tolerance_deg), clock=clock)
         return ArmParts(rig.arm, rig, rig.driver, clock)
-    if p.arm == "can":
-        from .arms import CanRig
-        rig = CanRig(p.can_interface, p.can_channel)
-        return ArmParts(rig.arm, rig, rig.driver, WallClock(unix=True))
     raise ValueError(f"arm {p.arm!r} is built by the node (it needs ROS)")
 
 
