@@ -29,19 +29,15 @@ from pathlib import Path
 from typing import List, Optional, Sequence
 
 from jaco_teach.nodes.demo import Stack, free_port, run_participant
+from jaco_teach.study.journal import scan
 
 
 def _events(path: Path) -> List[dict]:
-    """Complete lines of the journal as they are on disk now (a torn last line is left out)."""
+    """Complete lines of the journal as they are on disk now: the journal's one reader, which leaves out
+    only a torn last line (damage anywhere else is an error, not a line quietly skipped)."""
     if not path.exists():
         return []
-    out = []
-    for line in path.read_bytes().split(b"\n"):
-        try:
-            out.append(json.loads(line))
-        except ValueError:
-            continue
-    return out
+    return scan(path.read_bytes(), str(path))[0]
 
 
 def _node_pid(master_uri: str, name: str) -> int:
