@@ -122,6 +122,8 @@ class Session(TeachCase):
 class BadCalls(TeachCase):
     def call(self, name, srv_type, *args):
         rospy.wait_for_service(f"/teach/{name}", 30)
+        if args:
+            args += ("",)             # request_id: none (a plain call, not deduplicated)
         return rospy.ServiceProxy(f"/teach/{name}", srv_type)(*args)
 
     def assertRefused(self, resp, *words):
@@ -182,7 +184,7 @@ class Rapid(TeachCase):
         proxy = rospy.ServiceProxy("/teach/submit_feedback", srv.SubmitFeedback, persistent=True)
         accepted = 0
         for i in range(1000):
-            resp = proxy(["first", "second", "both", "none"][i % 4], [], [], [], -1)
+            resp = proxy(["first", "second", "both", "none"][i % 4], [], [], [], -1, "")
             accepted += resp.ok
         proxy.close()
         self.assertGreaterEqual(accepted, 1)

@@ -183,17 +183,21 @@ class TeachNode:
         self._services = [
             self._serve("submit_feedback", srv.SubmitFeedback,
                         lambda r: s.submit_feedback(r.preference, _flags(r.guidance), _flags(r.correction),
-                                                    _flags(r.save_fallback), r.pair_id)),
-            self._serve("replay", srv.Replay, lambda r: s.replay(r.movement, r.pair_id)),
-            self._serve("set_exploration", srv.SetExploration, lambda r: s.set_exploration(r.level)),
-            self._serve("set_speed", srv.SetSpeed, lambda r: s.set_speed(r.factor),
+                                                    _flags(r.save_fallback), r.pair_id, request_id=r.request_id)),
+            self._serve("replay", srv.Replay, lambda r: s.replay(r.movement, r.pair_id, request_id=r.request_id)),
+            self._serve("set_exploration", srv.SetExploration,
+                        lambda r: s.set_exploration(r.level, request_id=r.request_id)),
+            self._serve("set_speed", srv.SetSpeed, lambda r: s.set_speed(r.factor, request_id=r.request_id),
                         extra=lambda resp: setattr(resp, "applied", s.state().speed)),
-            self._serve("mark_hit", srv.MarkHit, lambda r: s.mark_hit(r.movement, r.hit, r.trial)),
-            self._serve("record_control", srv.RecordControl, lambda r: s.record_control(r.name, _json(r.value))),
+            self._serve("mark_hit", srv.MarkHit,
+                        lambda r: s.mark_hit(r.movement, r.hit, r.trial, request_id=r.request_id)),
+            self._serve("record_control", srv.RecordControl,
+                        lambda r: s.record_control(r.name, _json(r.value), request_id=r.request_id)),
         ]
         for name in ("start_demonstration", "stop_demonstration", "load_fallback", "start_session",
                      "pause_session", "stop_session", "emergency_stop"):
-            self._services.append(self._serve(name, srv.TeachCommand, lambda r, n=name: getattr(s, n)()))
+            self._services.append(self._serve(name, srv.TeachCommand,
+                                              lambda r, n=name: getattr(s, n)(request_id=r.request_id)))
         session.subscribe(self._on_state)
         session.subscribe_outcomes(self._on_outcome)
 

@@ -10,6 +10,7 @@ import math
 import threading
 from typing import Any, Callable, Optional, Sequence
 
+from .idempotency import RequestIds, call_with_retries
 from .interface import (CONTROL_NAMES, Controls, Group, Outcome, Phase, Reply, SessionState, TeachClient,
                         _Subscribers)
 
@@ -94,17 +95,21 @@ class RosTeachClient(TeachClient):
     """TeachClient over the teach node's services (``ns`` default /teach).
 
     Service proxies are not persistent, so a restarted teach node is reached again transparently.
-    A call that cannot reach the node (not running, timed out) returns ``Reply(False, reason)``.
-    rospy must be initialised (rospy.init_node) by the caller.
+    Every call carries a fresh request id; a call whose reply was lost (the link dropped, the node was
+    killed mid-call) is sent again with the same id, up to ``attempts`` times, so it counts once
+    (study/idempotency.py). A call that cannot reach the node (not running, timed out) returns
+    ``Reply(False, reason)``. rospy must be initialised (rospy.init_node) by the caller.
     """
 
-    def __init__(self, ns: str = "/teach", timeout: float = 10.0) -> None:
+    def __init__(self, ns: str = "/teach", timeout: float = 10.0, attempts: int = 4) -> None:
         import rospy
         from jaco_teach import srv
         from jaco_teach.msg import SessionState as StateMsg
         self._rospy = rospy
         self.ns = ns.rstrip("/")
         self.timeout = timeout
+        self.attempts = int(attempts)
+        self._ids = RequestIds()
         self._types = {name: getattr(srv, t) for name, t in SERVICES.items()}
         self._subs = _Subscribers()
         self._latest: Optional[SessionState] = None
@@ -120,13 +125,21 @@ class RosTeachClient(TeachClient):
     def _call(self, name: str, *args: Any) -> Reply:
         rospy = self._rospy
         full = f"{self.ns}/{name}"
-        try:
+        rid = self._ids.next()
+
+        def once() -> Any:
             rospy.wait_for_service(full, timeout=self.timeout)
-            resp = rospy.ServiceProxy(full, self._types[name])(*args)
-        except rospy.ROSException as exc:
-            return Reply.refuse(f"teach node not reachable ({full}): {exc}")
-        except rospy.ServiceException as exc:
+            return rospy.ServiceProxy(full, self._types[name])(*args, rid)
+
+        def retrying(n: int, exc: BaseException) -> None:
+            rospy.logwarn(f"{full}: reply lost ({exc}); sending request {rid} again ({n}/{self.attempts - 1})")
+        try:
+            resp = call_with_retries(once, (rospy.ServiceException, OSError), attempts=self.attempts,
+                                     on_retry=retrying)
+        except rospy.ServiceException as exc:      # before ROSException: it is one
             return Reply.refuse(f"call {full} failed: {exc}")
+        except (rospy.ROSException, OSError) as exc:
+            return Reply.refuse(f"teach node not reachable ({full}): {exc}")
         return Reply(bool(resp.ok), resp.message)
 
     def submit_feedback(self, preference: str, guidance: Sequence[bool] = (False, False),
