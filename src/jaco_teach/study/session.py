@@ -37,6 +37,7 @@ from ..clock import Clock, WallClock
 from .interface import (ArgumentError, Controls, Group, Outcome, Phase, RECORDABLE_CONTROLS, Reply,
                         SessionState, _Subscribers, allowed_controls, check_exploration,
                         check_feedback, check_movement, check_speed)
+from .idempotency import ReplyMemory, tagged
 from .journal import Journal, JournalError, JournalWriteError
 from .marks import executions_run
 from .messages import text
@@ -82,14 +83,19 @@ class SessionConfig:
 
 
 def _command(fn: Callable[..., Reply]) -> Callable[..., Reply]:
-    """Public command: run it, then publish the new state outside the session lock."""
+    """Public command: run it, then publish the new state outside the session lock.
+
+    ``request_id`` (keyword, '' = none): a retried call with the same id gets the first call's reply
+    and does nothing again (study/idempotency.py)."""
     @functools.wraps(fn)
-    def wrapper(self: "Session", *args: Any, **kwargs: Any) -> Reply:
-        try:
-            reply = fn(self, *args, **kwargs)
-        except JournalWriteError as exc:
-            # Every command journals before it changes anything, so here nothing has changed.
-            reply = self._journal_refused(exc)
+    def wrapper(self: "Session", *args: Any, request_id: str = "", **kwargs: Any) -> Reply:
+        def run() -> Reply:
+            try:
+                return fn(self, *args, **kwargs)
+            except JournalWriteError as exc:
+                # Every command journals before it changes anything, so here nothing has changed.
+                return self._journal_refused(exc)
+        reply = self._replies.run(request_id, run)
         self._publish()
         return reply
     return wrapper
@@ -141,6 +147,7 @@ class Session:
         in_state = 0
         for note in journal.notes:
             log("warn", note)
+        self._replies = ReplyMemory.from_events(journal.events)   # retried request ids, across restarts
         if journal.events:
             self.learner, in_state = self._restore(journal.events)
             tail = [n for n in journal.notes if "cut" in n]
@@ -279,7 +286,7 @@ class Session:
         return f"{control} is not possible in phase {self._phase.value}"
 
     def _event(self, type_: str, **fields: Any) -> dict:
-        return self.journal.append(type_, self._trial, **fields)
+        return self.journal.append(type_, self._trial, **tagged(fields))
 
     def _journal_refused(self, exc: JournalWriteError) -> Reply:
         msg = text("journal_refused", reason=str(exc))
@@ -369,13 +376,14 @@ class Session:
         return self._accept(msg)
 
     @_command
-    def pause_session(self) -> Reply:
-        """Pause; a running movement is cancelled and shown again on resume."""
+    def pause_session(self, reason: str = "") -> Reply:
+        """Pause; a running movement is cancelled and shown again on resume. ``reason``: journaled and
+        replied instead of "session paused" (the GUI watch says why it paused)."""
         with self._lock:
             why = self._check("pause_session")
             if why:
                 return self._refuse(why)
-            return self._halt("session_paused", "session paused", estop=False)
+            return self._halt("session_paused", str(reason) or "session paused", estop=False)
 
     @_command
     def emergency_stop(self) -> Reply:
