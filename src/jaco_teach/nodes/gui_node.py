@@ -63,6 +63,8 @@ def main_participant(argv: Optional[list] = None) -> int:
     try:
         lang, group = _lang(), _group()
         client = _client()
+        from jaco_teach.nodes.lab_link import start_heartbeat
+        start_heartbeat(client.ns, "participant")     # the teach node pauses when it stops
         return run_participant(client, group, lang, should_quit=rospy.is_shutdown,
                                state_timeout=float(_param("state_timeout", 30.0)), screen=_screen(),
                                fullscreen=_fullscreen())
@@ -79,6 +81,8 @@ def main_experimenter(argv: Optional[list] = None) -> int:
     from jaco_teach.gui.app import run_experimenter
     try:
         client = _client()
+        from jaco_teach.nodes.lab_link import start_heartbeat
+        start_heartbeat(client.ns, "experimenter")
         return run_experimenter(client, _lang(), should_quit=rospy.is_shutdown, screen=_screen(),
                                 fullscreen=_fullscreen())
     except Exception as exc:

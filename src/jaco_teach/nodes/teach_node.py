@@ -4,7 +4,10 @@ Services (in the node's private namespace, /teach when the node is named ``teach
 submit_feedback, replay, set_exploration, set_speed, mark_hit, record_control, start_demonstration,
 stop_demonstration, load_fallback, start_session, pause_session, stop_session, emergency_stop.
 Topics: ~state (jaco_teach/SessionState, latched, on every change), ~outcome
-(jaco_teach/MovementOutcome, every judged execution).
+(jaco_teach/MovementOutcome, every judged execution); in: ~gui_heartbeat (jaco_teach/GuiHeartbeat: a
+watched GUI silent for config/lab_network.yaml heartbeat.timeout pauses the session, its return resumes
+it). Service ~wall_time (jaco_teach/WallTime) for scripts/lab_check's clock offset. Every command
+service takes a request_id: a retry with the same id is answered, not applied again.
 
 Parameters (defaults from config/study.yaml): ~participant (required), ~group (1|2), ~lang (de|en),
 ~n_trials, ~seed (-1 = from the participant id), ~journal_dir, ~arm (sim|can|driver|kinematic),
@@ -177,6 +180,7 @@ class TeachNode:
         self.session = session
         self.export_on_finish = export_on_finish
         self._exported = False
+        self.before_command: Callable[[str], None] = lambda name: None   # the GUI watch hears of a person's command
         self.state_pub = rospy.Publisher("~state", StateMsg, queue_size=50, latch=True)
         self.outcome_pub = rospy.Publisher("~outcome", MovementOutcome, queue_size=50)
         s = session
@@ -197,9 +201,13 @@ class TeachNode:
         for name in ("start_demonstration", "stop_demonstration", "load_fallback", "start_session",
                      "pause_session", "stop_session", "emergency_stop"):
             self._services.append(self._serve(name, srv.TeachCommand,
-                                              lambda r, n=name: getattr(s, n)(request_id=r.request_id)))
+                                              lambda r, n=name: self._command(n, r.request_id)))
         session.subscribe(self._on_state)
         session.subscribe_outcomes(self._on_outcome)
+
+    def _command(self, name: str, request_id: str) -> Reply:
+        self.before_command(name)
+        return getattr(self.session, name)(request_id=request_id)
 
     def _serve(self, name: str, srv_type: Any, handler: Callable[[Any], Reply],
                extra: Callable[[Any], None] | None = None) -> rospy.Service:
@@ -263,6 +271,9 @@ def main(argv: list[str] | None = None) -> int:
         rospy.logfatal(f"teach: cannot start: {exc}")
         return 1
     node = TeachNode(session, bool(_param("export_on_finish", settings.export_on_finish)))
+    from jaco_teach.nodes.lab_link import TeachLink
+    link = TeachLink(session)          # GUI heartbeat watch, wall-time service (docs/lab_network.md)
+    node.before_command = link.person_acted
     st = session.state()
     rospy.loginfo(f"teach: participant {st.participant}, group {int(st.group)}, journal {st.journal_path}"
                   + (f"; {st.last_message}" if st.resumed else ""))
@@ -275,6 +286,7 @@ def main(argv: list[str] | None = None) -> int:
                 rospy.logwarn(f"teach: stopping the arm on shutdown: {exc}")
     rospy.on_shutdown(stop_arm)
     rospy.spin()
+    link.close()
     session.close()
     owner = getattr(session, "arm_owner", None)
     if owner is not None:
