@@ -41,6 +41,7 @@
   <exec_depend>python3-pyqt5</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python_orocos_kdl</exec_depend>
+  <exec_depend>iproute2</exec_depend>  <!-- ip: scripts/lab_check, tests/test_lab_netns.py -->
 
   <test_depend>rostest</test_depend>
   <test_depend>python3-pytest</test_depend>
