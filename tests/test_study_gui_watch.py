@@ -107,6 +107,24 @@ def test_a_pause_mid_movement_cancels_it_and_the_pair_is_shown_again(tmp_path):
     s.close()
 
 
+def test_two_windows_of_one_role_keep_it_alive_and_are_logged_once(tmp_path):
+    s, w, clock, logs = rig(tmp_path)
+    s.start_session()
+    s.wait_for(AWAIT, 10)
+    for _ in range(20):                        # two participant windows beating in turn
+        clock.t += 0.2
+        w.beat("participant", "a")
+        clock.t += 0.2
+        w.beat("participant", "b")
+        w.poll()
+    assert s.state().phase == Phase.AWAITING_FEEDBACK
+    assert sum("new participant window" in t for _, t in logs) == 1
+    clock.t += 2.5                              # both silent
+    w.poll()
+    assert s.state().phase == Phase.PAUSED
+    s.close()
+
+
 def test_a_person_pausing_meanwhile_keeps_it_paused(tmp_path):
     s, w, clock, logs = rig(tmp_path)
     s.start_session()

@@ -81,6 +81,7 @@ class GuiWatch:
         self.settings = settings
         self._clock, self._phase, self._pause, self._resume, self._log = clock, phase, pause, resume, log
         self._last: Dict[str, Tuple[float, str]] = {}     # role -> (time of its last beat, instance)
+        self._seen: Dict[str, set] = {}                     # role -> instances heard so far
         self._lost: Dict[str, bool] = {}
         self._paused_by_watch = False
         self._lock = threading.Lock()
@@ -93,14 +94,16 @@ class GuiWatch:
             return
         with self._lock:
             now = self._clock()
-            before = self._last.get(role)
+            first = role not in self._last
             self._last[role] = (now, instance)
+            new = instance not in self._seen.setdefault(role, set())
+            self._seen[role].add(instance)
             back = self._lost.pop(role, False)
-        if before is None:
-            self._log("info", f"gui watch: {role} window {instance} is up; the session pauses if it is silent "
-                              f"for {self.settings.timeout:g} s")
-        elif before[1] != instance:
-            self._log("info", f"gui watch: a new {role} window ({instance}, was {before[1]})")
+        if first:
+            self._log("info", f"gui watch: {role} window {instance} is up; the session pauses if no {role} "
+                              f"window is heard for {self.settings.timeout:g} s")
+        elif new:
+            self._log("info", f"gui watch: a new {role} window ({instance})")
         if back:
             self._log("warn", f"gui watch: the {role} window is back ({instance})")
             self._maybe_resume()
