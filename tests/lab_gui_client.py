@@ -23,7 +23,7 @@ def main(argv=None) -> int:
     ap.add_argument("--mark-trial", type=int, default=2)
     ap.add_argument("--timeout", type=float, default=120.0)
     a = ap.parse_args(argv)
-    rospy.init_node("participant_gui", disable_signals=True)
+    rospy.init_node("participant_client", disable_signals=True)   # beside the real window
     from jaco_teach import srv
     from jaco_teach.nodes.lab_link import start_heartbeat
     from jaco_teach.study.interface import Phase

@@ -3,7 +3,8 @@
 Namespace "robot" runs the master and launch/robot_pc.launch (sim: fake arm and driver in lockstep on
 the simulated clock, teach node, robot_state_publisher) with ROS_IP on its veth address; namespace
 "display" runs a GUI-side ROS client (tests/lab_gui_client.py: the participant window's calls through
-RosTeachClient and its heartbeat) with its own ROS_IP. Three trials are driven; while trial 2 is shown
+RosTeachClient and its heartbeat) and the participant window itself (launch/participant_display.launch,
+offscreen), each with the display's ROS_IP. Three trials are driven; while trial 2 is shown
 the display's link goes down for 5 s and comes back. The journal then must hold every accepted call
 once, the pause the heartbeat watch made, and the same trial (the same pair) resumed.
 
@@ -167,6 +168,10 @@ def test_link_down_mid_trial_pauses_and_the_same_trial_goes_on(lab, tmp_path):
                                   "--mark-trial", "2"],
                     dict(common, ROS_IP=lab.ip_d, ROS_HOSTNAME=lab.ip_d), tmp_path / "display.log",
                     stdin=subprocess.PIPE)
+    # the participant window itself (offscreen) beside the client: it must live through the outage
+    window = lab.start(lab.display, ["roslaunch", "--wait", "jaco_teach", "participant_display.launch",
+                                     f"ip:={lab.ip_d}", "fullscreen:=false"],
+                       dict(common, ROS_IP=lab.ip_d, ROS_HOSTNAME=lab.ip_d), tmp_path / "window.log")
     seen: list = []
     try:
         mark = _read_line(gui, "MARK", 240, seen)
@@ -183,6 +188,8 @@ def test_link_down_mid_trial_pauses_and_the_same_trial_goes_on(lab, tmp_path):
         logs = "\n".join(f"--- {p.name}\n{p.read_text()[-4000:]}" for p in tmp_path.glob("*.log"))
         raise AssertionError(f"{seen[-30:]}\n{logs}")
     assert gui.wait(timeout=30) == 0
+    assert window.poll() is None, "the participant window ended: " + (tmp_path / "window.log").read_text()[-3000:]
+    assert "Traceback" not in (tmp_path / "window.log").read_text()   # read before the cleanup's SIGINT
     ev = [json.loads(line) for line in (journals / "NS01.jsonl").read_text().splitlines()]
     fb = [e for e in ev if e["type"] == "feedback"]
     assert [e["trial"] for e in fb] == [1, 2, 3], fb          # every accepted feedback once
