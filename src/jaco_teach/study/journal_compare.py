@@ -9,11 +9,13 @@ from __future__ import annotations
 from typing import Iterable, List
 
 CLOCK_FIELDS = ("t", "t_start", "t_end")
+RUN_FIELDS = CLOCK_FIELDS + ("request_id",)
+"""Fields that differ between runs: the clock's, and the client's request ids (random per client)."""
 
 
 def without_clock(events: Iterable[dict]) -> List[dict]:
-    """The events with their clock fields removed (for run-to-run comparison)."""
-    return [{k: v for k, v in e.items() if k not in CLOCK_FIELDS} for e in events]
+    """The events without the fields that differ between runs (:data:`RUN_FIELDS`)."""
+    return [{k: v for k, v in e.items() if k not in RUN_FIELDS} for e in events]
 
 
 def learner_after_feedback(events: Iterable[dict]) -> List[str]:
