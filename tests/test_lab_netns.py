@@ -226,3 +226,15 @@ def test_link_down_mid_trial_pauses_and_the_same_trial_goes_on(lab, tmp_path):
     print(good.stdout, file=sys.stderr)
     print(f"netns lab: {len(ev)} events, pause at seq {paused[0]['seq']}, display log lines: {len(seen)}",
           file=sys.stderr)
+
+
+def test_the_skip_says_why_namespaces_cannot_be_made(monkeypatch):
+    monkeypatch.setattr(os, "geteuid", lambda: 1000)
+    assert "needs root" in _why_no_namespaces()
+    monkeypatch.setattr(os, "geteuid", lambda: 0)
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    assert "iproute2" in _why_no_namespaces()
+    monkeypatch.setattr(shutil, "which", lambda name: "/usr/sbin/ip")
+    monkeypatch.setattr(subprocess, "run", lambda *a, **k: subprocess.CompletedProcess(a, 1, "", "Operation not permitted"))
+    why = _why_no_namespaces()
+    assert "ip netns add is not allowed" in why and "Operation not permitted" in why
