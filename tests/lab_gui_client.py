@@ -25,9 +25,9 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     rospy.init_node("participant_client", disable_signals=True)   # beside the real window
     from jaco_teach import srv
-    from jaco_teach.nodes.lab_link import start_heartbeat
+    from jaco_teach.ros.lab_link import start_heartbeat
     from jaco_teach.study.interface import Phase
-    from jaco_teach.study.ros_client import RosTeachClient
+    from jaco_teach.ros.teach_client import RosTeachClient
     client = RosTeachClient("/teach", timeout=30.0)
     beat = start_heartbeat("/teach", "participant")
 

@@ -9,9 +9,10 @@ import time
 import pytest
 
 from jaco_teach.config import ConfigError
+from jaco_teach.config import read_section
 from jaco_teach.study.lab_checks import (LabCheckSettings, check_clock, check_names, check_ports,
-                                         lab_check_settings_from_dict, load_lab_check_settings, measure,
-                                         offset_and_delay, tcp_connect)
+                                         load_lab_check_settings, measure, offset_and_delay, tcp_connect)
+from jaco_teach.study.lab_settings import LabNetworkSettings
 
 MINE = ["127.0.0.1", "192.168.10.2"]
 HOSTS = {"robot-pc": ["192.168.10.1"], "display": ["192.168.10.2"]}
@@ -135,6 +136,6 @@ def test_offset_formula_and_shortest_round_trip_wins():
 def test_settings_are_validated():
     assert load_lab_check_settings() == LabCheckSettings()
     with pytest.raises(ConfigError, match="max_clock_offset_ms"):
-        lab_check_settings_from_dict({"lab_check": {"max_clock_offset_ms": 0}})
-    with pytest.raises(ConfigError, match="unknown"):
-        lab_check_settings_from_dict({"lab_check": {"samples": 3}})
+        read_section(LabNetworkSettings, {"lab_check": {"max_clock_offset_ms": 0}}, "lab_network.yaml")
+    with pytest.raises(ConfigError, match="samples"):
+        read_section(LabNetworkSettings, {"lab_check": {"samples": 3}}, "lab_network.yaml")

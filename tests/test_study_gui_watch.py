@@ -6,8 +6,9 @@ import pytest
 
 from jaco_teach.config import ConfigError
 from jaco_teach.study.fakes import FakeLearnerFactory
-from jaco_teach.study.gui_watch import GuiWatch, HeartbeatSettings, heartbeat_settings_from_dict, \
-    load_heartbeat_settings
+from jaco_teach.config import read_section
+from jaco_teach.study.gui_watch import GuiWatch, HeartbeatSettings, load_heartbeat_settings
+from jaco_teach.study.lab_settings import LabNetworkSettings
 from jaco_teach.study.interface import Group, Phase, Reply
 from jaco_teach.study.journal import Journal
 from jaco_teach.study.ports import KinematicArm
@@ -179,6 +180,9 @@ def test_settings_are_validated_with_the_key_named():
     assert load_heartbeat_settings() == HeartbeatSettings()     # the shipped file holds the defaults
     for bad, words in (({"rate": 0}, "rate"), ({"timeout": -1}, "timeout"), ({"rate": 5, "timeout": 0.2}, "two heartbeats"),
                        ({"watch_roles": ["robot"]}, "watch_roles"), ({"resume_on_return": "yes"}, "resume_on_return"),
-                       ({"timout": 2}, "unknown"), ({"rate": float("nan")}, "finite")):
+                       ({"timout": 2}, "timout"), ({"rate": float("nan")}, "rate"),
+                       ({"poll_period": 5.0}, "poll_period")):
         with pytest.raises(ConfigError, match=words):
-            heartbeat_settings_from_dict({"heartbeat": bad})
+            read_section(LabNetworkSettings, {"heartbeat": bad}, "lab_network.yaml")
+    with pytest.raises(ConfigError, match="hearbeat"):
+        read_section(LabNetworkSettings, {"hearbeat": {}}, "lab_network.yaml")

@@ -23,7 +23,7 @@ import heapq
 import threading
 import time
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -99,6 +99,31 @@ class FakeArmLog:
     last_target_change_received: int = 0
 
 
+@dataclass(frozen=True)
+class FakeArmReport:
+    """One instant of the fake arm (what ``~fake_arm/state`` carries). Times are fake-arm time, s;
+    ``position`` (6,) rad, ``velocity`` (6,) rad/s, ``max_torque_command`` (6,) N m; ``mode_events``
+    (t, joint index, "torque"|"position", reason)."""
+
+    time: float
+    position: np.ndarray
+    velocity: np.ndarray
+    torque_mode: list
+    fault: list
+    commands_received: int
+    last_motion_time: float
+    commands_at_last_motion: int
+    last_target_change_time: float
+    commands_at_last_target_change: int
+    dropped: int
+    corrupted: int
+    limit_violations: int
+    max_torque_command: np.ndarray
+    mode_events: list
+    by_command: dict       # messages received per command code
+    refused_commands: int
+
+
 class FakeArm:
     """Six simulated actuators answering on ``link``; call :meth:`start` to run in a thread.
 
@@ -111,6 +136,7 @@ class FakeArm:
                  clock=time.monotonic) -> None:
         self.link = link
         self.cfg = config
+        self._initial_cfg = config
         self.clock = clock
         self.lower = np.asarray(lower, float)
         self.upper = np.asarray(upper, float)
@@ -143,6 +169,7 @@ class FakeArm:
         self._running = False
         self._lockstep = False
         self.link_error = ""
+        self._handlers = self._command_table()
 
     # -- test and simulation API ----------------------------------------------------------------
     @property
@@ -233,6 +260,45 @@ class FakeArm:
                     if len(v) != 6:
                         raise ValueError(f"fault {k!r} needs 6 values, got {len(v)}")
                 setattr(self.faults, k, type(cur)(v))
+
+    def set_watchdog_timeout(self, seconds: float) -> None:
+        """The actuators' torque-mode inactivity watchdog, s (0.001..5; a real arm's is fixed)."""
+        if not (isinstance(seconds, (int, float)) and 0.001 <= seconds <= 5.0):
+            raise ValueError(f"watchdog timeout must be within 0.001..5 s, got {seconds}")
+        with self._lock:
+            self.cfg = replace(self.cfg, watchdog_timeout=float(seconds))
+
+    def set_config(self, **values) -> None:
+        """Replace fields of the running arm's FakeArmConfig (tests: e.g. ``watchdog_timeout``); unknown
+        names raise ValueError and change nothing."""
+        known = set(self.cfg.__dataclass_fields__)
+        bad = sorted(set(values) - known)
+        if bad:
+            raise ValueError(f"unknown fake-arm config fields {bad}")
+        with self._lock:
+            self.cfg = replace(self.cfg, **values)
+
+    def clear_faults(self) -> None:
+        """No injected faults, the configuration it was built with, no hand on the arm (actuator
+        faults stay until the host clears them, as on the real arm)."""
+        with self._lock:
+            self.faults = Faults()
+            self.cfg = self._initial_cfg
+            self.plant.tau_ext = np.zeros(6)
+
+    def report(self) -> "FakeArmReport":
+        """The arm's truth and its log, taken at one instant (fake-arm time, s)."""
+        with self._lock:
+            lg = self.log
+            return FakeArmReport(
+                time=self._t, position=self.plant.q.copy(), velocity=self.plant.qd.copy(),
+                torque_mode=[a.torque_mode for a in self.actuators], fault=[a.fault.name for a in self.actuators],
+                commands_received=lg.received, last_motion_time=lg.last_motion_t,
+                commands_at_last_motion=lg.last_motion_received, last_target_change_time=lg.last_target_change_t,
+                commands_at_last_target_change=lg.last_target_change_received, dropped=lg.dropped,
+                corrupted=lg.corrupted, limit_violations=lg.limit_violations,
+                max_torque_command=lg.max_torque_seen.copy(), mode_events=list(lg.mode_events),
+                by_command=dict(lg.by_command), refused_commands=lg.refused_commands)
 
     def snapshot(self) -> dict:
         """Current truth: ``t`` s, ``q`` (6,) rad, ``qd`` (6,) rad/s, ``torque_mode`` (6,) bool, ``faults``."""
@@ -366,86 +432,110 @@ class FakeArm:
             self._emit(p.nack(msg.destination, msg.command))
 
     def _handle(self, j: int, msg: p.Message) -> None:
-        a = self.actuators[j]
-        C = p.Command
-        cmd = msg.command
-        if cmd == C.GET_ACTUALPOSITION:
-            self._emit(p.encode_state(C.SEND_ACTUALPOSITION, self._state(j)))
-        elif cmd in (C.GET_POSITION_COMMAND, C.GET_POSITION_COMMAND_ALL_VALUES):
-            target = p.decode_position_command(msg) * D2R
-            self.log.commands.append((self._t, j, target))
-            if a.fault != p.ErrorKind.NONE:
-                self._emit(p.error_report(a.address, a.fault))
-            elif j in HARD_STOP_JOINTS and not self.lower[j] <= target <= self.upper[j]:
-                self.log.limit_violations += 1
-                self._emit(p.error_report(a.address, p.ErrorKind.POSITION_LIMITATION))
-            elif not a.torque_mode:
-                if abs(target - self.plant.q_target[j]) > 1e-6:
-                    self.log.last_target_change_t = self._t
-                    self.log.last_target_change_received = self.log.received
-                self._feedforward(j, target)
-                self.plant.q_target[j] = target
-            if cmd == C.GET_POSITION_COMMAND:
-                s = self._state(j)
-                self._emit(p.encode_position_current(a.address, s.current, s.position))
-            else:
-                self._emit_all_values(j)
-        elif cmd == C.SEND_POSITION_AND_TORQUE_COMMAND:
-            tc = p.decode_torque_command(msg)
-            self.log.max_torque_seen[j] = max(self.log.max_torque_seen[j], abs(tc.torque))
-            if a.fault != p.ErrorKind.NONE:
-                self._emit(p.error_report(a.address, a.fault))
-            elif a.torque_mode:
-                a.torque_cmd = min(max(float(tc.torque), -a.max_torque), a.max_torque)
-                a.last_torque_t = self._t
-                self.plant.tau_motor[j] = a.torque_cmd
-            elif (abs(tc.torque) <= self.cfg.zero_torque_threshold
-                  and abs(self.faults.torque_sensor_offset[j]) <= self.cfg.zero_torque_threshold):
-                a.zero_check_t = self._t  # the zero-torque sensor check before a switch
-            else:
-                a.zero_check_t = -1e9
-            self._emit_all_values(j)
-        elif cmd == C.SWITCH_CONTROL_MODE_REQUEST:
-            mode = p.decode_switch_mode_request(msg)
-            if mode == p.ControlMode.POSITION:
-                self._to_position(j, "host request")
-                self._emit(p.switch_mode_reply(a.address, p.ControlModeReply.POSITION))
-            elif a.torque_mode:
-                # already there (the host resends when a reply is lost): confirm again
-                self._emit(p.switch_mode_reply(a.address, p.ControlModeReply.TORQUE))
-            else:
-                ok = (a.fault == p.ErrorKind.NONE
-                      and self._t - a.zero_check_t <= self.cfg.zero_check_validity
-                      and abs(self.plant.qd[j]) <= self.cfg.switch_max_speed)
-                if ok:
-                    if not a.torque_mode:
-                        self.log.mode_events.append((self._t, j, "torque", "host request"))
-                    a.torque_mode = True
-                    a.torque_cmd = 0.0
-                    a.last_torque_t = self._t
-                    self.plant.tau_motor[j] = 0.0
-                    self.plant.torque_joint[j] = True
-                a.zero_check_t = -1e9  # a check is good for one switch
-                self._emit(p.switch_mode_reply(a.address, p.ControlModeReply.TORQUE if ok
-                                               else p.ControlModeReply.REFUSED))
-        elif cmd == C.GET_TORQUE_VALIDATION_REQUEST:
-            self._emit(p.torque_validation_reply(a.address, a.torque_mode))
-        elif cmd == C.SEND_TORQUE_CONFIG_SAFETY:
-            a.max_torque, a.safety_factor = p.decode_torque_safety_config(msg)
-            self._emit(p.ack(a.address, cmd))
-        elif cmd in (C.SEND_TORQUE_CONFIG_FILTERS, C.SEND_TORQUE_CONFIG_CONTROL_LIMITS,
-                     C.SEND_TORQUE_CONFIG_FEEDFORWARD_ADVANCED, C.SEND_TORQUE_CONFIG_CONTROL_PARAM_1,
-                     C.SEND_TORQUE_CONFIG_CONTROL_PARAM_2, C.SET_ZERO_TORQUESENSOR):
-            a.config[cmd] = msg.floats()
-            self._emit(p.ack(a.address, cmd))
-        elif cmd == C.CLEAR_FAULT_FLAG:
-            p.decode_clear_fault(msg)
-            a.fault = p.ErrorKind.NONE
-            self.plant.q_target[j] = self.plant.q[j]
-            self._emit(p.ack(a.address, cmd))
-        else:
+        handler = self._handlers.get(msg.command)
+        if handler is None:
             self.log.refused_commands += 1
-            self._emit(p.nack(a.address, cmd))
+            self._emit(p.nack(self.actuators[j].address, msg.command))
+            return
+        handler(j, self.actuators[j], msg)
+
+    # -- the actuators' command handlers (one per command of the low-level message set) ---------------
+    def _command_table(self) -> dict:
+        C = p.Command
+        table = {
+            C.GET_ACTUALPOSITION: self._on_get_position,
+            C.GET_POSITION_COMMAND: self._on_position_command,
+            C.GET_POSITION_COMMAND_ALL_VALUES: self._on_position_command,
+            C.SEND_POSITION_AND_TORQUE_COMMAND: self._on_torque_command,
+            C.SWITCH_CONTROL_MODE_REQUEST: self._on_switch_mode,
+            C.GET_TORQUE_VALIDATION_REQUEST: self._on_torque_validation,
+            C.SEND_TORQUE_CONFIG_SAFETY: self._on_torque_safety,
+            C.CLEAR_FAULT_FLAG: self._on_clear_fault,
+        }
+        for cmd in (C.SEND_TORQUE_CONFIG_FILTERS, C.SEND_TORQUE_CONFIG_CONTROL_LIMITS,
+                    C.SEND_TORQUE_CONFIG_FEEDFORWARD_ADVANCED, C.SEND_TORQUE_CONFIG_CONTROL_PARAM_1,
+                    C.SEND_TORQUE_CONFIG_CONTROL_PARAM_2, C.SET_ZERO_TORQUESENSOR):
+            table[cmd] = self._on_torque_config
+        return table
+
+    def _on_get_position(self, j: int, a: Actuator, msg: p.Message) -> None:
+        self._emit(p.encode_state(p.Command.SEND_ACTUALPOSITION, self._state(j)))
+
+    def _on_position_command(self, j: int, a: Actuator, msg: p.Message) -> None:
+        target = p.decode_position_command(msg) * D2R
+        self.log.commands.append((self._t, j, target))
+        if a.fault != p.ErrorKind.NONE:
+            self._emit(p.error_report(a.address, a.fault))
+        elif j in HARD_STOP_JOINTS and not self.lower[j] <= target <= self.upper[j]:
+            self.log.limit_violations += 1
+            self._emit(p.error_report(a.address, p.ErrorKind.POSITION_LIMITATION))
+        elif not a.torque_mode:
+            if abs(target - self.plant.q_target[j]) > 1e-6:
+                self.log.last_target_change_t = self._t
+                self.log.last_target_change_received = self.log.received
+            self._feedforward(j, target)
+            self.plant.q_target[j] = target
+        if msg.command == p.Command.GET_POSITION_COMMAND:
+            s = self._state(j)
+            self._emit(p.encode_position_current(a.address, s.current, s.position))
+        else:
+            self._emit_all_values(j)
+
+    def _on_torque_command(self, j: int, a: Actuator, msg: p.Message) -> None:
+        tc = p.decode_torque_command(msg)
+        self.log.max_torque_seen[j] = max(self.log.max_torque_seen[j], abs(tc.torque))
+        if a.fault != p.ErrorKind.NONE:
+            self._emit(p.error_report(a.address, a.fault))
+        elif a.torque_mode:
+            a.torque_cmd = min(max(float(tc.torque), -a.max_torque), a.max_torque)
+            a.last_torque_t = self._t
+            self.plant.tau_motor[j] = a.torque_cmd
+        elif (abs(tc.torque) <= self.cfg.zero_torque_threshold
+              and abs(self.faults.torque_sensor_offset[j]) <= self.cfg.zero_torque_threshold):
+            a.zero_check_t = self._t  # the zero-torque sensor check before a switch
+        else:
+            a.zero_check_t = -1e9
+        self._emit_all_values(j)
+
+    def _on_switch_mode(self, j: int, a: Actuator, msg: p.Message) -> None:
+        mode = p.decode_switch_mode_request(msg)
+        if mode == p.ControlMode.POSITION:
+            self._to_position(j, "host request")
+            self._emit(p.switch_mode_reply(a.address, p.ControlModeReply.POSITION))
+            return
+        if a.torque_mode:
+            # already there (the host resends when a reply is lost): confirm again
+            self._emit(p.switch_mode_reply(a.address, p.ControlModeReply.TORQUE))
+            return
+        ok = (a.fault == p.ErrorKind.NONE
+              and self._t - a.zero_check_t <= self.cfg.zero_check_validity
+              and abs(self.plant.qd[j]) <= self.cfg.switch_max_speed)
+        if ok:
+            self.log.mode_events.append((self._t, j, "torque", "host request"))
+            a.torque_mode = True
+            a.torque_cmd = 0.0
+            a.last_torque_t = self._t
+            self.plant.tau_motor[j] = 0.0
+            self.plant.torque_joint[j] = True
+        a.zero_check_t = -1e9  # a check is good for one switch
+        self._emit(p.switch_mode_reply(a.address, p.ControlModeReply.TORQUE if ok else p.ControlModeReply.REFUSED))
+
+    def _on_torque_validation(self, j: int, a: Actuator, msg: p.Message) -> None:
+        self._emit(p.torque_validation_reply(a.address, a.torque_mode))
+
+    def _on_torque_safety(self, j: int, a: Actuator, msg: p.Message) -> None:
+        a.max_torque, a.safety_factor = p.decode_torque_safety_config(msg)
+        self._emit(p.ack(a.address, msg.command))
+
+    def _on_torque_config(self, j: int, a: Actuator, msg: p.Message) -> None:
+        a.config[msg.command] = msg.floats()
+        self._emit(p.ack(a.address, msg.command))
+
+    def _on_clear_fault(self, j: int, a: Actuator, msg: p.Message) -> None:
+        p.decode_clear_fault(msg)
+        a.fault = p.ErrorKind.NONE
+        self.plant.q_target[j] = self.plant.q[j]
+        self._emit(p.ack(a.address, msg.command))
 
     def _feedforward(self, j: int, target: float) -> None:
         # the stream's speed from the last two commands; it lapses 1.5 intervals after this one, so
@@ -513,7 +603,7 @@ class FakeArm:
 def make_fake_arm_model(config: FakeArmConfig, spec=None):
     """The fake arm's own ArmModel: the URDF spec with inertia tensors consistent with the declared masses
     (``config.urdf_tensor_masses``), then link masses times ``config.mass_scales``."""
-    from .model import ArmModel, load_urdf_spec
+    from jaco_teach.robot.model import ArmModel, load_urdf_spec
 
     spec = spec if spec is not None else load_urdf_spec()
     return ArmModel(spec.inertia_for_masses(list(config.urdf_tensor_masses)).scaled_masses(list(config.mass_scales)))
@@ -523,7 +613,7 @@ def make_fake_arm(link: Link, config: FakeArmConfig, *, driver_model=None, clock
     # ``clock``: the wall-clock source of the threaded mode; lockstep runs call ``attach(sim_clock)``.
     """A :class:`FakeArm` with its own scaled-mass model and the URDF's limits (from ``driver_model``
     or the default ArmModel)."""
-    from .model import ArmModel
+    from jaco_teach.robot.model import ArmModel
 
     limits = driver_model if driver_model is not None else ArmModel.default()
     return FakeArm(link, config, make_fake_arm_model(config), lower=limits.lower, upper=limits.upper,

@@ -1,7 +1,7 @@
 """ROS entry points of the participant window and the experimenter panel.
 
 Both are clients of the teach node: its services and its latched ``state`` topic under ``~ns``
-(default ``/teach``), through :class:`jaco_teach.study.ros_client.RosTeachClient`. This module only
+(default ``/teach``), through :class:`jaco_teach.ros.teach_client.RosTeachClient`. This module only
 reads parameters, starts rospy and hands the client to the ROS-free GUI (``jaco_teach.gui.app``).
 
 Parameters (private):
@@ -26,7 +26,7 @@ def _param(name: str, default: Any) -> Any:
 
 
 def _client():
-    from jaco_teach.study.ros_client import RosTeachClient
+    from jaco_teach.ros.teach_client import RosTeachClient
     return RosTeachClient(str(_param("ns", "/teach")), timeout=float(_param("timeout", 10.0)))
 
 
@@ -63,7 +63,7 @@ def main_participant(argv: Optional[list] = None) -> int:
     try:
         lang, group = _lang(), _group()
         client = _client()
-        from jaco_teach.nodes.lab_link import start_heartbeat
+        from jaco_teach.ros.lab_link import start_heartbeat
         start_heartbeat(client.ns, "participant")     # the teach node pauses when it stops
         return run_participant(client, group, lang, should_quit=rospy.is_shutdown,
                                state_timeout=float(_param("state_timeout", 30.0)), screen=_screen(),
@@ -81,7 +81,7 @@ def main_experimenter(argv: Optional[list] = None) -> int:
     from jaco_teach.gui.app import run_experimenter
     try:
         client = _client()
-        from jaco_teach.nodes.lab_link import start_heartbeat
+        from jaco_teach.ros.lab_link import start_heartbeat
         start_heartbeat(client.ns, "experimenter")
         return run_experimenter(client, _lang(), should_quit=rospy.is_shutdown, screen=_screen(),
                                 fullscreen=_fullscreen())

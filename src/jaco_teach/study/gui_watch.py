@@ -17,56 +17,19 @@ since a network outage happens in wall time even when the session runs on a simu
 from __future__ import annotations
 
 import threading
-from dataclasses import dataclass
-from typing import Any, Callable, Dict, Mapping, Optional, Sequence, Tuple
-
-from jaco_teach.config import ConfigError, load_config, reject_unknown, require_number
+from typing import Callable, Dict, Optional, Tuple
 
 from .interface import Phase, Reply
+from .lab_settings import HeartbeatSettings, load_lab_settings
 
-ROLES = ("participant", "experimenter")
 ACTIVE = (Phase.PROPOSING, Phase.EXECUTING_1, Phase.EXECUTING_2, Phase.AWAITING_FEEDBACK, Phase.UPDATING)
 """Phases the watch pauses. Idle, paused and finished sessions are left alone, and so is a kinesthetic
 demonstration: a person holds the arm then, and only the experimenter ends it."""
 
 
-@dataclass(frozen=True)
-class HeartbeatSettings:
-    """The ``heartbeat`` section of config/lab_network.yaml (units in the file)."""
-
-    rate: float = 5.0                 # [Hz]
-    timeout: float = 2.0              # [s]
-    poll_period: float = 0.1          # [s]
-    watch_roles: Tuple[str, ...] = ("participant",)
-    resume_on_return: bool = True
-
-
-def heartbeat_settings_from_dict(d: Mapping[str, Any], where: str = "config/lab_network.yaml") -> HeartbeatSettings:
-    """Validate the file's mapping (other sections are read by their own readers)."""
-    h = d.get("heartbeat", {}) or {}
-    w = f"{where}: heartbeat"
-    if not isinstance(h, dict):
-        raise ConfigError(f"{w} must be a mapping")
-    reject_unknown(h, ("rate", "timeout", "poll_period", "watch_roles", "resume_on_return"), where=w)
-    rate = require_number(h, "rate", where=w, lo=0.5, hi=100.0, default=5.0)
-    timeout = require_number(h, "timeout", where=w, lo=0.1, hi=600.0, default=2.0)
-    if timeout * rate < 2.0:
-        raise ConfigError(f"{w}: 'timeout' = {timeout} s is less than two heartbeats at {rate} Hz; one late "
-                          f"heartbeat would pause the session (make it at least {2.0 / rate:.2f} s)")
-    poll = require_number(h, "poll_period", where=w, lo=0.01, hi=timeout, default=min(0.1, timeout))
-    roles = h.get("watch_roles", ["participant"])
-    if not isinstance(roles, (list, tuple)) or not all(r in ROLES for r in roles):
-        raise ConfigError(f"{w}: 'watch_roles' must be a list of {list(ROLES)}, got {roles!r}")
-    resume = h.get("resume_on_return", True)
-    if not isinstance(resume, bool):
-        raise ConfigError(f"{w}: 'resume_on_return' must be true or false, got {resume!r}")
-    return HeartbeatSettings(rate=rate, timeout=timeout, poll_period=poll, watch_roles=tuple(roles),
-                             resume_on_return=resume)
-
-
 def load_heartbeat_settings(path: Optional[str] = None) -> HeartbeatSettings:
-    """config/lab_network.yaml (or ``path``), the heartbeat section, validated."""
-    return heartbeat_settings_from_dict(load_config("lab_network", path), where=path or "config/lab_network.yaml")
+    """The ``heartbeat`` section of config/lab_network.yaml (or ``path``), validated."""
+    return load_lab_settings(path).heartbeat
 
 
 class GuiWatch:

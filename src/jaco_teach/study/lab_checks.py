@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from typing import Callable, Iterable, List, Mapping, Optional, Sequence, Tuple
 from urllib.parse import urlparse
 
-from jaco_teach.config import ConfigError, load_config, reject_unknown, require_number
+from .lab_settings import LabCheckSettings, load_lab_settings
 
 
 @dataclass(frozen=True)
@@ -28,31 +28,9 @@ class Finding:
         return f"[ok]   {self.what}" if self.ok else f"[FAIL] {self.what}\n       fix: {self.fix}"
 
 
-@dataclass(frozen=True)
-class LabCheckSettings:
-    """The ``lab_check`` section of config/lab_network.yaml (units in the file)."""
-
-    max_clock_offset_ms: float = 10.0
-    clock_samples: int = 9
-    connect_timeout: float = 2.0
-
-
-def lab_check_settings_from_dict(d: Mapping, where: str = "config/lab_network.yaml") -> LabCheckSettings:
-    s = d.get("lab_check", {}) or {}
-    w = f"{where}: lab_check"
-    if not isinstance(s, dict):
-        raise ConfigError(f"{w} must be a mapping")
-    reject_unknown(s, ("max_clock_offset_ms", "clock_samples", "connect_timeout"), where=w)
-    return LabCheckSettings(
-        max_clock_offset_ms=require_number(s, "max_clock_offset_ms", where=w, lo=0, lo_open=True, hi=10000,
-                                           default=10.0),
-        clock_samples=int(require_number(s, "clock_samples", where=w, lo=1, hi=1000, integer=True, default=9)),
-        connect_timeout=require_number(s, "connect_timeout", where=w, lo=0, lo_open=True, hi=60, default=2.0))
-
-
 def load_lab_check_settings(path: Optional[str] = None) -> LabCheckSettings:
-    """config/lab_network.yaml (or ``path``), the lab_check section, validated."""
-    return lab_check_settings_from_dict(load_config("lab_network", path), where=path or "config/lab_network.yaml")
+    """The ``lab_check`` section of config/lab_network.yaml (or ``path``), validated."""
+    return load_lab_settings(path).lab_check
 
 
 def _is_ip(text: str) -> bool:

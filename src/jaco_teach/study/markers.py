@@ -4,7 +4,7 @@ turns each :class:`MarkerSpec` into a ``visualization_msgs/Marker``.
 
 Frame: every marker is in the arm's base frame ``j2n6s300_link_base`` (metres), the frame of
 config/task.yaml and of robot_state_publisher's TF tree. Club-head paths are the forward kinematics
-(``kinova.model.ArmModel.point_batch``) of the pair's mean trajectories at speed 1 (a speed factor
+(``robot.model.ArmModel.point_batch``) of the pair's mean trajectories at speed 1 (a speed factor
 retimes a movement without changing its path), at the club head point of config/task.yaml.
 
 Colours: movement 1 blue, movement 2 orange (Okabe-Ito, told apart with every common colour-vision
@@ -70,7 +70,7 @@ def _words(lang: str) -> Dict[str, str]:
 
 def club_head_path(weights: np.ndarray, model, arm, club_head: Sequence[float], max_points: int = 200) -> np.ndarray:
     """Club-head positions (M, 3) m in the base frame along the mean trajectory of ProMP ``weights``
-    (D*K,) of ``model`` (learning.promp.MovementModel), by the FK of ``arm`` (kinova.model.ArmModel) at
+    (D*K,) of ``model`` (learning.promp.MovementModel), by the FK of ``arm`` (robot.model.ArmModel) at
     ``club_head`` (3,) m in the end-effector frame; evenly subsampled to at most ``max_points``."""
     w = np.asarray(weights, float).reshape(-1)
     if w.size != model.n_weights or not np.isfinite(w).all():

@@ -13,7 +13,7 @@ from jaco_teach.study.idempotency import RequestIds  # noqa: E402
 from jaco_teach.study.interface import Group, Phase  # noqa: E402
 from jaco_teach.study.journal import Journal  # noqa: E402
 from jaco_teach.study.ports import KinematicArm  # noqa: E402
-from jaco_teach.study.ros_client import SERVICES, RosTeachClient  # noqa: E402
+from jaco_teach.ros.teach_client import SERVICES, RosTeachClient  # noqa: E402
 from jaco_teach.study.session import Session, SessionConfig  # noqa: E402
 
 

@@ -10,8 +10,8 @@ import math
 import threading
 from typing import Any, Callable, Optional, Sequence
 
-from .idempotency import RequestIds, call_with_retries
-from .interface import (CONTROL_NAMES, Controls, Group, Outcome, Phase, Reply, SessionState, TeachClient,
+from jaco_teach.study.idempotency import RequestIds, call_with_retries
+from jaco_teach.study.interface import (CONTROL_NAMES, Controls, Group, Outcome, Phase, Reply, SessionState, TeachClient,
                         _Subscribers)
 
 SERVICES = {
