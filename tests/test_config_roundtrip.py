@@ -21,7 +21,9 @@ from jaco_teach.config import config_dir, package_path
 FIXTURE = Path(__file__).resolve().parent / "fixtures" / "config" / "loaded_values.json"
 
 SHIPPED = {"driver.yaml", "fake_arm.yaml", "gui.yaml", "learner.yaml", "learner_paper.yaml", "sdk_link.yaml",
-           "study.yaml", "task.yaml", "worlds.yaml"}
+           "study.yaml", "task.yaml", "worlds.yaml", "lab_network.yaml"}
+# lab_network.yaml (issue 18) came after the one-reader refactoring: it has no pre-refactoring picture in the
+# fixture; its keys are held to the file by test_every_declared_key_is_written_in_its_shipped_file.
 
 
 def tagged(v):
@@ -94,6 +96,7 @@ def test_every_declared_key_is_written_in_its_shipped_file():
     from jaco_teach.kinova.sdk.settings import SdkLinkConfig
     from jaco_teach.kinova.settings import DriverConfig, FakeArmConfig
     from jaco_teach.learning.settings import LearnerConfig
+    from jaco_teach.study.lab_settings import LabNetworkSettings
     from jaco_teach.study.settings import StudySettings
     from jaco_teach.task.settings import TaskConfig
 
@@ -106,7 +109,7 @@ def test_every_declared_key_is_written_in_its_shipped_file():
 
     for cls, name in ((DriverConfig, "driver"), (FakeArmConfig, "fake_arm"), (SdkLinkConfig, "sdk_link"),
                       (LearnerConfig, "learner"), (StudySettings, "study"), (TaskConfig, "task"),
-                      (GuiSettings, "gui")):
+                      (GuiSettings, "gui"), (LabNetworkSettings, "lab_network")):
         keys = declared_keys(cls)
         assert len(keys) == len(set(keys)) and keys, name
         data = read_yaml(config_dir() / f"{name}.yaml")
