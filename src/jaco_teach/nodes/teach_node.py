@@ -4,7 +4,10 @@ Services (in the node's private namespace, /teach when the node is named ``teach
 submit_feedback, replay, set_exploration, set_speed, mark_hit, record_control, start_demonstration,
 stop_demonstration, load_fallback, start_session, pause_session, stop_session, emergency_stop.
 Topics: ~state (jaco_teach/SessionState, latched, on every change), ~outcome
-(jaco_teach/MovementOutcome, every judged execution).
+(jaco_teach/MovementOutcome, every judged execution); in: ~gui_heartbeat (jaco_teach/GuiHeartbeat: a
+watched GUI silent for config/lab_network.yaml heartbeat.timeout pauses the session, its return resumes
+it). Service ~wall_time (jaco_teach/WallTime) for scripts/lab_check's clock offset. Every command
+service takes a request_id: a retry with the same id is answered, not applied again.
 
 Parameters (defaults from config/study.yaml): ~participant (required), ~group (1|2), ~lang (de|en),
 ~n_trials, ~seed (-1 = from the participant id), ~journal_dir, ~arm (sim|driver|kinematic),
@@ -112,25 +115,34 @@ class TeachNode:
         self.session = session
         self.export_on_finish = export_on_finish
         self._exported = False
+        self.before_command: Callable[[str], None] = lambda name: None   # the GUI watch hears of a person's command
         self.state_pub = rospy.Publisher("~state", StateMsg, queue_size=50, latch=True)
         self.outcome_pub = rospy.Publisher("~outcome", MovementOutcome, queue_size=50)
         s = session
         self._services = [
             self._serve("submit_feedback", srv.SubmitFeedback,
                         lambda r: s.submit_feedback(r.preference, _flags(r.guidance), _flags(r.correction),
-                                                    _flags(r.save_fallback), r.pair_id)),
-            self._serve("replay", srv.Replay, lambda r: s.replay(r.movement, r.pair_id)),
-            self._serve("set_exploration", srv.SetExploration, lambda r: s.set_exploration(r.level)),
-            self._serve("set_speed", srv.SetSpeed, lambda r: s.set_speed(r.factor),
+                                                    _flags(r.save_fallback), r.pair_id, request_id=r.request_id)),
+            self._serve("replay", srv.Replay, lambda r: s.replay(r.movement, r.pair_id, request_id=r.request_id)),
+            self._serve("set_exploration", srv.SetExploration,
+                        lambda r: s.set_exploration(r.level, request_id=r.request_id)),
+            self._serve("set_speed", srv.SetSpeed, lambda r: s.set_speed(r.factor, request_id=r.request_id),
                         extra=lambda resp: setattr(resp, "applied", s.state().speed)),
-            self._serve("mark_hit", srv.MarkHit, lambda r: s.mark_hit(r.movement, r.hit, r.trial)),
-            self._serve("record_control", srv.RecordControl, lambda r: s.record_control(r.name, _json(r.value))),
+            self._serve("mark_hit", srv.MarkHit,
+                        lambda r: s.mark_hit(r.movement, r.hit, r.trial, request_id=r.request_id)),
+            self._serve("record_control", srv.RecordControl,
+                        lambda r: s.record_control(r.name, _json(r.value), request_id=r.request_id)),
         ]
         for name in ("start_demonstration", "stop_demonstration", "load_fallback", "start_session",
                      "pause_session", "stop_session", "emergency_stop"):
-            self._services.append(self._serve(name, srv.TeachCommand, lambda r, n=name: getattr(s, n)()))
+            self._services.append(self._serve(name, srv.TeachCommand,
+                                              lambda r, n=name: self._command(n, r.request_id)))
         session.subscribe(self._on_state)
         session.subscribe_outcomes(self._on_outcome)
+
+    def _command(self, name: str, request_id: str) -> Reply:
+        self.before_command(name)
+        return getattr(self.session, name)(request_id=request_id)
 
     def _serve(self, name: str, srv_type: Any, handler: Callable[[Any], Reply],
                extra: Callable[[Any], None] | None = None) -> rospy.Service:
@@ -194,6 +206,9 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     session = parts.session
     node = TeachNode(session, parts.params.export_on_finish)
+    from jaco_teach.ros.lab_link import TeachLink
+    link = TeachLink(session)          # GUI heartbeat watch, wall-time service (docs/lab_network.md)
+    node.before_command = link.person_acted
     st = session.state()
     rospy.loginfo(f"teach: participant {st.participant}, group {int(st.group)}, journal {st.journal_path}"
                   + (f"; {st.last_message}" if st.resumed else ""))
@@ -206,6 +221,7 @@ def main(argv: list[str] | None = None) -> int:
                 rospy.logwarn(f"teach: stopping the arm on shutdown: {exc}")
     rospy.on_shutdown(stop_arm)
     rospy.spin()
+    link.close()
     parts.close()
     del node
     return 0
