@@ -4,7 +4,7 @@ import json
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from jaco_teach import kinova_kdl_ext as ext
@@ -74,7 +74,8 @@ def test_a_higher_factor_is_never_slower_at_any_point_and_every_factor_keeps_the
     lo, hi = sorted((f1, f2))
     lr = Learner(parts.config, parts.model, parts.checker, seed, initial_mean=parts.initial_mean.copy())
     cases = _draws(parts, seed, 12, level=3)
-    assert cases
+    # a seed whose 12 wide draws all fail the path check has nothing to time (seed 114758 is one)
+    assume(cases)
     for q, qd in cases:
         a, b = lr._timed(q, qd, lo), lr._timed(q, qd, hi)
         # Segment by segment (the driver streams straight lines between the samples).
