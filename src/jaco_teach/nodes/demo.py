@@ -18,7 +18,6 @@ of the simulated participant; ``--help`` for the rest).
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import signal
 import socket
@@ -26,9 +25,10 @@ import subprocess
 import sys
 import time
 from pathlib import Path
-from typing import List, Optional, Sequence
+from typing import Optional, Sequence
 
-import numpy as np
+# The participant's loop is the study layer's (ROS-free); to_putt stays importable from here.
+from jaco_teach.study.sim_participant import to_putt  # noqa: F401
 
 
 ARMS = {"sim": "fake arm + driver in the teach node (in-process CAN bus, real protocol bytes)",
@@ -45,18 +45,6 @@ def free_port() -> int:
 def _default_out() -> Path:
     root = Path(os.environ.get("JACO_TEACH_ROOT") or Path.cwd())
     return root / ".build" / "demo" / time.strftime("run-%Y%m%d-%H%M%S")
-
-
-def to_putt(outcome, task):
-    """interface.Outcome as the simulated participant's PuttOutcome (what they see of the ball)."""
-    from jaco_teach.task.minigolf import PuttOutcome
-    hole = np.asarray(task.hole, float)
-    rest = np.asarray(outcome.rest if outcome.rest is not None else task.ball, float)
-    rd = float(np.hypot(*(rest - hole)))
-    contact = outcome.contact if outcome.contact is not None else True
-    closest = float(outcome.distance) if outcome.distance is not None else rd
-    return PuttOutcome(bool(contact), None, (0.0, 0.0), bool(outcome.hit), closest,
-                       (float(rest[0]), float(rest[1])), rd, False, None)
 
 
 class Stack:
@@ -105,150 +93,16 @@ class Stack:
         self._log.close()
 
 
-def _fmt_dist(o) -> str:
-    if o is None or o.distance is None:
-        return "  -  "
-    return f"{o.distance:.3f}"
-
-
-class _Restarted(Exception):
-    """The teach node went away mid-trial (killed, restarted) and came back resumed from its journal."""
-
-
-def _transport_failure(reply) -> bool:
-    # RosTeachClient's words for a call that never reached a live node or lost its answer
-    return (not reply.ok) and ("not reachable" in reply.message or "failed:" in reply.message)
-
-
 def run_participant(client, n_trials: int, seed: int, trial_timeout: float, out=print) -> dict:
-    """Play the simulated Group 2 participant through ``client`` (a TeachClient with wait_for).
-
-    A teach node that dies and comes back (resumed from its journal) is handled as the lab would: the
-    experimenter resumes, and the participant answers the trial again with the answer already given, so
-    the learner sees the same feedback as in an uninterrupted run (scripts/kill_restart_check)."""
-    from jaco_teach.study.interface import Phase
+    """Play the simulated Group 2 participant (seed ``seed``, config/task.yaml) through ``client`` (a
+    TeachClient with wait_for): :func:`jaco_teach.study.sim_participant.play_session`, which says what
+    it returns and how a restarted teach node is handled (scripts/kill_restart_check)."""
+    from jaco_teach.study.sim_participant import play_session
     from jaco_teach.task.participants import SimulatedParticipant, participant_params
     from jaco_teach.task.settings import load_task_config
     task = load_task_config()
     person = SimulatedParticipant(2, seed, task, participant_params(task.participants))
-    usage = {k: 0 for k in ("guidance", "correction", "save_fallback", "load_fallback", "speed",
-                            "exploration", "demonstration_skipped", "arm_resumes", "refused", "restarts")}
-    hits_m: List[bool] = []
-    rows = []
-    answers: dict = {}    # trial -> (answer, outcomes seen): given once, reused after a restart
-
-    def checked(reply):
-        if _transport_failure(reply):
-            raise _Restarted(reply.message)
-        return reply
-
-    def await_trial(k: int, any_later: bool = False):
-        failures = 0
-        for _ in range(8):
-            st = client.wait_for(lambda st: (st.phase == Phase.AWAITING_FEEDBACK
-                                             and (st.trial == k or (any_later and st.trial > k)))
-                                 or st.phase in (Phase.PAUSED, Phase.FINISHED), trial_timeout)
-            if st.phase == Phase.AWAITING_FEEDBACK:
-                return st
-            if st.phase == Phase.FINISHED:
-                if any_later:
-                    return st
-                raise RuntimeError(f"session finished early, at trial {st.trial}: {st.last_message}")
-            # A paused session (an arm failure, or a teach node resumed from its journal): resume as the
-            # experimenter would, once the session says the arm is back (or gave up waiting for it)
-            out(f"            {st.last_error or st.last_message or 'paused'}; resuming once the arm is back")
-            st = client.wait_for(lambda s: not s.waiting_for_arm, trial_timeout)
-            usage["arm_resumes"] += 1
-            failures += 1
-            if failures >= 2 and st.speed - 0.2 >= st.speed_min and not st.resumed:
-                # The experimenter's rule: a pair the arm failed twice is shown slower (the fake arm,
-                # like the real one, cannot follow every swing the velocity check lets through).
-                r = client.set_speed(round(st.speed - 0.2, 6))
-                out(f"            experimenter: speed {st.speed - 0.2:.2f} ({'ok' if r.ok else r.message})")
-            r = client.start_session()
-            if not r.ok and not _transport_failure(r):
-                raise RuntimeError(f"cannot resume: {r.message}")
-            client.wait_for(lambda s: s.phase != Phase.PAUSED, trial_timeout)
-        raise RuntimeError(f"trial {k}: the arm failed repeatedly")
-
-    def play(k: int, st, load_next: bool) -> bool:
-        """One trial from its pair awaiting feedback; returns whether the next trial loads the fallback."""
-        used: List[str] = []
-        if load_next:
-            r = checked(client.load_fallback())
-            if r.ok:
-                usage["load_fallback"] += 1
-                used.append("load_fallback")
-                client.wait_for(lambda s, pid=st.pair_id: s.pair_id != pid or s.phase != Phase.AWAITING_FEEDBACK,
-                                trial_timeout)
-                st = await_trial(k)
-            else:
-                usage["refused"] += 1
-        if k not in answers:
-            outs = [to_putt(o, task) if o is not None else None for o in st.outcomes]
-            if any(o is None for o in outs):
-                raise RuntimeError(f"trial {k}: the judge gave no outcome: {st.outcomes}")
-            answers[k] = (person.answer((outs[0], outs[1]), k, st.n_fallbacks > 0)[0], st.outcomes)
-        ans, seen = answers[k]
-        if ans.speed is not None and abs(ans.speed - st.speed) > 1e-9:
-            r = checked(client.set_speed(ans.speed))
-            usage["speed" if r.ok else "refused"] += 1
-            used.append(f"speed {ans.speed:.1f}")
-        if ans.exploration is not None:
-            r = checked(client.set_exploration(ans.exploration))
-            usage["exploration" if r.ok else "refused"] += 1
-            used.append(f"exploration {ans.exploration}")
-        for name, flags in (("guidance", ans.guidance), ("correction", ans.correction),
-                            ("save_fallback", ans.save_fallback)):
-            if any(flags):
-                usage[name] += sum(flags)
-                used.append(f"{name} " + "+".join(str(i + 1) for i in range(2) if flags[i]))
-        if ans.demonstrate_best:
-            usage["demonstration_skipped"] += 1
-            used.append("(demonstration skipped: needs a hand on the arm)")
-        r = checked(client.submit_feedback(ans.preference, ans.guidance, ans.correction, ans.save_fallback))
-        if not r.ok:
-            latest = client.wait_for(lambda s: True, trial_timeout)
-            if latest.phase == Phase.PAUSED:
-                raise _Restarted(r.message)   # the node came back paused between our look and our call
-            raise RuntimeError(f"trial {k}: feedback refused: {r.message}")
-        record(k, ans, seen, st.speed, used)
-        return bool(ans.load_fallback)
-
-    def record(k, ans, seen, speed, used) -> None:
-        o1, o2 = seen
-        hits_m.extend([o1.hit, o2.hit])
-        hit = "HIT " + "+".join(str(i + 1) for i, o in enumerate((o1, o2)) if o.hit) if (o1.hit or o2.hit) else "miss"
-        out(f"trial {k:2d}/{n_trials}  pref {ans.preference:<6s}  {hit:<8s} dist {_fmt_dist(o1)} / {_fmt_dist(o2)} m"
-            f"  speed {speed:.2f}  used: {', '.join(used) if used else '-'}")
-        rows.append({"trial": k, "preference": ans.preference, "hit": o1.hit or o2.hit,
-                     "distance": (o1.distance, o2.distance), "used": used})
-
-    r = client.start_session()
-    if not r.ok:
-        raise RuntimeError(f"start_session refused: {r.message}")
-    load_next = False
-    k = 1
-    while k <= n_trials:
-        try:
-            load_next = play(k, await_trial(k), load_next)
-            k += 1
-        except _Restarted as exc:
-            usage["restarts"] += 1
-            out(f"            teach node restarted ({exc}); resuming trial {k}")
-            st = await_trial(k, any_later=True)
-            if st.trial > k or st.phase == Phase.FINISHED:
-                # our feedback was journaled before the node went away: the trial is done
-                ans, seen = answers[k]
-                record(k, ans, seen, st.speed, ["(answered before the restart)"])
-                load_next = bool(ans.load_fallback)
-                k += 1
-    client.wait_for(lambda st: st.phase == Phase.FINISHED, trial_timeout)
-    first_m = next((i + 1 for i, h in enumerate(hits_m) if h), None)
-    first_t = next((r["trial"] for r in rows if r["hit"]), None)
-    return {"rows": rows, "usage": usage, "hits": int(sum(hits_m)), "trials_with_hit": sum(r["hit"] for r in rows),
-            "first_hit_movement": first_m, "first_hit_trial": first_t,
-            "best_distance": min((d for r in rows for d in r["distance"] if d is not None), default=math.nan)}
+    return play_session(client, person, task, n_trials, trial_timeout, out=out)
 
 
 def _exit_on_signal() -> None:

@@ -64,3 +64,7 @@ class LocalTeachClient(TeachClient):
 
     def state(self) -> Optional[SessionState]:
         return self.session.state()
+
+    def wait_for(self, predicate: Callable[[SessionState], bool], timeout: float) -> SessionState:
+        """Block until ``predicate(state)`` holds (wall s ``timeout``), as the ROS client's wait_for."""
+        return self.session.wait_for(predicate, timeout)
