@@ -26,7 +26,7 @@ def test_group1_on_the_session_gives_the_old_loops_figures(seed):
 
 def test_the_session_journal_of_a_group2_participant_is_read_by_the_analysis(tmp_path):
     rec = run_session_participant(2, 3, 5004, n_trials=6, journal_dir=tmp_path, t0=1.7e9)
-    events = read_events(rec["journal"])
+    events = read_events(tmp_path / "g2_03.jsonl")
     assert events[0]["type"] == "session_started" and events[0]["config"]["simulated"] is True
     assert events[-1]["type"] in ("session_finished", "learner_state")
     ex = [e for e in events if e["type"] == "execution"]
@@ -36,3 +36,39 @@ def test_the_session_journal_of_a_group2_participant_is_read_by_the_analysis(tmp
     assert p.participant == "g2_03" and p.finished and p.feedback_trials == 6
     assert A.first_hit_movement(p) == rec["first_hit_movement"] and A.first_hit_trial(p) == rec["first_hit_trial"]
     assert int(p.hits.sum()) == rec["hits"]
+
+
+MODALITY = {"guidance": "guidance", "correction": "correction", "save_fallback": "fallback_save",
+            "load_fallback": "fallback_load", "speed": "speed", "exploration": "exploration",
+            "demonstration": "demonstration"}
+
+
+def test_the_session_loop_study_records_what_its_journals_say(tmp_path):
+    # simulate_study --loop session: the records (CSV/JSON) and the Session's own journals agree, as
+    # the analysis reads them (hits, first hits, per-trial uses, the settings each pair ran at).
+    n = 8
+    recs = simulate.run_study(1, 3, n_trials=n, seed=3, jobs=2, progress=False, journal_dir=tmp_path / "j",
+                              loop="session")
+    simulate.write_outputs(recs, simulate.summarise(recs, n), tmp_path / "out")
+    data = load_study(tmp_path / "j")
+    by_id = {p.participant: p for p in data.participants}
+    assert set(by_id) == {r["participant"] for r in recs}
+    total = 0
+    for r in recs:
+        p = by_id[r["participant"]]
+        assert p.finished and p.feedback_trials == n
+        assert p.hits.tolist() == [[m["hit"] for m in r["movements"] if m["trial"] == k] for k in range(1, n + 1)]
+        assert A.first_hit_movement(p) == r["first_hit_movement"] and A.first_hit_trial(p) == r["first_hit_trial"]
+        for key, mod in MODALITY.items():
+            per_trial = [t["uses"][key] for t in r["trials"]]
+            assert p.usage[mod].tolist() == per_trial, (r["participant"], key)
+            total += sum(per_trial)
+        assert p.exploration.tolist() == [2] + [t["exploration"] for t in r["trials"][:-1]]
+        assert p.speed.tolist() == pytest.approx([1.0] + [t["speed"] for t in r["trials"][:-1]])
+        assert all(m["perceived"] is not None and m["speed"] > 0 for m in r["movements"])
+    assert total > 0          # Group 2 did use meta-modalities
+
+
+def test_an_unknown_loop_is_refused():
+    with pytest.raises(ValueError, match="loop"):
+        simulate.run_study(1, 1, n_trials=1, loop="ros")

@@ -41,68 +41,143 @@ class SimClockArm(KinematicArm):
             self.clock.advance(float(res.t[-1] - res.t[0]))
         return res
 
+    def stop_demonstration(self) -> Tuple[np.ndarray, np.ndarray]:
+        t, q = super().stop_demonstration()
+        self.clock.advance(float(t[-1] - t[0]) if len(t) else 0.0)   # the participant held the arm so long
+        return t, q
+
+
+class SimHand:
+    """The simulated participant's hand at a :class:`SimClockArm` (study.sim_participant.Hand): the
+    applied speeds are those of the arm's last two movements; a demonstration is the participant's
+    rendering (``person.demonstration``) of the best-perceived movement so far, and it takes its
+    duration on the arm's clock."""
+
+    def __init__(self, arm: "SimClockArm", person: Any, learners: Optional[PartsLearners] = None) -> None:
+        self.arm, self.person, self.learners = arm, person, learners
+        self.best: Optional[Any] = None
+        self.best_score = np.inf
+        self.redraws: list = []      # per answered trial: the redraws of the pair answered
+
+    def applied(self) -> Tuple[float, float]:
+        a, b = self.arm.executed[-2:]
+        return float(a.speed), float(b.speed)
+
+    def seen(self, perceived) -> None:
+        if self.learners is not None:
+            self.redraws.append(self.learners.redraws[-1] if self.learners.redraws else None)
+        for traj, s in zip(self.arm.executed[-2:], perceived):
+            if s.score < self.best_score:
+                self.best_score, self.best = s.score, traj
+
+    def put_recording(self) -> bool:
+        if self.best is None:
+            return False
+        self.arm.demo_recording = self.person.demonstration(self.best.t, self.best.q)
+        return True
+
+
+class _WatchedLearner(RealLearner):
+    """RealLearner that notes each proposed pair's redraws (ProposedPair.redraws) for the record; the
+    note list is shared by its forks."""
+
+    def __init__(self, learner: Any, redraws: list) -> None:
+        super().__init__(learner)
+        self.redraws = redraws
+
+    def propose(self):
+        p = self.learner.propose_pair()
+        self.redraws.append(list(p.redraws))
+        from .ports import Pair
+        return Pair(int(p.pair_id), np.asarray(p.weights, dtype=float), list(p.trajectories))
+
+    def fork(self) -> "_WatchedLearner":
+        return _WatchedLearner(self.learner.copy(), self.redraws)
+
 
 class PartsLearners(LearnerFactory):
     """The real learner from already built parts (task.learner_factory.Parts), as the simulated
-    study builds them once per process."""
+    study builds them once per process. ``redraws``: each proposed pair's redraws, in order."""
 
     def __init__(self, parts: Any) -> None:
         self.parts = parts
+        self.redraws: list = []
 
     def new(self, seed: int) -> RealLearner:
         from jaco_teach.task.learner_factory import make_learner
-        return RealLearner(make_learner(seed, self.parts))
+        return _WatchedLearner(make_learner(seed, self.parts), self.redraws)
 
     def from_json(self, state: str) -> RealLearner:
         from jaco_teach.task.learner_factory import restore_learner
-        return RealLearner(restore_learner(state, self.parts))
+        return _WatchedLearner(restore_learner(state, self.parts), self.redraws)
 
 
 def run_session_participant(group: int, index: int, seed: int, n_trials: int = 40,
-                            journal_dir: Optional[os.PathLike] = None, t0: float = 0.0,
-                            learner_config: Optional[str] = None, world: Optional[str] = None,
-                            timeout: float = 120.0) -> dict:
-    """Participant ``g<group>_<index>`` on a real Session; seeds as study/simulate.py's
-    ``run_participant`` (learner ``seed``, participant ``seed + 1``). ``journal_dir``: where the
-    Session's journal goes (None: a temporary folder, removed after). ``t0``: the simulated clock's
-    start, unix s. ``timeout``: wall s any one wait may take.
+                            journal_dir: Optional[os.PathLike] = None, t0: Optional[float] = None,
+                            all_states: bool = False, learner_config: Optional[str] = None,
+                            world: Optional[str] = None, timeout: float = 120.0) -> dict:
+    """Participant ``g<group>_<index>`` on a real Session; the same seeds, arguments and record as
+    study/simulate.py's ``run_participant`` (learner ``seed``, participant ``seed + 1``).
 
-    Returns the figures in study/simulate.py's record shape: ``first_hit_movement`` (never: 2T+1),
-    ``first_hit_trial`` (never: T+1), ``hits``, ``trials_with_hit``, ``trials`` (trial, preference,
-    hit), ``usage`` (the loop's counts) and the journal's path (None when removed)."""
-    from jaco_teach.study.simulate import parts_for
+    ``journal_dir``: the Session's journal goes there as ``<participant>.jsonl`` (an earlier simulated
+    one is replaced, a real one never: JournalError); None: a temporary folder, removed after. ``t0``:
+    the simulated clock's start, unix s (default now). ``all_states``: a learner snapshot after every
+    feedback (else the Session's own schedule). ``timeout``: wall s any one wait may take.
+
+    The record: ``first_hit_movement`` (never: 2T+1), ``first_hit_trial`` (never: T+1), ``hits``,
+    ``trials_with_hit``, ``usage``, ``movements`` (hit, contact, closest m, rest m, applied speed,
+    perceived m) and ``trials`` (preference, speed and exploration after the answer, redraws, hit,
+    ``uses``); a fallback load or a demonstration counts in the trial it is done in (the one after
+    the answer that decided it), as the analysis of the journal counts it."""
+    import time
+    from jaco_teach.study.simulate import _check_simulated, parts_for
     from jaco_teach.task.participants import SimulatedParticipant, participant_params
     parts = parts_for(learner_config, world)
     person = SimulatedParticipant(group, seed + 1, parts.task, participant_params(parts.task.participants),
                                   (parts.config.speed.min, parts.config.speed.max))
     pid = f"g{group}_{index:02d}"
     tmp = tempfile.TemporaryDirectory(prefix="sim_session_") if journal_dir is None else None
-    jdir = Path(tmp.name if tmp is not None else journal_dir)
-    clock = SimClock(start=float(t0))
-    journal = Journal(journal_path(jdir, pid), clock=clock, fsync=False)
+    path = journal_path(Path(tmp.name if tmp is not None else journal_dir), pid)
+    if path.exists():
+        _check_simulated(path)  # never overwrite a real participant's journal
+        path.unlink()
+    clock = SimClock(start=time.time() if t0 is None else float(t0))
+    journal = Journal(path, clock=clock, fsync=False)   # a simulation cut short is simply run again
     cfg = SessionConfig(participant=pid, group=Group(group), n_trials=n_trials, seed=seed,
                         speed_min=parts.config.speed.min, speed_max=parts.config.speed.max,
                         extra={"simulated": True, "seed": seed, "participant_seed": seed + 1, "world": world,
-                               "participant": dict(person.p), "propensity": dict(person.propensity)})
-    session = Session(cfg, PartsLearners(parts), SimClockArm(clock), journal,
-                      judge=MinigolfJudge(parts.task, parts.arm), clock=clock)
+                               "participant": dict(person.p), "propensity": dict(person.propensity)},
+                        **({"snapshot_every": 1, "snapshot_growth": 0.0} if all_states else {}))
+    arm = SimClockArm(clock)
+    learners = PartsLearners(parts)
+    hand = SimHand(arm, person, learners)
+    session = Session(cfg, learners, arm, journal, judge=MinigolfJudge(parts.task, parts.arm), clock=clock)
     try:
-        res = play_session(LocalTeachClient(session), person, parts.task, n_trials, timeout, out=lambda s: None)
+        res = play_session(LocalTeachClient(session), person, parts.task, n_trials, timeout, out=lambda s: None,
+                           hand=hand)
         session.wait_journal_idle()
     finally:
         session.close()
         if tmp is not None:
             tmp.cleanup()
-    hits_m = [h for r in res["rows"] for h in (_hit(r, 0), _hit(r, 1))]
-    hits_t = [bool(r["hit"]) for r in res["rows"]]
+    rows = res["rows"]
+    movements, trials = [], []
+    for i, r in enumerate(rows):
+        for m in range(2):
+            rest = r["rest"][m] if r["rest"][m] is not None else (float("nan"), float("nan"))
+            movements.append({"trial": r["trial"], "movement": m + 1, "hit": r["hits"][m],
+                              "contact": r["contact"][m], "closest": r["distance"][m], "rest_x": rest[0],
+                              "rest_y": rest[1], "speed": r["applied"][m], "perceived": r["perceived"][m]})
+        trials.append({"trial": r["trial"], "preference": r["preference"], "speed": r["speed_after"],
+                       "exploration": r["exploration_after"], "redraws": hand.redraws[i],
+                       "hit": bool(r["hit"]), "uses": r["uses"]})
+    hits_m = [m["hit"] for m in movements]
+    hits_t = [t["hit"] for t in trials]
+    u = res["usage"]
+    usage = {k: u[k] for k in ("guidance", "correction", "save_fallback", "load_fallback", "speed",
+                               "exploration", "demonstration", "demonstration_refused", "proposal_failed")}
     return {"group": group, "participant": pid, "seed": seed,
             "first_hit_movement": first_hit(hits_m, 2 * n_trials + 1),
             "first_hit_trial": first_hit(hits_t, n_trials + 1),
-            "hits": int(sum(hits_m)), "trials_with_hit": int(sum(hits_t)), "usage": res["usage"],
-            "trials": [{"trial": r["trial"], "preference": r["preference"], "hit": bool(r["hit"])}
-                       for r in res["rows"]],
-            "journal": None if tmp is not None else str(journal.path)}
-
-
-def _hit(row: dict, k: int) -> bool:
-    return bool(row["hits"][k])
+            "hits": int(sum(hits_m)), "trials_with_hit": int(sum(hits_t)),
+            "usage": usage, "movements": movements, "trials": trials}

@@ -212,7 +212,16 @@ def run_participant(group: int, index: int, seed: int, n_trials: int = 40,
             "usage": usage, "movements": movements, "trials": trials}
 
 
+LOOPS = ("own", "session")
+"""How a participant is simulated: ``own``, this module's trial loop (the default); ``session``, the
+real Session through the teach interface (study/sim_session.py; see docs/learner.md for how and why
+its figures differ)."""
+
+
 def _job(args):
+    if args[5] == "session":
+        from .sim_session import run_session_participant
+        return run_session_participant(*args[:4], **args[4])
     return run_participant(*args[:4], **args[4])
 
 
@@ -248,8 +257,9 @@ def clear_journal_dir(journal_dir: os.PathLike) -> Path:
 def run_study(n1: int, n2: int, n_trials: int = 40, seed: int = 0, jobs: Optional[int] = None,
               progress: bool = True, journal_dir: Optional[os.PathLike] = None,
               all_states: bool = False, learner_config: Optional[str] = None,
-              world: Optional[str] = None) -> List[dict]:
+              world: Optional[str] = None, loop: str = "own") -> List[dict]:
     """All participants (Group 1 first), in parallel over ``jobs`` processes (default: all cores).
+    ``loop``: one of :data:`LOOPS`.
 
     ``journal_dir``: also write one journal per participant there (earlier simulated journals in it are
     replaced, see :func:`clear_journal_dir`); every session starts at the run's start time.
@@ -263,11 +273,13 @@ def run_study(n1: int, n2: int, n_trials: int = 40, seed: int = 0, jobs: Optiona
         kw["learner_config"] = learner_config
     if world is not None:
         kw["world"] = world
+    if loop not in LOOPS:
+        raise ValueError(f"loop must be one of {LOOPS}, got {loop!r}")
     parts_for(learner_config, world)
     if journal_dir is not None:
         kw.update({"journal_dir": str(clear_journal_dir(journal_dir)), "t0": time.time(), "all_states": all_states})
-    tasks = [(1, i + 1, seed * 100003 + 1000 + 2 * i, n_trials, kw) for i in range(n1)]
-    tasks += [(2, i + 1, seed * 100003 + 5000 + 2 * i, n_trials, kw) for i in range(n2)]
+    tasks = [(1, i + 1, seed * 100003 + 1000 + 2 * i, n_trials, kw, loop) for i in range(n1)]
+    tasks += [(2, i + 1, seed * 100003 + 5000 + 2 * i, n_trials, kw, loop) for i in range(n2)]
     jobs = max(1, jobs or os.cpu_count() or 1)
     bar = None
     if progress:
@@ -365,7 +377,8 @@ def _report(summary: dict) -> str:
 
 
 def replicate(n1: int, n2: int, n_trials: int, seeds: Sequence[int], jobs: Optional[int] = None,
-              progress: bool = True, learner_config: Optional[str] = None, world: Optional[str] = None) -> dict:
+              progress: bool = True, learner_config: Optional[str] = None, world: Optional[str] = None,
+              loop: str = "own") -> dict:
     """Independent simulated studies of the same size, one per seed (no journals): per study the
     groups' mean first-hit trial and movement, mean hits and the hits test; over the studies the mean,
     SD and range of each, the share of studies whose Group-2 mean first hit is within 10 trials, and
@@ -378,7 +391,7 @@ def replicate(n1: int, n2: int, n_trials: int, seeds: Sequence[int], jobs: Optio
         bar = tqdm(total=len(seeds), desc="studies", unit="study", file=sys.stderr)
     for sd in seeds:
         recs = run_study(n1, n2, n_trials, int(sd), jobs, progress=False, learner_config=learner_config,
-                         world=world)
+                         world=world, loop=loop)
         summ = summarise(recs, n_trials, int(sd), tests=("hits",))
         row = {"seed": int(sd)}
         for g in ("1", "2"):
@@ -454,6 +467,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                          "the issue-16 figures; writes OUT/worlds.json")
     ap.add_argument("--studies-per-world", type=int, default=5)
     ap.add_argument("--world-indices", default=None, metavar="I,J,...", help="with --worlds: only these worlds")
+    ap.add_argument("--loop", choices=LOOPS, default="own",
+                    help="own (default): this module's trial loop; session: every participant on the real Session "
+                         "through the teach interface (kinematic arm, simulated clock), journals written by it")
     ap.add_argument("--replications", type=int, default=1,
                     help="R > 1: run R independent studies (seeds SEED..SEED+R-1, no journals) and report how "
                          "their group figures scatter; writes OUT/replications.json")
@@ -496,7 +512,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return 0
     if a.replications > 1:
         rep = replicate(a.n1, a.n2, a.trials, range(a.seed, a.seed + a.replications), a.jobs or None,
-                        progress=not a.no_progress, learner_config=lcfg, world=a.world)
+                        progress=not a.no_progress, learner_config=lcfg, world=a.world, loop=a.loop)
+        rep["loop"] = a.loop
         rep["learner_config"] = lcfg or "config/learner.yaml"
         rep["world"] = a.world
         rep["wall_time_s"] = round(time.monotonic() - t0, 2)
@@ -509,13 +526,15 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     jdir = None if a.no_journals else (a.journal_dir or a.out / "journals")
     try:
         recs = run_study(a.n1, a.n2, a.trials, a.seed, a.jobs or None, progress=not a.no_progress,
-                         journal_dir=jdir, all_states=a.all_states, learner_config=lcfg, world=a.world)
+                         journal_dir=jdir, all_states=a.all_states, learner_config=lcfg, world=a.world,
+                         loop=a.loop)
     except JournalError as exc:
         print(f"simulate_study: {exc}", file=sys.stderr)
         return 2
     summary = summarise(recs, a.trials, a.seed)
     summary["learner_config"] = lcfg or "config/learner.yaml"
     summary["world"] = a.world
+    summary["loop"] = a.loop
     summary["wall_time_s"] = round(time.monotonic() - t0, 2)
     write_outputs(recs, summary, a.out)
     print(_report(summary))
