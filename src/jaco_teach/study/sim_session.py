@@ -1,11 +1,11 @@
 """One simulated participant's session on the real Session: the kinematic arm on a simulated clock,
 the minigolf judge, the real learner, driven through the teach interface by the one participant loop
-(study/sim_participant.py), writing the Session's own journal.
+(study/sim_participant.py), writing the Session's own journal (``simulate_study --loop session``).
 
-Not yet the simulated study's default path (study/simulate.py keeps its own loop): the Session's
-phase rules order the learner's calls differently from that loop (exploration and speed are set
-while the pair awaits feedback, before the feedback; a fallback replaces the pair shown), so the
-figures differ on the same seeds. See /work/notes/issue-14-session.md.
+Not the simulated study's default (study/simulate.py keeps its own loop): the Session orders the
+learner's calls as the lab does (speed and exploration are set while the pair awaits feedback, before
+the feedback; a demonstration or a fallback load replaces the pair shown), so the figures differ on
+the same seeds; docs/learner.md, "The simulated study on the real Session", says how and why.
 """
 from __future__ import annotations
 
