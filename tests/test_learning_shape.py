@@ -163,3 +163,43 @@ def test_a_damaged_shape_is_refused_by_name(parts, damage, words):
     s = json.dumps(d)
     with pytest.raises(StateError, match=words):
         Learner.from_json(s, parts.model, parts.checker)
+
+
+def test_the_shape_update_uses_the_scale_the_pair_was_drawn_at(parts):
+    """A participant who moves the exploration slider while a pair awaits feedback changes the next
+    draws, not how this pair's step is read: the step is normalised by the scale it was drawn at
+    (shape.advance_path). Found by running the simulated study on the real Session (issue 14)."""
+    a, b = _learner(parts, 21), _learner(parts, 21)
+    for pref in (Preference.FIRST, Preference.SECOND, Preference.FIRST):
+        pa, pb = a.propose_pair(), b.propose_pair()
+        np.testing.assert_array_equal(pa.weights, pb.weights)
+        b.set_exploration(4 if b.exploration != 4 else 0)  # moved before the feedback
+        b.set_exploration(a.exploration)                  # and back: the draws stay the same
+        b.set_exploration(0)
+        a.give_feedback(pa.pair_id, Feedback(pref))
+        b.give_feedback(pb.pair_id, Feedback(pref))
+        np.testing.assert_array_equal(a.mean, b.mean)
+        np.testing.assert_array_equal(a.shape, b.shape)
+        b.set_exploration(a.exploration)
+
+
+def test_a_pending_pair_keeps_its_scale_through_a_restart(parts):
+    lr = _learner(parts, 22)
+    p = lr.propose_pair()
+    lr.set_exploration(0)
+    back = Learner.from_json(lr.to_json(), parts.model, parts.checker)
+    lr.give_feedback(p.pair_id, Feedback(Preference.FIRST))
+    back.give_feedback(p.pair_id, Feedback(Preference.FIRST))
+    assert back.to_json() == lr.to_json()
+    d = json.loads(lr.to_json())
+    d2 = json.loads(Learner.from_json(lr.to_json(), parts.model, parts.checker).to_json())
+    assert d == d2
+
+
+def test_a_bad_pending_scale_is_refused(parts):
+    lr = _learner(parts, 23)
+    lr.propose_pair()
+    d = json.loads(lr.to_json())
+    d["pending"]["scale"] = -1.0
+    with pytest.raises(StateError, match="pending.scale"):
+        Learner.from_json(json.dumps(d), parts.model, parts.checker)

@@ -89,6 +89,9 @@ class _Pending:
     rejections: Tuple[str, ...]
     from_mean: Tuple[bool, bool]
     save: List[bool] = field(default_factory=lambda: [False, False])
+    # levels[level] * cov_scale the pair was drawn at: its step is normalised by it (shape.advance_path),
+    # whatever level the participant picks while the pair awaits feedback. None: a state written before.
+    scale: Optional[float] = None
 
 
 def _is_int(v: Any) -> bool:
@@ -334,7 +337,7 @@ class Learner:
         else:
             weights, trajs = self._pair_by_movement(chol, redraws, reasons, from_mean, rng_state)
         self._pending = _Pending(self.next_pair_id, weights, (redraws[0], redraws[1]), tuple(reasons),
-                                 (from_mean[0], from_mean[1]))
+                                 (from_mean[0], from_mean[1]), scale=self.exploration_scale())
         self.next_pair_id += 1
         return ProposedPair(self._pending.pair_id, weights.copy(), list(trajs), tuple(redraws),
                             tuple(reasons), tuple(from_mean))
@@ -383,7 +386,8 @@ class Learner:
         ex = self.cfg.exploration
         if ex.shape_rate > 0:
             base = self._sigma0 if self.shape is None else self.shape
-            new_shape, new_path = shape.shape_update(base, self.path, mean - self.mean, self.exploration_scale(),
+            drawn_at = p.scale if p.scale is not None else self.exploration_scale()
+            new_shape, new_path = shape.shape_update(base, self.path, mean - self.mean, drawn_at,
                                                      ex.shape_rate, ex.path_rate, self._sigma0, ex.shape_floor)
             try:
                 new_chol = np.linalg.cholesky(new_shape)
@@ -508,7 +512,8 @@ class Learner:
             "n_updates": self.n_updates, "next_pair_id": self.next_pair_id,
             "pending": None if p is None else {
                 "pair_id": p.pair_id, "weights": p.weights.tolist(), "redraws": list(p.redraws),
-                "rejections": list(p.rejections), "from_mean": list(p.from_mean), "save": list(p.save)},
+                "rejections": list(p.rejections), "from_mean": list(p.from_mean), "save": list(p.save),
+                **({} if p.scale is None else {"scale": p.scale})},
             "rng": self.rng.bit_generator.state,
         }
         return d

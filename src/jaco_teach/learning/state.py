@@ -151,7 +151,10 @@ def decode_state(cls, s: str, model, checker):
         try:
             obj._pending = _Pending(int(p["pair_id"]), _array(p["weights"], (2, n), "pending.weights"),
                                     tuple(int(x) for x in p["redraws"]), tuple(str(x) for x in p["rejections"]),
-                                    tuple(bool(x) for x in p["from_mean"]), [bool(x) for x in p["save"]])
+                                    tuple(bool(x) for x in p["from_mean"]), [bool(x) for x in p["save"]],
+                                    scale=None if p.get("scale") is None else float(p["scale"]))
+            if obj._pending.scale is not None and not (math.isfinite(obj._pending.scale) and obj._pending.scale > 0):
+                raise StateError("learner state: pending.scale must be a positive number")
         except (KeyError, TypeError, ValueError) as exc:
             if isinstance(exc, StateError):
                 raise
