@@ -24,13 +24,14 @@ def test_defaults_come_from_config_study_yaml(tmp_path):
 
 
 @pytest.mark.parametrize("name,value,pattern", [
-    ("lang", "fr", "~lang must be de or en"),
-    ("n_trials", 0, "~n_trials must be at least 1"),
-    ("arm", "gazebo", "~arm must be sim, driver or kinematic"),
-    ("arm", "can", "the real arm is ~arm: driver"),
-    ("judge", "human", "~judge must be sim or none"),
+    ("lang", "fr", r"~lang.*got 'fr'; expected 'de' or 'en'"),
+    ("n_trials", 0, r"~n_trials.*got 0; expected a whole number in 1\.\.10000"),
+    ("arm", "gazebo", r"~arm.*got 'gazebo'; expected 'sim', 'driver' or 'kinematic'"),
+    ("arm", "can", r"~arm.*got 'can'; expected 'sim', 'driver' or 'kinematic'"),
+    ("judge", "human", r"~judge.*got 'human'; expected 'sim' or 'none'"),
     ("learner", "clever", "~learner must be real or fake"),
-    ("submit_waits_for_marks", "sometimes", "auto, true or false"),
+    ("submit_waits_for_marks", "sometimes", r"~submit_waits_for_marks.*expected 'auto', 'true' or 'false'"),
+    ("driver_timeout", 0.0, r"~driver_timeout.*got 0\.0"),
 ])
 def test_a_bad_parameter_is_named(tmp_path, name, value, pattern):
     with pytest.raises(ValueError, match=pattern):

@@ -13,7 +13,7 @@ from jaco_teach.clock import SimClock
 from jaco_teach.robot.model import ArmModel, load_urdf_spec
 
 from .driver import Driver
-from .link_factory import open_link, resolve_kind
+from .link_factory import OpenedLink, open_link, resolve_kind
 from .settings import DriverConfig, load_driver_config
 
 
@@ -60,22 +60,29 @@ class DriverParams:
 
 @dataclass
 class DriverParts:
-    """What :func:`compose_driver` wired. ``sim``: the in-process fake arm rig (link fake) or None;
-    ``clock``: its simulated clock (the node publishes it on /clock) or None (wall clock)."""
+    """What :func:`compose_driver` wired. ``opened``: the link and, for link fake, the in-process fake arm
+    rig beside it; ``clock``: the rig's simulated clock (the node publishes it on /clock) or None."""
 
     cfg: DriverConfig
     model: ArmModel
-    link: Any
+    opened: OpenedLink
     driver: Driver
-    sim: Any
     clock: Optional[SimClock]
 
+    @property
+    def link(self) -> Any:
+        """The host's link the driver was handed."""
+        return self.opened.link
+
+    @property
+    def sim(self) -> Any:
+        """The fake arm rig (``kinova.sim.SimArm``) of link fake, else None."""
+        return self.opened.sim
+
     def close(self) -> None:
-        """Leave torque mode, stop the loop, close the link, then the fake arm."""
+        """Leave torque mode, stop the loop, then close the link and the fake arm behind it."""
         self.driver.close()
-        self.link.close()
-        if self.sim is not None:
-            self.sim.close()
+        self.opened.close()
 
 
 def compose_driver(p: DriverParams, *, sim_start: float = 0.0,
@@ -94,14 +101,11 @@ def compose_driver(p: DriverParams, *, sim_start: float = 0.0,
                                 "transport": p.transport, "library": p.library,
                                 "fake_arm_config": p.fake_arm_config},
                        logger=logger, model=model, clock=clock)
-    link, sim = opened.link, opened.sim
     try:
-        driver = Driver(link, model, cfg, clock=clock)
+        driver = Driver(opened.link, model, cfg, clock=clock)
         if p.gravity_scale >= 0:
             driver.set_gravity_scale(p.gravity_scale)
     except Exception:
-        link.close()
-        if sim is not None:
-            sim.close()
+        opened.close()
         raise
-    return DriverParts(cfg, model, link, driver, sim, clock)
+    return DriverParts(cfg, model, opened, driver, clock)

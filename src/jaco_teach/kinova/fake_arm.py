@@ -64,6 +64,10 @@ class Faults:
     torque_sensor_offset: tuple = (0.0,) * 6
 
 
+# bounds of the injectable faults (low, high, unit): probabilities, and a latency a real link would still carry
+_FAULT_RANGES = {"drop_rate": (0.0, 1.0, ""), "corrupt_rate": (0.0, 1.0, ""), "latency": (0.0, 1.0, " s")}
+
+
 @dataclass
 class Actuator:
     """Firmware state of one actuator."""
@@ -252,17 +256,25 @@ class FakeArm:
             self._fault(joint, p.ErrorKind(kind))
 
     def set_faults(self, **kw) -> None:
-        """Set :class:`Faults` fields, e.g. ``set_faults(drop_rate=0.1)``; unknown names raise."""
+        """Set :class:`Faults` fields, e.g. ``set_faults(drop_rate=0.1)``. ValueError, and nothing set, for
+        an unknown name, a rate outside 0..1, a latency outside 0..1 s or a wrong number of values."""
+        new = {}
+        for k, v in kw.items():
+            if k not in Faults.__dataclass_fields__:
+                raise ValueError(f"unknown fault {k!r}; known: {list(Faults.__dataclass_fields__)}")
+            cur = getattr(self.faults, k)
+            if isinstance(cur, tuple):
+                v = tuple(float(x) for x in v)
+                if len(v) != 6:
+                    raise ValueError(f"fault {k!r} needs 6 values, got {len(v)}")
+            v = type(cur)(v)
+            if k in _FAULT_RANGES and not _FAULT_RANGES[k][0] <= v <= _FAULT_RANGES[k][1]:
+                raise ValueError(f"{k} must be within {_FAULT_RANGES[k][0]:g}..{_FAULT_RANGES[k][1]:g}"
+                                 f"{_FAULT_RANGES[k][2]}, got {v}")
+            new[k] = v
         with self._lock:
-            for k, v in kw.items():
-                if not hasattr(self.faults, k):
-                    raise ValueError(f"unknown fault {k!r}; known: {list(Faults.__dataclass_fields__)}")
-                cur = getattr(self.faults, k)
-                if isinstance(cur, tuple):
-                    v = tuple(float(x) for x in v)
-                    if len(v) != 6:
-                        raise ValueError(f"fault {k!r} needs 6 values, got {len(v)}")
-                setattr(self.faults, k, type(cur)(v))
+            for k, v in new.items():
+                setattr(self.faults, k, v)
 
     def set_watchdog_timeout(self, seconds: float) -> None:
         """The actuators' torque-mode inactivity watchdog, s (0.001..5; a real arm's is fixed)."""
@@ -304,11 +316,10 @@ class FakeArm:
                 by_command=dict(lg.by_command), refused_commands=lg.refused_commands)
 
     def snapshot(self) -> dict:
-        """Current truth: ``t`` s, ``q`` (6,) rad, ``qd`` (6,) rad/s, ``torque_mode`` (6,) bool, ``faults``."""
-        with self._lock:
-            return {"t": self._t, "q": self.plant.q.copy(), "qd": self.plant.qd.copy(),
-                    "torque_mode": [a.torque_mode for a in self.actuators],
-                    "fault": [a.fault.name for a in self.actuators]}
+        """Current truth: ``t`` s, ``q`` (6,) rad, ``qd`` (6,) rad/s, ``torque_mode`` (6,) bool, ``faults``
+        (the joint-state part of :meth:`report`)."""
+        r = self.report()
+        return {"t": r.time, "q": r.position, "qd": r.velocity, "torque_mode": r.torque_mode, "fault": r.fault}
 
     def true_positions(self, times) -> np.ndarray:
         """The arm's true joints (M, 6) rad at clock times ``times`` (M,) s, from the record of every

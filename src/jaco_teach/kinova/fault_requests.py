@@ -27,10 +27,7 @@ def apply_fault(fake: FakeArm, fault: str, value: float = 0.0, values: Sequence[
     ``clear``: no injected fault, no hand on the arm, the built configuration.
     """
     if fault in ("drop_rate", "corrupt_rate", "latency"):
-        if not 0.0 <= value <= 1.0:
-            unit = " s" if fault == "latency" else ""
-            raise ValueError(f"{fault} must be within 0..1{unit}, got {value}")
-        fake.set_faults(**{fault: float(value)})
+        fake.set_faults(**{fault: float(value)})  # the arm checks the range
     elif fault in ("silent", "deaf"):
         fake.set_faults(**{fault: bool(value)})
     elif fault == "torque_sensor_offset":

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, List, Optional
 
 from jaco_teach.clock import Clock, SimClock, WallClock
+from jaco_teach.config import check_value
 
 from .interface import Group
 from .journal import Journal, journal_path
@@ -20,7 +21,6 @@ from .ports import Arm
 from .session import Session, SessionConfig
 from .settings import StudySettings, submit_waits
 
-ARM_KINDS = ("sim", "driver", "kinematic")
 
 
 @dataclass(frozen=True)
@@ -50,40 +50,28 @@ class TeachParams:
 
     @classmethod
     def read(cls, get: Callable[[str, Any], Any], settings: StudySettings) -> "TeachParams":
-        """Parameters from ``get(name, default)`` over ``settings``' defaults; ValueError names the bad one."""
-        lang = str(get("lang", settings.lang))
-        if lang not in ("de", "en"):
-            raise ValueError(f"~lang must be de or en, got {lang!r}")
-        n_trials = int(get("n_trials", settings.n_trials))
-        if n_trials < 1:
-            raise ValueError(f"~n_trials must be at least 1, got {n_trials}")
+        """Parameters from ``get(name, default)`` over ``settings``' defaults; ValueError (ConfigError)
+        names the bad one. A parameter that overrides a setting of config/study.yaml is checked by that
+        setting's own declaration (``StudySettings``), so the file and the parameter obey one rule."""
+
+        def param(name: str) -> Any:
+            return check_value(StudySettings, name, get(name, getattr(settings, name)),
+                               f"parameter ~{name}, checked as config/study.yaml")
+
         seed = int(get("seed", -1 if settings.seed is None else settings.seed))
         learner = str(get("learner", "real"))
         if learner not in ("real", "fake"):
             raise ValueError(f"~learner must be real or fake, got {learner!r}")
-        judge = str(get("judge", settings.judge))
-        if judge not in ("sim", "none"):
-            raise ValueError(f"~judge must be sim or none, got {judge!r}")
-        arm = str(get("arm", settings.arm))
-        if arm not in ARM_KINDS:
-            raise ValueError(f"~arm must be sim, driver or kinematic (the real arm is ~arm: driver, through the "
-                             f"driver node), got {arm!r}")
-        waits = str(get("submit_waits_for_marks", settings.submit_waits_for_marks)).lower()
-        if waits not in ("auto", "true", "false"):
-            raise ValueError(f"~submit_waits_for_marks must be auto, true or false, got {waits!r}")
         return cls(participant=str(get("participant", "")), group=Group.parse(get("group", settings.group)),
-                   lang=lang, n_trials=n_trials, seed=None if seed < 0 else seed,
+                   lang=param("lang"), n_trials=param("n_trials"), seed=None if seed < 0 else seed,
                    journal_dir=str(get("journal_dir", "") or settings.journal_root()), learner=learner,
-                   learner_config=str(get("learner_config", "") or ""), judge=judge, arm=arm,
-                   kinematic_time_scale=float(get("kinematic_time_scale", settings.kinematic_time_scale)),
-                   sim_tracking_tolerance_deg=float(get("sim_tracking_tolerance_deg",
-                                                        settings.sim_tracking_tolerance_deg)),
-                   real_time=bool(get("real_time", settings.real_time)),
-                   driver_ns=str(get("driver_ns", settings.driver_ns)).rstrip("/"),
-                   driver_timeout=float(get("driver_timeout", settings.driver_timeout)),
-                   arm_recovery_timeout=float(get("arm_recovery_timeout", settings.arm_recovery_timeout)),
-                   submit_waits_for_marks=waits,
-                   export_on_finish=bool(get("export_on_finish", settings.export_on_finish)),
+                   learner_config=str(get("learner_config", "") or ""), judge=param("judge"), arm=param("arm"),
+                   kinematic_time_scale=param("kinematic_time_scale"),
+                   sim_tracking_tolerance_deg=param("sim_tracking_tolerance_deg"),
+                   real_time=param("real_time"), driver_ns=str(param("driver_ns")).rstrip("/"),
+                   driver_timeout=param("driver_timeout"), arm_recovery_timeout=param("arm_recovery_timeout"),
+                   submit_waits_for_marks=param("submit_waits_for_marks"),
+                   export_on_finish=param("export_on_finish"),
                    snapshot_every=settings.snapshot_every, snapshot_growth=settings.snapshot_growth)
 
 

@@ -30,7 +30,8 @@ class StudySettings:
                                           choices=("auto", "true", "false"), coerce=_yes_no)
     snapshot_every: int = setting(10, key="session.snapshot_every", lo=1, hi=100000)
     snapshot_growth: float = setting(0.25, key="session.snapshot_growth", lo=0, hi=100)
-    arm: str = setting("sim", key="execution.arm", choices=("sim", "can", "driver", "kinematic"))
+    # the real arm is "driver": the driver node's link:=can or link:=sdk
+    arm: str = setting("sim", key="execution.arm", choices=("sim", "driver", "kinematic"))
     kinematic_time_scale: float = setting(1.0, key="execution.kinematic_time_scale", lo=0, hi=100)
     sim_tracking_tolerance_deg: float = setting(5.0, key="execution.sim_tracking_tolerance_deg", lo=0.1, hi=90,
                                                 unit="deg")
