@@ -198,7 +198,7 @@ def _speed_policies(parts, learners: int = 40):
 
 
 def main(results: dict) -> None:
-    from jaco_teach.study.simulate import parts_for
+    from jaco_teach.study.sim_session import parts_for
     rows = []
     print(f"load average at start: {load_average():.2f} (2 cores, shared)")
     results["load_before"] = load_average()

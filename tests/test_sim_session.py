@@ -6,26 +6,50 @@ import pytest
 
 from jaco_teach.analysis import records as A
 from jaco_teach.analysis.tables import load_study
-from jaco_teach.study import simulate
+from jaco_teach.learning.feedback import Feedback
+from jaco_teach.study import sim_session, simulate
 from jaco_teach.study.journal import read_events
-from jaco_teach.study.sim_session import run_session_participant
+from jaco_teach.study.sim_session import run_participant
+from jaco_teach.task.execution import judge
+from jaco_teach.task.learner_factory import make_learner
+from jaco_teach.task.participants import SimulatedParticipant, participant_params
 
-KEYS = ("first_hit_movement", "first_hit_trial", "hits", "trials_with_hit")
+
+
+def _group1_by_hand(seed: int, n_trials: int) -> dict:
+    """Group 1 without any Session: the learner driven directly (propose, judge each movement, the
+    simulated participant's preference, feedback). Group 1 uses no control, so this is the whole rule
+    and an independent reference for what the Session must give on the same seeds."""
+    parts = sim_session.parts_for()
+    learner = make_learner(seed, parts)
+    person = SimulatedParticipant(1, seed + 1, parts.task, participant_params(parts.task.participants),
+                                  (parts.config.speed.min, parts.config.speed.max))
+    prefs, hits = [], []
+    for trial in range(1, n_trials + 1):
+        pair = learner.propose_pair()
+        outs = [judge(tr.t, tr.q, parts.arm, parts.task) for tr in pair.trajectories]
+        ans, _ = person.answer((outs[0], outs[1]), trial, learner.n_fallbacks() > 0,
+                               applied=(pair.trajectories[0].speed, pair.trajectories[1].speed))
+        learner.give_feedback(pair.pair_id, Feedback(ans.preference, ans.guidance, ans.correction,
+                                                     ans.save_fallback))
+        prefs.append(ans.preference)
+        hits.append(bool(outs[0].hit or outs[1].hit))
+    return {"preferences": prefs, "hits": hits}
 
 
 @pytest.mark.parametrize("seed", [1000, 1002])
-def test_group1_on_the_session_gives_the_old_loops_figures(seed):
-    # Group 1 uses no control, so the Session's phase rules cannot reorder the learner's calls: the
-    # same seeds must give the same preferences and hits as study/simulate.py's own loop.
-    old = simulate.run_participant(1, 1, seed, n_trials=8)
-    new = run_session_participant(1, 1, seed, n_trials=8)
-    assert [new[k] for k in KEYS] == [old[k] for k in KEYS]
-    assert [t["preference"] for t in new["trials"]] == [t["preference"] for t in old["trials"]]
-    assert [t["hit"] for t in new["trials"]] == [t["hit"] for t in old["trials"]]
+def test_group1_on_the_session_gives_what_the_learner_gives_by_hand(seed):
+    # The Session adds phases, journal and judge around the learner; for Group 1 (no controls) it must
+    # change nothing the learner sees.
+    ref = _group1_by_hand(seed, 8)
+    new = run_participant(1, 1, seed, n_trials=8)
+    assert [t["preference"] for t in new["trials"]] == ref["preferences"]
+    assert [t["hit"] for t in new["trials"]] == ref["hits"]
+    assert new["trials_with_hit"] == sum(ref["hits"])
 
 
 def test_the_session_journal_of_a_group2_participant_is_read_by_the_analysis(tmp_path):
-    rec = run_session_participant(2, 3, 5004, n_trials=6, journal_dir=tmp_path, t0=1.7e9)
+    rec = run_participant(2, 3, 5004, n_trials=6, journal_dir=tmp_path, t0=1.7e9)
     events = read_events(tmp_path / "g2_03.jsonl")
     assert events[0]["type"] == "session_started" and events[0]["config"]["simulated"] is True
     assert events[-1]["type"] in ("session_finished", "learner_state")
@@ -44,11 +68,10 @@ MODALITY = {"guidance": "guidance", "correction": "correction", "save_fallback":
 
 
 def test_the_session_loop_study_records_what_its_journals_say(tmp_path):
-    # simulate_study --loop session: the records (CSV/JSON) and the Session's own journals agree, as
+    # simulate_study: the records (CSV/JSON) and the Session's own journals agree, as
     # the analysis reads them (hits, first hits, per-trial uses, the settings each pair ran at).
     n = 8
-    recs = simulate.run_study(1, 3, n_trials=n, seed=3, jobs=2, progress=False, journal_dir=tmp_path / "j",
-                              loop="session")
+    recs = simulate.run_study(1, 3, n_trials=n, seed=3, jobs=2, progress=False, journal_dir=tmp_path / "j")
     simulate.write_outputs(recs, simulate.summarise(recs, n), tmp_path / "out")
     data = load_study(tmp_path / "j")
     by_id = {p.participant: p for p in data.participants}
@@ -67,8 +90,3 @@ def test_the_session_loop_study_records_what_its_journals_say(tmp_path):
         assert p.speed.tolist() == pytest.approx([1.0] + [t["speed"] for t in r["trials"][:-1]])
         assert all(m["perceived"] is not None and m["speed"] > 0 for m in r["movements"])
     assert total > 0          # Group 2 did use meta-modalities
-
-
-def test_an_unknown_loop_is_refused():
-    with pytest.raises(ValueError, match="loop"):
-        simulate.run_study(1, 1, n_trials=1, loop="ros")

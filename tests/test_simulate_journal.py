@@ -11,7 +11,7 @@ from jaco_teach.analysis import records as A
 from jaco_teach.study.journal import Journal, JournalError, read_events
 from jaco_teach.analysis.report import write_report
 from jaco_teach.analysis.tables import load_study
-from jaco_teach.study import simulate
+from jaco_teach.study import sim_session, simulate
 
 N_TRIALS = 5
 # record key -> analysis modality (docs/analysis.md, "Modality uses")
@@ -40,22 +40,30 @@ def test_one_journal_per_participant_in_the_contract_format(study):
         assert (start["participant"], start["group"], start["trials"]) == (r["participant"], r["group"], N_TRIALS)
         assert start["config"]["simulated"] is True and start["config"]["seed"] == r["seed"]
         assert ev[1]["type"] == "learner_state" and ev[1]["trial"] == 0
-        assert ev[-1]["type"] == "session_finished" and ev[-2]["type"] == "learner_state"
+        # the Session snapshots the learner as the session finishes, after the finished event
+        assert [e["type"] for e in ev[-2:]] == ["session_finished", "learner_state"]
         assert all(b["t"] >= a["t"] for a, b in zip(ev, ev[1:]))               # simulated clock runs forward
         for k in range(1, N_TRIALS + 1):
             tr = [e for e in ev if e["trial"] == k]
-            # the pair, each movement executed and marked, then the feedback, then the controls
-            assert [e["type"] for e in tr[:6]] == ["pair_proposed", "execution", "hit_mark", "execution",
-                                                  "hit_mark", "feedback"]
+            # The pair answered is the trial's last one (a fallback load or a demonstration at the
+            # trial's start replaces the pair shown): each movement executed and marked, then speed and
+            # exploration while it awaits feedback, then the feedback.
+            i = max(j for j, e in enumerate(tr) if e["type"] == "pair_proposed")
+            assert [e["type"] for e in tr[i:i + 5]] == ["pair_proposed", "execution", "hit_mark", "execution",
+                                                       "hit_mark"]
+            (fb,) = [e for e in tr if e["type"] == "feedback"]
+            f = tr.index(fb)
+            assert f > i and all(e["type"] == "control" and e["name"] in ("speed", "exploration")
+                                 for e in tr[i + 5:f])
             moves = [m for m in r["movements"] if m["trial"] == k]
-            for e, m in zip((tr[1], tr[3]), moves):
+            for e, m in zip((tr[i + 1], tr[i + 3]), moves):
                 assert e["movement"] == m["movement"] and e["replay"] is False and e["ok"] is True
                 assert e["outcome"]["hit"] == m["hit"] and e["outcome"]["distance"] == pytest.approx(m["closest"])
                 assert e["applied_speed"] == pytest.approx(m["speed"]) and e["t_end"] > e["t_start"]
-            assert tr[5]["preference"] == r["trials"][k - 1]["preference"]
-            controls = [e for e in tr[6:] if e["type"] == "control"]
+            assert fb["preference"] == r["trials"][k - 1]["preference"]
+            controls = [e for e in tr if e["type"] == "control"]
             if r["group"] == 1:
-                assert controls == [] and not any(any(tr[5][f]) for f in ("guidance", "correction", "save_fallback"))
+                assert controls == [] and not any(any(fb[f]) for f in ("guidance", "correction", "save_fallback"))
 
 
 def test_analysis_of_the_journals_matches_the_simulation(study, tmp_path):
@@ -135,8 +143,8 @@ def test_main_writes_journals_unless_told_not_to(tmp_path, capsys):
 def test_fallback_loads_and_demonstrations_are_journaled(tmp_path, monkeypatch):
     # An eager participant: demonstrates from trial 1 (while nothing hit) and loads the fallback after
     # one trial with nothing near it, so the rare events show up within a few trials.
-    orig = simulate.participant_params
-    monkeypatch.setattr(simulate, "participant_params",
+    orig = sim_session.participant_params
+    monkeypatch.setattr(sim_session, "participant_params",
                         lambda sec: dict(orig(sec), demo_after=1, demo_probability=1.0, load_patience=1,
                                          load_margin=0.0, propensity_min=1.0))
     # Whether a load fires within 6 trials depends on the draws; the first of a few seeds where it does
@@ -174,20 +182,16 @@ def test_run_participant_never_overwrites_a_real_journal(tmp_path):
 
 def test_a_failed_proposal_is_journaled_as_a_pause_and_a_speed_reset(tmp_path, monkeypatch):
     from jaco_teach.learning.errors import ProposalError
-    made = simulate.make_learner
+    # The learner port the Session calls (its forks included) fails once: trial 3's first attempt,
+    # after the speed was raised.
+    real, calls = sim_session._WatchedLearner.propose, []
 
-    def flaky(seed, parts):
-        lr = made(seed, parts)
-        real, calls = lr.propose_pair, []
-
-        def propose():
-            calls.append(1)
-            if len(calls) == 3:            # trial 3's first attempt, after the speed was raised
-                raise ProposalError("no safe movement (test)", ["test"])
-            return real()
-        lr.propose_pair = propose
-        return lr
-    monkeypatch.setattr(simulate, "make_learner", flaky)
+    def propose(self):
+        calls.append(1)
+        if len(calls) == 3:
+            raise ProposalError("no safe movement (test)", ["test"])
+        return real(self)
+    monkeypatch.setattr(sim_session._WatchedLearner, "propose", propose)
     rec = simulate.run_participant(2, 1, 5000, n_trials=4, journal_dir=tmp_path)
     assert rec["usage"]["proposal_failed"] == 1 and rec["trials"][1]["speed"] != 1.0   # a real reset
     ev = read_events(tmp_path / "g2_01.jsonl")

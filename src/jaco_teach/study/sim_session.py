@@ -1,30 +1,68 @@
 """One simulated participant's session on the real Session: the kinematic arm on a simulated clock,
 the minigolf judge, the real learner, driven through the teach interface by the one participant loop
-(study/sim_participant.py), writing the Session's own journal (``simulate_study --loop session``).
+(study/sim_participant.py), writing the Session's own journal. ``simulate_study`` runs one of these
+per participant, in worker processes (study/simulate.py).
 
-Not the simulated study's default (study/simulate.py keeps its own loop): the Session orders the
-learner's calls as the lab does (speed and exploration are set while the pair awaits feedback, before
-the feedback; a demonstration or a fallback load replaces the pair shown), so the figures differ on
-the same seeds; docs/learner.md, "The simulated study on the real Session", says how and why.
+The Session orders the learner's calls as the lab does: speed and exploration are set while the pair
+awaits feedback, and a demonstration or a fallback load replaces the pair shown. docs/learner.md, "The
+simulated study on the real Session", says what this changed against the study's earlier own loop.
 """
 from __future__ import annotations
 
+import json
 import os
 import tempfile
+import time
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Optional, Tuple
 
 import numpy as np
 
+from jaco_teach.task.learner_factory import default_parts, make_learner, make_parts, restore_learner
+from jaco_teach.task.participants import SimulatedParticipant, participant_params
+
 from ..clock import SimClock
 from ..stats import first_hit
 from .interface import Group
-from .journal import Journal, journal_path
+from .journal import Journal, JournalError, journal_path
 from .judge import MinigolfJudge
 from .local_client import LocalTeachClient
 from .ports import Followed, KinematicArm, LearnerFactory, RealLearner
 from .session import Session, SessionConfig
 from .sim_participant import play_session
+
+
+@lru_cache(maxsize=None)
+def parts_for(learner_config: Optional[str] = None, world_spec: Optional[str] = None):
+    """The learner's parts from ``learner_config`` (a learner YAML path; None = config/learner.yaml) in
+    the world ``world_spec`` ("development:3", task/worlds.py; None = config/task.yaml), built once per
+    process."""
+    if learner_config is None and world_spec is None:
+        return default_parts()
+    from jaco_teach.robot.model import ArmModel
+    from jaco_teach.learning.settings import load_learner_config
+    from jaco_teach.task.settings import load_task_config
+    lcfg = load_learner_config(learner_config)
+    if world_spec is not None:
+        from jaco_teach.task.worlds import parse_world, world, world_parts
+        return world_parts(world(*parse_world(world_spec)), lcfg, ArmModel.default())
+    return make_parts(lcfg, load_task_config(), ArmModel.default())
+
+
+def check_simulated(path: Path) -> None:
+    """Raise JournalError unless the journal at ``path`` was written by simulate_study (its first event
+    is a ``session_started`` whose ``config`` says ``simulated: true``)."""
+    try:
+        with open(path, "rb") as fh:
+            first = json.loads(fh.readline().decode("utf-8"))
+    except (OSError, ValueError) as exc:
+        raise JournalError(f"{path}: not a simulated journal ({exc}); it is not deleted: move it away or "
+                           f"use another --journal-dir") from None
+    if not (isinstance(first, dict) and first.get("type") == "session_started"
+            and isinstance(first.get("config"), dict) and first["config"].get("simulated") is True):
+        raise JournalError(f"{path}: a journal that simulate_study did not write; it is not deleted: move "
+                           f"it away or use another --journal-dir")
 
 
 class SimClockArm(KinematicArm):
@@ -104,20 +142,20 @@ class PartsLearners(LearnerFactory):
         self.redraws: list = []
 
     def new(self, seed: int) -> RealLearner:
-        from jaco_teach.task.learner_factory import make_learner
         return _WatchedLearner(make_learner(seed, self.parts), self.redraws)
 
     def from_json(self, state: str) -> RealLearner:
-        from jaco_teach.task.learner_factory import restore_learner
         return _WatchedLearner(restore_learner(state, self.parts), self.redraws)
 
 
-def run_session_participant(group: int, index: int, seed: int, n_trials: int = 40,
-                            journal_dir: Optional[os.PathLike] = None, t0: Optional[float] = None,
-                            all_states: bool = False, learner_config: Optional[str] = None,
-                            world: Optional[str] = None, timeout: float = 120.0) -> dict:
-    """Participant ``g<group>_<index>`` on a real Session; the same seeds, arguments and record as
-    study/simulate.py's ``run_participant`` (learner ``seed``, participant ``seed + 1``).
+def run_participant(group: int, index: int, seed: int, n_trials: int = 40,
+                    journal_dir: Optional[os.PathLike] = None, t0: Optional[float] = None,
+                    all_states: bool = False, learner_config: Optional[str] = None,
+                    world: Optional[str] = None, timeout: float = 120.0) -> dict:
+    """Participant ``g<group>_<index>``'s whole session on a real Session; returns a JSON-able record.
+    Seeds: the learner gets ``seed``, the simulated participant ``seed + 1``. ``learner_config``: a
+    learner YAML (None = config/learner.yaml); ``world``: a world of config/worlds.yaml ("held_out:7")
+    instead of config/task.yaml.
 
     ``journal_dir``: the Session's journal goes there as ``<participant>.jsonl`` (an earlier simulated
     one is replaced, a real one never: JournalError); None: a temporary folder, removed after. ``t0``:
@@ -129,9 +167,6 @@ def run_session_participant(group: int, index: int, seed: int, n_trials: int = 4
     perceived m) and ``trials`` (preference, speed and exploration after the answer, redraws, hit,
     ``uses``); a fallback load or a demonstration counts in the trial it is done in (the one after
     the answer that decided it), as the analysis of the journal counts it."""
-    import time
-    from jaco_teach.study.simulate import _check_simulated, parts_for
-    from jaco_teach.task.participants import SimulatedParticipant, participant_params
     parts = parts_for(learner_config, world)
     person = SimulatedParticipant(group, seed + 1, parts.task, participant_params(parts.task.participants),
                                   (parts.config.speed.min, parts.config.speed.max))
@@ -139,7 +174,7 @@ def run_session_participant(group: int, index: int, seed: int, n_trials: int = 4
     tmp = tempfile.TemporaryDirectory(prefix="sim_session_") if journal_dir is None else None
     path = journal_path(Path(tmp.name if tmp is not None else journal_dir), pid)
     if path.exists():
-        _check_simulated(path)  # never overwrite a real participant's journal
+        check_simulated(path)  # never overwrite a real participant's journal
         path.unlink()
     clock = SimClock(start=time.time() if t0 is None else float(t0))
     journal = Journal(path, clock=clock, fsync=False)   # a simulation cut short is simply run again

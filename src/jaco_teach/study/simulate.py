@@ -1,13 +1,13 @@
-"""The simulated study: N participants per group x T trials through the real learner and the minigolf
-model with kinematic execution (no ROS), in parallel over the cores; statistics; CSV and JSON out, and
-one session journal per participant (docs/contracts.md format) for ``analyze_study``.
+"""The simulated study: N participants per group x T trials, each on a real Session with the real
+learner, the minigolf judge and kinematic execution on a simulated clock (study/sim_session.py; no
+ROS), in parallel over the cores; statistics; CSV and JSON out, and each Session's own journal
+(docs/contracts.md format) for ``analyze_study``.
 
 Run: ``scripts/simulate_study --n1 15 --n2 18`` (writes results/sim_study/, journals in
 results/sim_study/journals/); ``--replications 40`` runs 40 such studies and reports how their figures
 scatter. See docs/learner.md.
 
-Why one module: one simulated study from participant to report: the trial loop, its journal in the
-session's format and the summary, which must change together. The world family is study/world_study.py.
+The participant's session is study/sim_session.py, the world family study/world_study.py.
 """
 from __future__ import annotations
 
@@ -18,226 +18,20 @@ import multiprocessing as mp
 import os
 import sys
 import time
-from functools import lru_cache
 from pathlib import Path
 from typing import List, Optional, Sequence
 
 import numpy as np
 
 from jaco_teach.config import ConfigError
-from jaco_teach.learning.errors import LearnerError, ProposalError
-from jaco_teach.task.learner_factory import default_parts, make_learner, make_parts
-from jaco_teach.learning.feedback import Feedback
+from jaco_teach.stats import compare, sample_sd, summary_dict
 
-from jaco_teach.study.journal import Journal, JournalError, journal_path
-
-from jaco_teach.task.execution import judge
-from jaco_teach.task.participants import SimulatedParticipant, participant_params
-from jaco_teach.stats import compare, first_hit, sample_sd, summary_dict
-
-
-class _SimJournal:
-    """The session journal of one simulated participant (``study.journal.Journal``, contracts.md), on a
-    simulated clock: ``t`` is the run's start (``t0``, unix s) plus the executed movements' durations
-    (and a demonstration's); the participant's thinking and the ball's reset take no simulated time.
-    ``None`` as the directory writes nothing. Not fsynced: a simulation cut short is simply run again."""
-
-    def __init__(self, journal_dir: Optional[Path], participant: str, t0: float) -> None:
-        self.now = float(t0)
-        self.j = None
-        if journal_dir is not None:
-            path = journal_path(journal_dir, participant)
-            if path.exists():
-                _check_simulated(path)  # never overwrite a real participant's journal
-                path.unlink()
-            self.j = Journal(path, clock=lambda: self.now, fsync=False)
-
-    def __call__(self, type_: str, trial: int, **fields) -> None:
-        if self.j is not None:
-            self.j.append(type_, trial, **fields)
-
-    def state(self, trial: int, learner) -> None:
-        # As the session snapshots it: the learner's JSON plus the controls in effect.
-        if self.j is not None:
-            self.j.append("learner_state", trial, state=learner.to_json(), exploration=learner.exploration,
-                          speed=learner.speed)
-
-    def close(self) -> None:
-        if self.j is not None:
-            self.j.close()
-
-
-@lru_cache(maxsize=None)
-def parts_for(learner_config: Optional[str] = None, world_spec: Optional[str] = None):
-    """The learner's parts from ``learner_config`` (a learner YAML path; None = config/learner.yaml) in
-    the world ``world_spec`` ("development:3", task/worlds.py; None = config/task.yaml), built once per
-    process."""
-    if learner_config is None and world_spec is None:
-        return default_parts()
-    from jaco_teach.robot.model import ArmModel
-    from jaco_teach.learning.settings import load_learner_config
-    from jaco_teach.task.settings import load_task_config
-    lcfg = load_learner_config(learner_config)
-    if world_spec is not None:
-        from jaco_teach.task.worlds import parse_world, world, world_parts
-        return world_parts(world(*parse_world(world_spec)), lcfg, ArmModel.default())
-    return make_parts(lcfg, load_task_config(), ArmModel.default())
-
-
-def run_participant(group: int, index: int, seed: int, n_trials: int = 40,
-                    journal_dir: Optional[os.PathLike] = None, t0: Optional[float] = None,
-                    all_states: bool = False, learner_config: Optional[str] = None,
-                    world: Optional[str] = None) -> dict:
-    """One simulated participant's whole session; returns a JSON-able record.
-
-    Per movement (2 per trial): hit, closest distance (m), rest (x, y) m, contact; per trial: the
-    preference, the settings after the answer and ``uses`` (the modality uses of that trial, counted as
-    docs/analysis.md counts them). Seeds: the learner gets ``seed``, the participant ``seed + 1``.
-
-    With ``journal_dir``, the session is also journaled there as ``<participant>.jsonl`` in the format
-    of docs/contracts.md (see docs/learner.md, "Journals of simulated sessions"): per trial
-    ``pair_proposed``, per movement ``execution`` (with ``outcome``) and ``hit_mark`` (source sim), the
-    ``feedback`` with its marks, then the controls the participant used after seeing the pair
-    (``control`` speed / exploration / load_fallback, a demonstration), journaled under that trial.
-    ``learner_state`` is written at the start and the end (``all_states``: after every change, as the
-    session does). ``t0``: the simulated session's start, unix s (default now). ``world``: a world of
-    config/worlds.yaml ("held_out:7") instead of config/task.yaml.
-    """
-    parts = parts_for(learner_config, world)
-    learner = make_learner(seed, parts)
-    person = SimulatedParticipant(group, seed + 1, parts.task, participant_params(parts.task.participants),
-                                  (parts.config.speed.min, parts.config.speed.max))
-    pid = f"g{group}_{index:02d}"
-    jr = _SimJournal(Path(journal_dir) if journal_dir is not None else None, pid,
-                     time.time() if t0 is None else t0)
-    jr("session_started", 0, participant=pid, group=group, lang="de", trials=n_trials,
-       config={"simulated": True, "seed": seed, "participant_seed": seed + 1, "world": world,
-               "participant": dict(person.p), "propensity": dict(person.propensity)})
-    jr.state(0, learner)
-    movements, trials = [], []
-    best_traj, best_score = None, np.inf
-    usage = {k: 0 for k in ("guidance", "correction", "save_fallback", "load_fallback", "speed",
-                            "exploration", "demonstration", "demonstration_refused", "proposal_failed")}
-    for trial in range(1, n_trials + 1):
-        try:
-            pair = learner.propose_pair()
-        except ProposalError as exc:
-            # The session would pause; the experimenter resets the speed slider and resumes.
-            usage["proposal_failed"] += 1
-            jr("session_paused", trial - 1, reason=f"no safe movement pair could be drawn: {exc}",
-               phase="proposing")
-            changed = learner.speed != 1.0
-            res = learner.set_speed(1.0)
-            person.speed = 1.0          # the participant sees the slider back at 1.0
-            jr("control", trial - 1, name="speed", value=1.0, applied=res.factor, note=res.note,
-               by="experimenter")
-            if changed and trials:      # counted with the previous trial, as analyze_study counts it
-                trials[-1]["uses"]["speed"] += 1
-                usage["speed"] += 1
-            jr("session_resumed", trial - 1)
-            pair = learner.propose_pair()
-        jr("pair_proposed", trial, pair_id=pair.pair_id, weights=pair.weights)
-        outs = [judge(tr.t, tr.q, parts.arm, parts.task) for tr in pair.trajectories]
-        for k, (tr, o) in enumerate(zip(pair.trajectories, outs)):
-            t_start = jr.now
-            jr.now += float(tr.t[-1])
-            jr("execution", trial, movement=k + 1, replay=False, t_start=t_start, t_end=jr.now,
-               speed=learner.speed, applied_speed=tr.speed, ok=True, outcome=o.to_dict())
-            jr("hit_mark", trial, movement=k + 1, hit=o.hit, source="sim", distance=o.closest)
-        ans, seen = person.answer((outs[0], outs[1]), trial, learner.n_fallbacks() > 0,
-                                  applied=(pair.trajectories[0].speed, pair.trajectories[1].speed))
-        for k in range(2):
-            o = outs[k]
-            movements.append({"trial": trial, "movement": k + 1, "hit": o.hit, "contact": o.contact,
-                              "closest": o.closest, "rest_x": o.rest[0], "rest_y": o.rest[1],
-                              "speed": pair.trajectories[k].speed, "perceived": seen[k].score})
-            if seen[k].score < best_score:
-                best_score, best_traj = seen[k].score, pair.trajectories[k]
-        learner.give_feedback(pair.pair_id, Feedback(ans.preference, ans.guidance, ans.correction,
-                                                     ans.save_fallback))
-        jr("feedback", trial, pair_id=pair.pair_id, preference=ans.preference, guidance=list(ans.guidance),
-           correction=list(ans.correction), save_fallback=list(ans.save_fallback))
-        if all_states:
-            jr.state(trial, learner)
-        uses = {"guidance": sum(ans.guidance), "correction": sum(ans.correction),
-                "save_fallback": sum(ans.save_fallback), "speed": 0, "exploration": 0, "load_fallback": 0,
-                "demonstration": 0}
-        if ans.speed is not None and ans.speed != learner.speed:
-            res = learner.set_speed(ans.speed)
-            jr("control", trial, name="speed", value=ans.speed, applied=res.factor, note=res.note)
-            uses["speed"] = 1
-        if ans.exploration is not None and ans.exploration != learner.exploration:
-            learner.set_exploration(ans.exploration)
-            jr("control", trial, name="exploration", value=ans.exploration)
-            uses["exploration"] = 1
-        if ans.load_fallback:
-            learner.load_fallback()
-            jr("control", trial, name="load_fallback", value=True)
-            uses["load_fallback"] = 1
-            if all_states:
-                jr.state(trial, learner)
-        elif ans.demonstrate_best and best_traj is not None:
-            t, q = person.demonstration(best_traj.t, best_traj.q)
-            jr("control", trial, name="demonstration_start", value=True)
-            jr.now += float(t[-1] - t[0])
-            jr("control", trial, name="demonstration_stop", value=True)
-            try:
-                learner.demonstrate(t, q)
-            except LearnerError as exc:
-                usage["demonstration_refused"] += 1
-                jr("demonstration", trial, n_samples=int(len(t)), used=False, reason=str(exc),
-                   duration=float(t[-1] - t[0]))
-            else:
-                usage["demonstration"] += 1
-                jr("demonstration", trial, n_samples=int(len(t)), duration=float(t[-1] - t[0]), used=True,
-                   t_rec=t, q_rec=q)
-                if all_states:
-                    jr.state(trial, learner)
-            uses["demonstration"] = 1      # a demonstration given, whether the learner took it or not
-        for k in ("guidance", "correction", "save_fallback", "speed", "exploration", "load_fallback"):
-            usage[k] += uses[k]
-        trials.append({"trial": trial, "preference": ans.preference, "speed": learner.speed,
-                       "exploration": learner.exploration, "redraws": list(pair.redraws),
-                       "hit": bool(outs[0].hit or outs[1].hit), "uses": uses})
-    if not all_states:
-        jr.state(n_trials, learner)
-    jr("session_finished", n_trials, reason="all trials done", completed_trials=n_trials)
-    jr.close()
-    hits_m = [m["hit"] for m in movements]
-    hits_t = [t["hit"] for t in trials]
-    return {"group": group, "participant": pid, "seed": seed,
-            "first_hit_movement": first_hit(hits_m, 2 * n_trials + 1),
-            "first_hit_trial": first_hit(hits_t, n_trials + 1),
-            "hits": int(sum(hits_m)), "trials_with_hit": int(sum(hits_t)),
-            "usage": usage, "movements": movements, "trials": trials}
-
-
-LOOPS = ("own", "session")
-"""How a participant is simulated: ``own``, this module's trial loop (the default); ``session``, the
-real Session through the teach interface (study/sim_session.py; see docs/learner.md for how and why
-its figures differ)."""
+from .journal import JournalError
+from .sim_session import check_simulated, parts_for, run_participant
 
 
 def _job(args):
-    if args[5] == "session":
-        from .sim_session import run_session_participant
-        return run_session_participant(*args[:4], **args[4])
     return run_participant(*args[:4], **args[4])
-
-
-def _check_simulated(path: Path) -> None:
-    """Raise JournalError unless the journal at ``path`` was written by simulate_study (its first event
-    is a ``session_started`` whose ``config`` says ``simulated: true``)."""
-    try:
-        with open(path, "rb") as fh:
-            first = json.loads(fh.readline().decode("utf-8"))
-    except (OSError, ValueError) as exc:
-        raise JournalError(f"{path}: not a simulated journal ({exc}); it is not deleted: move it away or "
-                           f"use another --journal-dir") from None
-    if not (isinstance(first, dict) and first.get("type") == "session_started"
-            and isinstance(first.get("config"), dict) and first["config"].get("simulated") is True):
-        raise JournalError(f"{path}: a journal that simulate_study did not write; it is not deleted: move "
-                           f"it away or use another --journal-dir")
 
 
 def clear_journal_dir(journal_dir: os.PathLike) -> Path:
@@ -248,7 +42,7 @@ def clear_journal_dir(journal_dir: os.PathLike) -> Path:
     d.mkdir(parents=True, exist_ok=True)
     old = sorted(d.glob("*.jsonl"))
     for p in old:
-        _check_simulated(p)
+        check_simulated(p)
     for p in old:
         p.unlink()
     return d
@@ -257,9 +51,9 @@ def clear_journal_dir(journal_dir: os.PathLike) -> Path:
 def run_study(n1: int, n2: int, n_trials: int = 40, seed: int = 0, jobs: Optional[int] = None,
               progress: bool = True, journal_dir: Optional[os.PathLike] = None,
               all_states: bool = False, learner_config: Optional[str] = None,
-              world: Optional[str] = None, loop: str = "own") -> List[dict]:
-    """All participants (Group 1 first), in parallel over ``jobs`` processes (default: all cores).
-    ``loop``: one of :data:`LOOPS`.
+              world: Optional[str] = None) -> List[dict]:
+    """All participants (Group 1 first), each on a real Session (study.sim_session.run_participant), in
+    parallel over ``jobs`` processes (default: all cores).
 
     ``journal_dir``: also write one journal per participant there (earlier simulated journals in it are
     replaced, see :func:`clear_journal_dir`); every session starts at the run's start time.
@@ -273,13 +67,11 @@ def run_study(n1: int, n2: int, n_trials: int = 40, seed: int = 0, jobs: Optiona
         kw["learner_config"] = learner_config
     if world is not None:
         kw["world"] = world
-    if loop not in LOOPS:
-        raise ValueError(f"loop must be one of {LOOPS}, got {loop!r}")
     parts_for(learner_config, world)
     if journal_dir is not None:
         kw.update({"journal_dir": str(clear_journal_dir(journal_dir)), "t0": time.time(), "all_states": all_states})
-    tasks = [(1, i + 1, seed * 100003 + 1000 + 2 * i, n_trials, kw, loop) for i in range(n1)]
-    tasks += [(2, i + 1, seed * 100003 + 5000 + 2 * i, n_trials, kw, loop) for i in range(n2)]
+    tasks = [(1, i + 1, seed * 100003 + 1000 + 2 * i, n_trials, kw) for i in range(n1)]
+    tasks += [(2, i + 1, seed * 100003 + 5000 + 2 * i, n_trials, kw) for i in range(n2)]
     jobs = max(1, jobs or os.cpu_count() or 1)
     bar = None
     if progress:
@@ -377,8 +169,7 @@ def _report(summary: dict) -> str:
 
 
 def replicate(n1: int, n2: int, n_trials: int, seeds: Sequence[int], jobs: Optional[int] = None,
-              progress: bool = True, learner_config: Optional[str] = None, world: Optional[str] = None,
-              loop: str = "own") -> dict:
+              progress: bool = True, learner_config: Optional[str] = None, world: Optional[str] = None) -> dict:
     """Independent simulated studies of the same size, one per seed (no journals): per study the
     groups' mean first-hit trial and movement, mean hits and the hits test; over the studies the mean,
     SD and range of each, the share of studies whose Group-2 mean first hit is within 10 trials, and
@@ -391,7 +182,7 @@ def replicate(n1: int, n2: int, n_trials: int, seeds: Sequence[int], jobs: Optio
         bar = tqdm(total=len(seeds), desc="studies", unit="study", file=sys.stderr)
     for sd in seeds:
         recs = run_study(n1, n2, n_trials, int(sd), jobs, progress=False, learner_config=learner_config,
-                         world=world, loop=loop)
+                         world=world)
         summ = summarise(recs, n_trials, int(sd), tests=("hits",))
         row = {"seed": int(sd)}
         for g in ("1", "2"):
@@ -467,9 +258,6 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                          "the issue-16 figures; writes OUT/worlds.json")
     ap.add_argument("--studies-per-world", type=int, default=5)
     ap.add_argument("--world-indices", default=None, metavar="I,J,...", help="with --worlds: only these worlds")
-    ap.add_argument("--loop", choices=LOOPS, default="own",
-                    help="own (default): this module's trial loop; session: every participant on the real Session "
-                         "through the teach interface (kinematic arm, simulated clock), journals written by it")
     ap.add_argument("--replications", type=int, default=1,
                     help="R > 1: run R independent studies (seeds SEED..SEED+R-1, no journals) and report how "
                          "their group figures scatter; writes OUT/replications.json")
@@ -512,8 +300,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return 0
     if a.replications > 1:
         rep = replicate(a.n1, a.n2, a.trials, range(a.seed, a.seed + a.replications), a.jobs or None,
-                        progress=not a.no_progress, learner_config=lcfg, world=a.world, loop=a.loop)
-        rep["loop"] = a.loop
+                        progress=not a.no_progress, learner_config=lcfg, world=a.world)
         rep["learner_config"] = lcfg or "config/learner.yaml"
         rep["world"] = a.world
         rep["wall_time_s"] = round(time.monotonic() - t0, 2)
@@ -526,15 +313,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     jdir = None if a.no_journals else (a.journal_dir or a.out / "journals")
     try:
         recs = run_study(a.n1, a.n2, a.trials, a.seed, a.jobs or None, progress=not a.no_progress,
-                         journal_dir=jdir, all_states=a.all_states, learner_config=lcfg, world=a.world,
-                         loop=a.loop)
+                         journal_dir=jdir, all_states=a.all_states, learner_config=lcfg, world=a.world)
     except JournalError as exc:
         print(f"simulate_study: {exc}", file=sys.stderr)
         return 2
     summary = summarise(recs, a.trials, a.seed)
     summary["learner_config"] = lcfg or "config/learner.yaml"
     summary["world"] = a.world
-    summary["loop"] = a.loop
     summary["wall_time_s"] = round(time.monotonic() - t0, 2)
     write_outputs(recs, summary, a.out)
     print(_report(summary))
