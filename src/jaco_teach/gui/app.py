@@ -61,8 +61,10 @@ def wait_for_group(client: TeachClient, timeout: float, poll: float = 0.05) -> G
                        "(or pass the group explicitly)")
 
 
-def _run(app: QApplication, widget, should_quit: Optional[Callable[[], bool]], screen: Optional[int] = None,
-         fullscreen: bool = False) -> int:
+def run_widget(app: QApplication, widget, should_quit: Optional[Callable[[], bool]], screen: Optional[int] = None,
+               fullscreen: bool = False) -> int:
+    """Show ``widget`` on screen number ``screen`` (None = the primary; ``fullscreen``: all of it) and run
+    Qt's event loop until it is closed, Ctrl+C, or ``should_quit()`` (polled every 0.2 s) turns true."""
     # Ctrl+C in the terminal and ROS shutdown both close the window; a timer lets Python run its
     # signal handlers while Qt's event loop holds the main thread.
     previous = signal.signal(signal.SIGINT, lambda *_: app.quit())
@@ -97,7 +99,7 @@ def run_participant(client: TeachClient, group: Optional[Group | int], lang: str
     translator = set_language(app, lang)  # noqa: F841 (must stay alive)
     g = Group.parse(group) if group is not None else wait_for_group(client, state_timeout)
     window = ParticipantWindow(client, g)
-    return _run(app, window, should_quit, screen, fullscreen)
+    return run_widget(app, window, should_quit, screen, fullscreen)
 
 
 def run_experimenter(client: TeachClient, lang: str = "de",
@@ -109,4 +111,4 @@ def run_experimenter(client: TeachClient, lang: str = "de",
     app = application()
     translator = set_language(app, lang)  # noqa: F841
     panel = ExperimenterPanel(client)
-    return _run(app, panel, should_quit, screen, fullscreen)
+    return run_widget(app, panel, should_quit, screen, fullscreen)
