@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import logging
 import os
 import shutil
 import subprocess
@@ -79,9 +80,12 @@ def real_arm_path():
             os.environ["KINOVA_STUB_SOCKET"] = sock
             os.environ["KINOVA_STUB_MODE"] = "ok"
 
+            # the stand-in arm has no joystick to lose: its warning on every open is noise here
+            logging.getLogger("jaco_teach.kinova.sdk").setLevel(logging.ERROR)
+
             def open_link() -> SdkLink:
                 control.call("clear")
-                return SdkLink.open(SdkLinkConfig(library=str(lib), activation_settle=0.0), logger=lambda s: None)
+                return SdkLink.open(SdkLinkConfig(library=str(lib), activation_settle=0.0))
 
             yield open_link
     finally:

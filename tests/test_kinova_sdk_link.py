@@ -6,6 +6,7 @@ it forwards every packet over a Unix socket to the fake arm running in ANOTHER p
 never by patching the link or the driver. No wall-clock asserts: outcomes are read off the arm's record.
 """
 import ctypes
+import logging
 import os
 import shutil
 import socket
@@ -144,24 +145,27 @@ def test_library_not_found_says_where_it_looked(workdir):
         SdkLink.open(SdkLinkConfig(library=str(empty)))
 
 
-def test_no_device_and_refused_activation(stub_lib, env, monkeypatch):
-    said = []
+def test_no_device_and_refused_activation(stub_lib, env, monkeypatch, caplog):
+    caplog.set_level(logging.WARNING, logger="jaco_teach.kinova.sdk.link")
+
+    def said():
+        return [r.getMessage() for r in caplog.records if r.name == "jaco_teach.kinova.sdk.link"]
     monkeypatch.setenv("KINOVA_STUB_MODE", "no_device")
     with pytest.raises(DeviceNotFound, match=r"InitCommunication returned 1015 \(ERROR_NO_DEVICE_FOUND\).*udev"):
-        SdkLink.open(cfg_for(stub_lib), logger=said.append)
-    assert said == []  # nothing activated, nothing to warn about
+        SdkLink.open(cfg_for(stub_lib))
+    assert said() == []  # nothing activated, nothing to warn about
     monkeypatch.setenv("KINOVA_STUB_MODE", "ok")
     monkeypatch.setenv("KINOVA_STUB_SOCKET", str(Path(env["socket"]).parent / "no_arm_here.sock"))
     with pytest.raises(DeviceNotFound, match="1015"):
-        SdkLink.open(cfg_for(stub_lib), logger=said.append)
+        SdkLink.open(cfg_for(stub_lib))
     monkeypatch.setenv("KINOVA_STUB_SOCKET", env["socket"])
     monkeypatch.setenv("KINOVA_STUB_MODE", "refuse_activation")
     with pytest.raises(ActivationRefused, match=r"OpenRS485_Activate returned 1021.*refused RS-485 mode"):
-        SdkLink.open(cfg_for(stub_lib), logger=said.append)
-    assert said == [JOYSTICK_WARNING] and "joystick" in said[0] and "reboot" in said[0]
+        SdkLink.open(cfg_for(stub_lib))
+    assert said() == [JOYSTICK_WARNING] and "joystick" in said()[0] and "reboot" in said()[0]
     # after a refusal the library is free again
     monkeypatch.setenv("KINOVA_STUB_MODE", "ok")
-    link = SdkLink.open(cfg_for(stub_lib), logger=said.append)
+    link = SdkLink.open(cfg_for(stub_lib))
     try:
         with pytest.raises(SdkLinkError, match="already open in this process"):
             SdkLink.open(cfg_for(stub_lib))
@@ -183,7 +187,7 @@ def collect(link, n, timeout=2.0):
 def test_messages_travel_in_packets_of_at_most_three(stub_lib, env):
     ctl = env["control"]
     before = ctl.call("link")["packets"]
-    link = SdkLink.open(cfg_for(stub_lib), logger=lambda s: None)
+    link = SdkLink.open(cfg_for(stub_lib))
     try:
         for a in p.JOINT_ADDRESSES:
             link.send(p.position_request(a))
@@ -211,7 +215,7 @@ def test_ethernet_symbols_and_config_cross_the_abi(stub_lib, env):
            "local_cmd_port": 25115, "local_bcast_port": 25125, "robot_port": 55001, "rx_timeout_ms": 750}
     cfg = sdk_link_config_from_dict({"transport": "ethernet", "library": str(stub_lib), "activation_settle": 0,
                                      "ethernet": eth})
-    link = SdkLink.open(cfg, logger=lambda s: None)
+    link = SdkLink.open(cfg)
     try:
         seen = EthernetCommConfig()
         assert ctypes.CDLL(str(stub_lib)).KinovaStub_LastEthernetConfig(ctypes.byref(seen)) == 1
@@ -308,7 +312,7 @@ WALL = _wall_clock_config()
 
 @pytest.fixture
 def rig(stub_lib, env):
-    link = SdkLink.open(cfg_for(stub_lib), logger=lambda s: None)
+    link = SdkLink.open(cfg_for(stub_lib))
     drv = Driver(link, MODEL, WALL)
     try:
         drv.connect()
@@ -444,7 +448,7 @@ def test_sdk_driver_rostest(stub_lib, env, workdir):
 def test_real_arm_answers_position_requests():
     from jaco_teach.kinova.sdk_link import probe
 
-    link = SdkLink.open(load_sdk_link_config(os.environ.get("JACO_TEACH_SDK_CONFIG") or None), logger=print)
+    link = SdkLink.open(load_sdk_link_config(os.environ.get("JACO_TEACH_SDK_CONFIG") or None))
     try:
         states = probe(link, timeout=1.0)
     finally:

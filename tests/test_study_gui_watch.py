@@ -2,6 +2,8 @@
 the kinematic arm: a silent GUI pauses, a GUI back resumes the same trial, nothing is counted twice."""
 from __future__ import annotations
 
+import logging
+
 import pytest
 
 from jaco_teach.config import ConfigError
@@ -25,13 +27,29 @@ class Clock:
         return self.t
 
 
-def rig(tmp_path, time_scale=0.0, **kw):
+class WatchLog:
+    """The watch's log records as (level name, text), read from pytest's caplog as they come."""
+
+    def __init__(self, caplog) -> None:
+        caplog.set_level(logging.INFO, logger="jaco_teach.study.gui_watch")
+        self.caplog = caplog
+
+    def __iter__(self):
+        return iter([(r.levelname, r.getMessage()) for r in self.caplog.records
+                     if r.name == "jaco_teach.study.gui_watch"])
+
+
+@pytest.fixture
+def watch_log(caplog):
+    return WatchLog(caplog)
+
+
+def rig(tmp_path, logs=None, time_scale=0.0, **kw):
     cfg = SessionConfig(participant="P01", group=Group(2), n_trials=5, seed=3)
     s = Session(cfg, FakeLearnerFactory(), KinematicArm(time_scale=time_scale), Journal(tmp_path / "P01.jsonl"))
     clock = Clock()
-    logs = []
     w = GuiWatch(HeartbeatSettings(**kw), clock, lambda: s.state().phase,
-                 lambda why: s.pause_session(why), s.start_session, log=lambda lv, t: logs.append((lv, t)))
+                 lambda why: s.pause_session(why), s.start_session)
     return s, w, clock, logs
 
 
@@ -52,8 +70,8 @@ def test_no_gui_ever_seen_never_pauses(tmp_path):
     s.close()
 
 
-def test_silence_pauses_and_return_resumes_the_same_trial(tmp_path):
-    s, w, clock, logs = rig(tmp_path, timeout=2.0)
+def test_silence_pauses_and_return_resumes_the_same_trial(tmp_path, watch_log):
+    s, w, clock, logs = rig(tmp_path, watch_log, timeout=2.0)
     s.start_session()
     beat_for(w, clock, 1.0)
     st = s.wait_for(AWAIT, 10)
@@ -78,8 +96,8 @@ def test_silence_pauses_and_return_resumes_the_same_trial(tmp_path):
     s.close()
 
 
-def test_a_new_gui_instance_also_resumes(tmp_path):
-    s, w, clock, logs = rig(tmp_path)
+def test_a_new_gui_instance_also_resumes(tmp_path, watch_log):
+    s, w, clock, logs = rig(tmp_path, watch_log)
     s.start_session()
     beat_for(w, clock, 0.6, instance="old")
     s.wait_for(AWAIT, 10)
@@ -108,8 +126,8 @@ def test_a_pause_mid_movement_cancels_it_and_the_pair_is_shown_again(tmp_path):
     s.close()
 
 
-def test_two_windows_of_one_role_keep_it_alive_and_are_logged_once(tmp_path):
-    s, w, clock, logs = rig(tmp_path)
+def test_two_windows_of_one_role_keep_it_alive_and_are_logged_once(tmp_path, watch_log):
+    s, w, clock, logs = rig(tmp_path, watch_log)
     s.start_session()
     s.wait_for(AWAIT, 10)
     for _ in range(20):                        # two participant windows beating in turn
@@ -126,8 +144,8 @@ def test_two_windows_of_one_role_keep_it_alive_and_are_logged_once(tmp_path):
     s.close()
 
 
-def test_a_person_pausing_meanwhile_keeps_it_paused(tmp_path):
-    s, w, clock, logs = rig(tmp_path)
+def test_a_person_pausing_meanwhile_keeps_it_paused(tmp_path, watch_log):
+    s, w, clock, logs = rig(tmp_path, watch_log)
     s.start_session()
     beat_for(w, clock, 0.4)
     s.wait_for(AWAIT, 10)
@@ -165,15 +183,14 @@ def test_unwatched_roles_and_idle_sessions_are_left_alone(tmp_path):
     s.close()
 
 
-def test_a_refused_pause_is_logged_not_raised():
-    logs = []
+def test_a_refused_pause_is_logged_not_raised(watch_log):
     clock = Clock()
     w = GuiWatch(HeartbeatSettings(), clock, lambda: Phase.EXECUTING_1, lambda why: Reply.refuse("disk full"),
-                 lambda: Reply.accept(), log=lambda lv, t: logs.append(t))
+                 lambda: Reply.accept())
     w.beat("participant", "g")
     clock.t += 10
     w.poll()
-    assert w.pauses == 0 and any("pause refused: disk full" in t for t in logs)
+    assert w.pauses == 0 and any(lv == "WARNING" and "pause refused: disk full" in t for lv, t in watch_log)
 
 
 def test_settings_are_validated_with_the_key_named():

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import errno
 import json
+import logging
 import os
 import shutil
 import stat
@@ -451,20 +452,20 @@ def test_version_2_round_trip(tmp_path):
     assert all(e["v"] == 2 for e in back) and back[2]["weights"][0][1] == 1 / 3
 
 
-def test_a_snapshot_the_disk_cannot_take_is_dropped_and_written_at_the_next_feedback(tmp_path):
+def test_a_snapshot_the_disk_cannot_take_is_dropped_and_written_at_the_next_feedback(tmp_path, caplog):
+    caplog.set_level(logging.WARNING, logger="jaco_teach.study.session")
     disk = Disk()
-    logs = []
     cfg = SessionConfig(participant="P01", group=Group(2), n_trials=4, seed=7, snapshot_every=1, snapshot_growth=0.0)
     s = Session(cfg, FakeLearnerFactory(), KinematicArm(),
-                Journal(tmp_path / "P01.jsonl", write=disk.write, sync=disk.sync), judge=toy_judge,
-                log=lambda level, text: logs.append((level, text)))
+                Journal(tmp_path / "P01.jsonl", write=disk.write, sync=disk.sync), judge=toy_judge)
     s.start_session()
     s.wait_for(AWAIT, 10)
     disk.full, disk.only = True, b'"type":"learner_state"'
     assert s.submit_feedback("first").ok
     st = s.wait_for(AWAIT, 10)                                   # the session goes on: a snapshot is no event
     assert st.trial == 2 and not st.last_error
-    assert any("snapshot" in t and "not journaled" in t for _, t in logs)
+    logs = [r.getMessage() for r in caplog.records if r.name == "jaco_teach.study.session"]
+    assert any("snapshot" in t and "not journaled" in t for t in logs)
     disk.full = False
     assert s.submit_feedback("second").ok
     s.wait_for(AWAIT, 10)

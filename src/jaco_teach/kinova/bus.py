@@ -27,7 +27,7 @@ __all__ = ["Readings", "Bus"]
 from jaco_teach.config.units import D2R
 _IGNORED_CMDS = (p.Command.SEND_ALL_VALUES_2, p.Command.SEND_ALL_VALUES_3, p.Command.SEND_POSITION_CURRENT)
 
-log = logging.getLogger("jaco_teach.kinova.driver")
+log = logging.getLogger(__name__)
 
 
 class Readings:

@@ -85,12 +85,11 @@ class DriverParts:
         self.opened.close()
 
 
-def compose_driver(p: DriverParams, *, sim_start: float = 0.0,
-                   logger: Optional[Callable[[str], Any]] = None) -> DriverParts:
+def compose_driver(p: DriverParams, *, sim_start: float = 0.0) -> DriverParts:
     """Model, configuration, link and driver for ``p`` (not connected yet: ``parts.driver.connect()``).
 
-    ``sim_start``: the simulated clock's start (unix s), link fake. ``logger(text)``: start-up warnings of
-    the link. Raises ConfigError, LinkError or ValueError with a sentence; nothing is left open then.
+    ``sim_start``: the simulated clock's start (unix s), link fake. Start-up warnings of the link are
+    records of the kinova module loggers. Raises ConfigError, LinkError or ValueError with a sentence; nothing is left open then.
     """
     cfg = load_driver_config(p.driver_config or None)
     if p.rate:
@@ -100,7 +99,7 @@ def compose_driver(p: DriverParams, *, sim_start: float = 0.0,
     opened = open_link(p.link, {"interface": p.interface, "channel": p.channel or "", "config": p.config,
                                 "transport": p.transport, "library": p.library,
                                 "fake_arm_config": p.fake_arm_config},
-                       logger=logger, model=model, clock=clock)
+                       model=model, clock=clock)
     try:
         driver = Driver(opened.link, model, cfg, clock=clock)
         if p.gravity_scale >= 0:

@@ -30,7 +30,7 @@ __all__ = ["Control"]
 
 from jaco_teach.config.units import R2D
 
-log = logging.getLogger("jaco_teach.kinova.driver")
+log = logging.getLogger(__name__)
 
 
 class Control:

@@ -21,7 +21,7 @@ from .driver_types import DriverError
 
 __all__ = ["CycleLoop"]
 
-log = logging.getLogger("jaco_teach.kinova.driver")
+log = logging.getLogger(__name__)
 
 
 class CycleLoop:

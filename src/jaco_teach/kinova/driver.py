@@ -55,7 +55,7 @@ __all__ = ["Driver", "DriverError", "DriverStatus", "ExecutionResult", "JointSam
 
 from jaco_teach.config.units import R2D
 
-log = logging.getLogger("jaco_teach.kinova.driver")
+log = logging.getLogger(__name__)
 
 
 class Driver:

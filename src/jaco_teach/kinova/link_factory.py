@@ -13,7 +13,7 @@ builds one.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Callable, Mapping, Optional
+from typing import Any, Callable, Mapping
 
 from ..config import ConfigError
 from . import protocol as p
@@ -54,7 +54,6 @@ class LinkKind:
 
 @dataclass(frozen=True)
 class _Context:
-    logger: Optional[Callable[[str], Any]]
     model: Any
     clock: Any
 
@@ -79,7 +78,7 @@ def _open_sdk(params: Mapping[str, Any], ctx: _Context) -> OpenedLink:
 
     cfg = load_sdk_link_config(params.get("config") or None, transport=params.get("transport") or None,
                                library=params.get("library") or None)
-    return OpenedLink("sdk", SdkLink.open(cfg, logger=ctx.logger))
+    return OpenedLink("sdk", SdkLink.open(cfg))
 
 
 KINDS: dict[str, LinkKind] = {k.name: k for k in (
@@ -105,8 +104,8 @@ def resolve_kind(kind: str) -> str:
     return name
 
 
-def open_link(kind: str, params: Mapping[str, Any] | None = None, *,
-              logger: Callable[[str], Any] | None = None, model: Any = None, clock: Any = None) -> OpenedLink:
+def open_link(kind: str, params: Mapping[str, Any] | None = None, *, model: Any = None,
+              clock: Any = None) -> OpenedLink:
     """Open a host-side link of ``kind`` (see :data:`KINDS`; aliases in :data:`ALIASES`).
 
     ``params`` (strings as ROS parameters give them; empty = the default):
@@ -116,19 +115,18 @@ def open_link(kind: str, params: Mapping[str, Any] | None = None, *,
     ``can``: ``interface`` (python-can interface, default socketcan) and ``channel`` (can0).
     ``sdk``: ``config`` (YAML path, None = ``config/sdk_link.yaml``) and overrides ``transport`` (usb |
     ethernet) and ``library`` (path of the .so); empty strings keep the YAML's.
-    ``logger(text)`` gets start-up warnings (the node passes ``rospy.logwarn``).
+    Start-up warnings (the sdk link's) are records of the kinova module loggers (``jaco_teach.kinova...``).
     Raises ConfigError for an unknown kind or a bad parameter, LinkError (with the reason) when the
     transport cannot be opened.
     """
     k = KINDS[resolve_kind(kind)]
-    return k.open(dict(params or {}), _Context(logger=logger, model=model, clock=clock))
+    return k.open(dict(params or {}), _Context(model=model, clock=clock))
 
 
-def make_link(kind: str, params: Mapping[str, Any] | None = None, *,
-              logger: Callable[[str], Any] | None = None) -> Link:
+def make_link(kind: str, params: Mapping[str, Any] | None = None) -> Link:
     """Just the link of :func:`open_link` (same kinds and parameters).
 
     For ``fake`` this is the host's end only: the fake arm answers on it, but whoever needs the fake
     arm itself (its true positions, closing it) uses :func:`open_link`, which returns it beside the link.
     """
-    return open_link(kind, params, logger=logger).link
+    return open_link(kind, params).link

@@ -25,7 +25,7 @@ from .driver_types import ADDR, STATE_CMDS, DriverError, Recording, _Demo, joint
 __all__ = ["TorqueMode", "SwitchRefused"]
 
 from jaco_teach.config.units import D2R, R2D
-log = logging.getLogger("jaco_teach.kinova.driver")
+log = logging.getLogger(__name__)
 
 
 class SwitchRefused(DriverError):

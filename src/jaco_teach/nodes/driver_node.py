@@ -53,8 +53,7 @@ class DriverNode:
 
     def __init__(self, params: DriverParams) -> None:
         self.params = params
-        parts = compose_driver(params, sim_start=sim_clock_start() if params.link == "fake" else 0.0,
-                               logger=rospy.logwarn)
+        parts = compose_driver(params, sim_start=sim_clock_start() if params.link == "fake" else 0.0)
         self.parts = parts
         self.cfg, self.model, self.link, self.driver, self.sim = parts.cfg, parts.model, parts.link, parts.driver, parts.sim
         self.joint_names = list(self.model.joint_names)
@@ -251,6 +250,8 @@ class DriverNode:
 def main(argv=None) -> int:
     """Entry point of ``scripts/driver_node``."""
     rospy.init_node("driver")
+    from jaco_teach.ros.log_bridge import install
+    install()     # the driver's and the link's diagnostics (Python logging) reach rosout
     # the control loop shares the interpreter with rospy's threads: switch threads more often than the
     # default 5 ms so a 3 ms cycle is not held up by another thread's time slice
     sys.setswitchinterval(0.0005)

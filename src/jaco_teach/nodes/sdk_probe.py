@@ -5,6 +5,7 @@ this is the check to run before the driver node, on the PC the arm is plugged in
 """
 from __future__ import annotations
 
+import logging
 import sys
 
 from jaco_teach.config import ConfigError
@@ -26,9 +27,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--transport", choices=("usb", "ethernet"), default=None)
     ap.add_argument("--library", default=None, help="path of Kinova's communication-layer .so")
     args = ap.parse_args(argv)
+    # the link's warnings (Python logging) on stderr, as "WARNING: ..."
+    logging.basicConfig(level=logging.WARNING, format="%(levelname)s: %(message)s", stream=sys.stderr)
     try:
         cfg = load_sdk_link_config(args.config, transport=args.transport, library=args.library)
-        link = SdkLink.open(cfg, logger=lambda s: print(f"WARNING: {s}", file=sys.stderr))
+        link = SdkLink.open(cfg)
     except (ConfigError, LinkError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

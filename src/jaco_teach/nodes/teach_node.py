@@ -41,10 +41,6 @@ from jaco_teach.study.session import Session
 from jaco_teach.study.settings import load_study_settings
 
 
-def _log(level: str, text: str) -> None:
-    {"error": rospy.logerr, "warn": rospy.logwarn}.get(level, rospy.loginfo)(text)
-
-
 def _param(name: str, default: Any) -> Any:
     return rospy.get_param(f"~{name}", default)
 
@@ -96,10 +92,10 @@ def compose(settings: Any) -> TeachParts:
     driver node (``~arm: driver``), /clock for a simulated clock this process owns, /joint_states."""
     p = TeachParams.read(_param, settings)
     if p.arm == "driver":
-        parts = compose_teach(p, arm=node_arm(p), log=_log)
+        parts = compose_teach(p, arm=node_arm(p))
     else:
         from jaco_teach.ros.clock import sim_clock_start
-        parts = compose_teach(p, sim_start=sim_clock_start() if p.arm == "sim" else 0.0, log=_log)
+        parts = compose_teach(p, sim_start=sim_clock_start() if p.arm == "sim" else 0.0)
     if parts.sim_clock is not None:
         from jaco_teach.ros.clock import ClockPublisher
         parts.closers.append(ClockPublisher(parts.sim_clock))
@@ -199,6 +195,8 @@ def _json(text: str) -> Any:
 
 def main(argv: list[str] | None = None) -> int:
     rospy.init_node("teach", argv=argv)
+    from jaco_teach.ros.log_bridge import install
+    install()             # the Session's and the driver's diagnostics (Python logging) reach rosout
     try:
         parts = compose(load_study_settings())
     except Exception as exc:

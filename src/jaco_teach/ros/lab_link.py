@@ -74,10 +74,8 @@ class TeachLink:
     def __init__(self, session: Any, settings: Optional[HeartbeatSettings] = None) -> None:
         from jaco_teach.msg import GuiHeartbeat
         self.settings = s = settings or load_heartbeat_settings()
-        log = {"warn": rospy.logwarn, "error": rospy.logerr}
         self.watch = GuiWatch(s, time.monotonic, lambda: session.state().phase,
-                              lambda why: session.pause_session(why), session.start_session,
-                              log=lambda level, text: log.get(level, rospy.loginfo)(f"teach: {text}"))
+                              lambda why: session.pause_session(why), session.start_session)
         self._sub = rospy.Subscriber(f"~{HEARTBEAT_TOPIC}", GuiHeartbeat,
                                      lambda m: self.watch.beat(m.role, m.instance), queue_size=20)
         self._time_srv = serve_wall_time()

@@ -120,8 +120,7 @@ def build_arm(p: TeachParams, sim_start: float) -> ArmParts:
     raise ValueError(f"arm {p.arm!r} is built by the node (it needs ROS)")
 
 
-def compose_teach(p: TeachParams, *, arm: Optional[ArmParts] = None, sim_start: float = 0.0,
-                  log: Optional[Callable[[str, str], None]] = None) -> TeachParts:
+def compose_teach(p: TeachParams, *, arm: Optional[ArmParts] = None, sim_start: float = 0.0) -> TeachParts:
     """The Session with its learner factory, judge, arm, journal and clock, from ``p``.
 
     ``arm``: an arm the caller built (the node's arm over the driver node); else built here from
@@ -149,7 +148,7 @@ def compose_teach(p: TeachParams, *, arm: Optional[ArmParts] = None, sim_start: 
                             snapshot_every=p.snapshot_every, snapshot_growth=p.snapshot_growth,
                             extra={"arm": p.arm, "judge": judge is not None, "learner": p.learner})
         journal = Journal(journal_path(p.journal_dir, p.participant), clock=parts.clock)
-        session = Session(cfg, learners, parts.arm, journal, judge=judge, clock=parts.clock, log=log)
+        session = Session(cfg, learners, parts.arm, journal, judge=judge, clock=parts.clock)
     except Exception:
         if arm is None and parts.owner is not None:
             parts.owner.close()

@@ -16,11 +16,14 @@ since a network outage happens in wall time even when the session runs on a simu
 """
 from __future__ import annotations
 
+import logging
 import threading
 from typing import Callable, Dict, Optional, Tuple
 
 from .interface import Phase, Reply
 from .lab_settings import HeartbeatSettings, load_lab_settings
+
+log = logging.getLogger(__name__)
 
 ACTIVE = (Phase.PROPOSING, Phase.EXECUTING_1, Phase.EXECUTING_2, Phase.AWAITING_FEEDBACK, Phase.UPDATING)
 """Phases the watch pauses. Idle, paused and finished sessions are left alone, and so is a kinesthetic
@@ -36,13 +39,13 @@ class GuiWatch:
     """Pauses the session when a watched GUI goes silent and resumes it when one comes back.
 
     ``clock()``: seconds (monotonic); ``phase()``: the session's phase now; ``pause(reason)`` and
-    ``resume()``: the session's own commands, returning a Reply; ``log(level, text)``."""
+    ``resume()``: the session's own commands, returning a Reply. What it sees and does goes to the
+    ``jaco_teach.study.gui_watch`` logger."""
 
     def __init__(self, settings: HeartbeatSettings, clock: Callable[[], float], phase: Callable[[], Phase],
-                 pause: Callable[[str], Reply], resume: Callable[[], Reply],
-                 log: Callable[[str, str], None] = lambda level, text: None) -> None:
+                 pause: Callable[[str], Reply], resume: Callable[[], Reply]) -> None:
         self.settings = settings
-        self._clock, self._phase, self._pause, self._resume, self._log = clock, phase, pause, resume, log
+        self._clock, self._phase, self._pause, self._resume = clock, phase, pause, resume
         self._last: Dict[str, Tuple[float, str]] = {}     # role -> (time of its last beat, instance)
         self._seen: Dict[str, set] = {}                     # role -> instances heard so far
         self._lost: Dict[str, bool] = {}
@@ -63,12 +66,12 @@ class GuiWatch:
             self._seen[role].add(instance)
             back = self._lost.pop(role, False)
         if first:
-            self._log("info", f"gui watch: {role} window {instance} is up; the session pauses if no {role} "
-                              f"window is heard for {self.settings.timeout:g} s")
+            log.info(f"{role} window {instance} is up; the session pauses if no {role} "
+                     f"window is heard for {self.settings.timeout:g} s")
         elif new:
-            self._log("info", f"gui watch: a new {role} window ({instance})")
+            log.info(f"a new {role} window ({instance})")
         if back:
-            self._log("warn", f"gui watch: the {role} window is back ({instance})")
+            log.warning(f"the {role} window is back ({instance})")
             self._maybe_resume()
 
     def person_acted(self) -> None:
@@ -95,7 +98,7 @@ class GuiWatch:
         for role, age, inst in newly_lost:
             reason = (f"the {role} window ({inst}) has not been heard for {age:.1f} s (network or GUI machine "
                       f"down); session paused, it goes on when a {role} window is back")
-            self._log("warn", f"gui watch: {reason}")
+            log.warning(reason)
             if self._phase() in ACTIVE:
                 reply = self._pause(reason)
                 if reply.ok:
@@ -103,7 +106,7 @@ class GuiWatch:
                         self._paused_by_watch = True
                     self.pauses += 1
                 else:
-                    self._log("warn", f"gui watch: pause refused: {reply.message}")
+                    log.warning(f"pause refused: {reply.message}")
 
     def _maybe_resume(self) -> None:
         with self._lock:
@@ -116,4 +119,4 @@ class GuiWatch:
         if reply.ok:
             self.resumes += 1
         else:
-            self._log("warn", f"gui watch: resume refused ({reply.message}); the experimenter resumes by hand")
+            log.warning(f"resume refused ({reply.message}); the experimenter resumes by hand")

@@ -28,6 +28,7 @@ reply are read together, and the trial worker shares the session's lock and phas
 from __future__ import annotations
 
 import functools
+import logging
 import queue
 import threading
 import time
@@ -50,6 +51,9 @@ from .participant_id import check_participant_id
 from .ports import Arm, ArmError, Followed, Judge, LearnerFactory, LearnerPort, Pair
 from .resume import ResumeError, find_resume_point, replay
 from .snapshots import SnapshotJob, snapshot_due
+
+log = logging.getLogger(__name__)
+"""Diagnostics of every session (refusals, journal and arm failures); nodes forward them to rosout."""
 
 META_ONLY = {"guidance", "correction", "save_fallback", "exploration", "speed", "start_demonstration",
              "load_fallback"}
@@ -112,19 +116,17 @@ class Session:
     ``learners`` makes or restores the learner; ``arm`` executes; ``judge`` (simulation) rates every
     followed movement; ``journal`` holds every event. ``clock``: stamps of executions and the waits of
     the session (the wall clock in unix s by default; a simulation's SimClock, on which the journal
-    should run too). ``log(level, text)`` receives diagnostics.
+    should run too). Diagnostics go to the ``jaco_teach.study.session`` logger (:data:`log`).
     """
 
     def __init__(self, config: SessionConfig, learners: LearnerFactory, arm: Arm, journal: Journal,
-                 judge: Optional[Judge] = None, clock: Optional[Clock] = None,
-                 log: Callable[[str, str], None] = lambda level, text: None) -> None:
+                 judge: Optional[Judge] = None, clock: Optional[Clock] = None) -> None:
         check_participant_id(config.participant)
         self.cfg = config
         self.arm = arm
         self.judge = judge
         self.journal = journal
         self._clock: Clock = clock if clock is not None else WallClock(unix=True)
-        self._log = log
         self._arm_waiting = False
         self._lock = threading.RLock()
         self._subs = _Subscribers()
@@ -151,7 +153,7 @@ class Session:
         self._feedbacks = 0                # feedback events journaled
         in_state = 0
         for note in journal.notes:
-            log("warn", note)
+            log.warning(note)
         self._replies = ReplyMemory.from_events(journal.events)   # retried request ids, across restarts
         if journal.events:
             self.learner, in_state = self._restore(journal.events)
@@ -268,7 +270,7 @@ class Session:
     def _refuse(self, message: str) -> Reply:
         with self._lock:
             self._last_error = message
-        self._log("warn", f"refused: {message}")
+        log.warning(f"refused: {message}")
         return Reply.refuse(message)
 
     def _accept(self, message: str) -> Reply:
@@ -295,7 +297,7 @@ class Session:
 
     def _journal_refused(self, exc: JournalWriteError) -> Reply:
         msg = text("journal_refused", reason=str(exc))
-        self._log("error", msg)
+        log.error(msg)
         with self._lock:
             self._last_error = msg
         return Reply.refuse(msg)
@@ -322,8 +324,8 @@ class Session:
                     job.write(self.journal, state)
                     ok = True
                 except JournalWriteError as exc:   # only a shortcut for resume is lost: the events are on disk
-                    self._log("warn", f"learner snapshot after event {job.after_seq} not journaled ({exc}); "
-                                      "one follows at the next feedback")
+                    log.warning(f"learner snapshot after event {job.after_seq} not journaled ({exc}); "
+                                "one follows at the next feedback")
                 if ok:
                     self._snap_written = max(self._snap_written, job.feedbacks)
                 elif self._snap_in_last == job.feedbacks:
@@ -397,14 +399,14 @@ class Session:
             try:
                 self.arm.stop()
             except Exception as exc:   # the stop must be reported, never swallowed
-                self._log("error", f"arm stop failed: {exc}")
+                log.error(f"arm stop failed: {exc}")
             self._gen += 1
             self._playing = 0
             unrecorded = ""
             try:
                 self._event("control", name="emergency_stop", value=True)
             except JournalWriteError as exc:   # the stop stands; the experimenter is told it is not journaled
-                self._log("error", str(exc))
+                log.error(str(exc))
                 unrecorded = f" (not journaled: {exc})"
             if self._phase in (Phase.IDLE, Phase.PAUSED, Phase.FINISHED):
                 return self._accept("arm stopped" + unrecorded)
@@ -424,7 +426,7 @@ class Session:
                 try:
                     self.arm.stop_demonstration()   # recording discarded: a pause is no demonstration
                 except ArmError as exc:
-                    self._log("warn", str(exc))
+                    log.warning(str(exc))
         elif was in (Phase.PROPOSING, Phase.UPDATING):
             self._resume_phase = Phase.PROPOSING    # the queued proposal is dropped; draw on resume
         else:
@@ -437,7 +439,7 @@ class Session:
             try:
                 self._event(event, reason=message, phase=was.value)
             except JournalWriteError as exc:
-                self._log("error", str(exc))
+                log.error(str(exc))
                 message += f" (not journaled: {exc})"
         self._set_phase(Phase.PAUSED)
         return self._accept(message)
@@ -459,7 +461,7 @@ class Session:
                 try:
                     self.arm.stop_demonstration()
                 except ArmError as exc:
-                    self._log("warn", str(exc))
+                    log.warning(str(exc))
             self._gen += 1
             self._playing = 0
             self._speed_note = ""
@@ -515,7 +517,7 @@ class Session:
         try:
             self._event("session_finished", reason="all trials done", completed_trials=self._completed())
         except JournalWriteError as exc:   # the feedback before it is on disk: that reply stays true
-            self._log("error", f"the end of the session is not journaled: {exc}")
+            log.error(f"the end of the session is not journaled: {exc}")
             self._last_error = f"the end of the session is not journaled: {exc}"
 
     def _completed(self) -> int:
@@ -752,7 +754,7 @@ class Session:
                 # JournalWriteError: the worker journals before it changes anything, so the pause
                 # (not journaled: it cannot be) leaves the session where its journal ends.
                 journal = isinstance(exc, JournalWriteError)
-                self._log("error", f"session worker: {type(exc).__name__}: {exc}")
+                log.error(f"session worker: {type(exc).__name__}: {exc}")
                 with self._lock:
                     self._playing = 0
                     self._arm_waiting = False

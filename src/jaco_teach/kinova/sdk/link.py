@@ -14,7 +14,7 @@ import threading
 import time
 from collections import deque
 from dataclasses import dataclass
-from typing import Any, Callable, Iterable
+from typing import Callable, Iterable
 
 from ..link import Link, LinkError, LinkStats
 from ..protocol import HOST, Message
@@ -23,7 +23,7 @@ from .abi import (ERROR_NO_DEVICE_FOUND, ERROR_RS485_TIMEOUT, NO_ERROR_KINOVA, R
 from .library import ETH_PREFIX, KinovaCommLibrary, SdkLinkError
 from .settings import SdkLinkConfig
 
-log = logging.getLogger("jaco_teach.kinova.sdk_link")
+log = logging.getLogger(__name__)
 
 JOYSTICK_WARNING = ("activating RS-485 mode: from now on the arm's joystick and Kinova's normal API "
                     "(and kinova-ros) do not work until the arm is rebooted (power off and on)")
@@ -78,15 +78,13 @@ class SdkLink(Link):
 
     # -- opening -----------------------------------------------------------------------------------------
     @classmethod
-    def open(cls, cfg: SdkLinkConfig, *, logger: Callable[[str], Any] | None = None,
-             accept: Iterable[int] | None = (HOST,)) -> "SdkLink":
+    def open(cls, cfg: SdkLinkConfig, *, accept: Iterable[int] | None = (HOST,)) -> "SdkLink":
         """Load the library, start communication (USB or Ethernet), warn, activate RS-485 mode.
 
-        ``logger(text)`` receives the warning that the joystick stops working (default: this module's
-        logging warning; the node passes ``rospy.logwarn``). Raises :class:`LibraryNotFound`,
-        :class:`DeviceNotFound` or :class:`ActivationRefused` saying what is missing.
+        The warning that the joystick stops working is a record of this module's logger
+        (``jaco_teach.kinova.sdk.link``; the driver node forwards it to rosout). Raises
+        :class:`LibraryNotFound`, :class:`DeviceNotFound` or :class:`ActivationRefused` saying what is missing.
         """
-        warn = logger or log.warning
         lib = KinovaCommLibrary.load(cfg)
         key = os.path.realpath(lib.path) if "/" in lib.path else lib.path
         with _open_lock:
@@ -95,7 +93,7 @@ class SdkLink(Link):
                                    "arm per process; close the other link first")
             _open_libraries.add(key)
         try:
-            cls._start(lib, cfg, warn)
+            cls._start(lib, cfg)
         except BaseException:
             with _open_lock:
                 _open_libraries.discard(key)
@@ -116,7 +114,7 @@ class SdkLink(Link):
         return link
 
     @staticmethod
-    def _start(lib: KinovaCommLibrary, cfg: SdkLinkConfig, warn: Callable[[str], Any]) -> None:
+    def _start(lib: KinovaCommLibrary, cfg: SdkLinkConfig) -> None:
         if cfg.transport == "ethernet":
             e = cfg.ethernet
             conf = e.to_struct()
@@ -135,7 +133,7 @@ class SdkLink(Link):
                         "Kinova's Development Center) holding it?") if rc == ERROR_NO_DEVICE_FOUND else \
                     "the USB communication could not start"
                 raise DeviceNotFound(f"InitCommunication returned {kinova_error_name(rc)}: {hint}")
-        warn(JOYSTICK_WARNING)
+        log.warning(JOYSTICK_WARNING)
         name = (ETH_PREFIX if cfg.transport == "ethernet" else "") + "OpenRS485_Activate"
         rc = lib.activate()
         if rc != NO_ERROR_KINOVA:
