@@ -177,6 +177,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         import rospy
         from jaco_teach.ros.teach_client import RosTeachClient
         rospy.init_node("demo_participant", disable_signals=True)
+        from jaco_teach.ros.log_bridge import install
+        install()     # the core's logging reaches rosout
         client = RosTeachClient("/teach", timeout=cfg.demo_call_timeout)
         try:
             client.wait_for(lambda st: True, 60.0)

@@ -67,6 +67,8 @@ def one_run(out_dir: Path, participant: str, trials: int, seed: int, timeout: fl
     try:
         stack.wait_master(30.0)
         rospy.init_node("kill_restart_participant", disable_signals=True)
+        from jaco_teach.ros.log_bridge import install
+        install()     # the core's logging reaches rosout
         client = RosTeachClient("/teach", timeout=60.0)
         client.wait_for(lambda st: True, 120.0)
         killer = None

@@ -109,6 +109,8 @@ def _clock(service: str, n: int, max_ms: float) -> Finding:
     import rospy
     from jaco_teach.srv import WallTime
     rospy.init_node("lab_check", anonymous=True, disable_signals=True)
+    from jaco_teach.ros.log_bridge import install
+    install()     # the core's logging reaches rosout
     try:
         rospy.wait_for_service(service, timeout=5.0)
         proxy = rospy.ServiceProxy(service, WallTime, persistent=True)
