@@ -1,15 +1,18 @@
-"""The fake arm as a protocol peer, driven message by message without a thread (fake-arm time only)."""
+"""The fake arm as a protocol peer, driven message by message without a thread (fake-arm time only).
+
+The arm is the one rig (``kinova.sim.SimArm``, lockstep): the fake arm on the rig's in-process bus and the
+host's link to it. The rig's clock moves only when the host waits (``replies(host, timeout > 0)``), so
+everywhere else the fake arm's time is exactly what ``run_for`` gives it.
+"""
 import itertools
 
-import can
 import numpy as np
 import pytest
 
 from jaco_teach.kinova import protocol as p
-from jaco_teach.kinova.fake_arm import make_fake_arm
-from jaco_teach.kinova.link import CanLink
-from jaco_teach.robot.model import ArmModel
 from jaco_teach.kinova.settings import FakeArmConfig
+from jaco_teach.kinova.sim import SimArm
+from jaco_teach.robot.model import ArmModel
 
 _ids = itertools.count()
 MODEL = ArmModel.default()
@@ -17,25 +20,22 @@ MODEL = ArmModel.default()
 
 @pytest.fixture
 def arm():
-    ch = f"test_fake_arm_{next(_ids)}"
-    hb = can.Bus(interface="virtual", channel=ch, fd=True)
-    ab = can.Bus(interface="virtual", channel=ch, fd=True)
-    host = CanLink(hb, accept=[p.HOST])
-    fake = make_fake_arm(CanLink(ab, accept=p.JOINT_ADDRESSES), FakeArmConfig(noise_position=0.0),
-                         driver_model=MODEL)
-    yield fake, host
-    hb.shutdown()
-    ab.shutdown()
+    rig = SimArm(f"test_fake_arm_{next(_ids)}", FakeArmConfig(noise_position=0.0), driver_model=MODEL)
+    host = rig.host_link()
+    yield rig.fake, host
+    rig.close()
 
 
-def replies(host, timeout=0.05):
+def replies(host, timeout=0.0):
+    """Every frame the host can read now. In lockstep a reply without latency is on the bus as soon as
+    the fake arm handled the message; ``timeout`` > 0 lets that much simulated time pass first."""
     out = []
     while True:
         m = host.recv(timeout)
         if m is None:
             return out
         out.append(m)
-        timeout = 0.005
+        timeout = 0.0
 
 
 def states(host):

@@ -21,6 +21,7 @@ def test_real_arm_answers_and_holds():
     from jaco_teach.kinova.settings import load_driver_config
 
     interface, _, channel = ARM.partition(":")
+    # the lab's bus to the real arm: no fake arm, so not the simulation rig
     link = CanLink(open_can_bus(interface, channel), accept=[p.HOST], owns_bus=True)
     model = ArmModel.default()
     drv = Driver(link, model, load_driver_config())

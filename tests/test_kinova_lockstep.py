@@ -169,6 +169,7 @@ def test_huge_requests_are_refused_before_any_conversion():
 
 
 def test_sim_bus_carries_frames_in_order_to_every_other_end_only():
+    # below the rig on purpose: the rig's own bus, which SimArm's lockstep relies on
     import can
 
     from jaco_teach.kinova.sim import SimBus, SimChannel

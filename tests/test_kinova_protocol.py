@@ -154,6 +154,8 @@ def test_can_frame_refusals():
 
 @pytest.fixture
 def bus_pair():
+    # Below the rig on purpose: two bare buses of python-can's virtual interface, so these tests see
+    # CanLink itself (filtering, malformed frames, error mapping) with no fake arm answering in between.
     a = can.Bus(interface="virtual", channel="test_kinova_protocol", fd=True)
     b = can.Bus(interface="virtual", channel="test_kinova_protocol", fd=True)
     yield a, b

@@ -1,5 +1,5 @@
-"""The session on the fake arm without ROS: real learner, real driver, fake arm on a virtual CAN bus
-(real protocol bytes), minigolf judge on the followed joints; a kinesthetic demonstration included."""
+"""The session on the fake arm without ROS: real learner, real driver, fake arm on the rig's in-process CAN bus
+(kinova.sim.SimArm: real protocol bytes), minigolf judge on the followed joints; a kinesthetic demonstration included."""
 from __future__ import annotations
 
 import numpy as np

@@ -197,6 +197,7 @@ class FakeArmServer:
 
         self.config = config or FakeArmConfig()
         self.link = SocketServerLink(socket_path)
+        # not kinova.sim's rig: this fake arm answers another process over a socket, on the wall clock
         self.fake = make_fake_arm(self.link, self.config)
         self.control_path = control_path
         self._control = _listen_unix(control_path, socket.SOCK_STREAM, backlog=4)
