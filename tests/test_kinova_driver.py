@@ -1,4 +1,5 @@
-"""The driver against the fake arm on the simulation rig's in-process CAN bus (kinova.sim.SimArm), no ROS. Faults come from the fake arm only.
+"""The driver against the fake arm on the simulation rig's in-process CAN bus (kinova.sim.SimArm), no ROS.
+Faults come from the fake arm only.
 
 The rig runs in lockstep on a simulated clock (kinova/sim.py): every wait below is simulated time, so
 no verdict depends on how busy the host is. Outcomes are checked on the fake arm's own record (its
