@@ -144,6 +144,27 @@ class BadCalls(TeachCase):
         for w in words:
             self.assertIn(w, resp.message)
 
+    def test_a_refusal_reaches_rosout_once_as_a_warning(self):
+        # The Session logs through Python logging; the node's bridge (ros/log_bridge.py) hands each record
+        # to rospy by level, so it reaches /rosout once, as a warning naming the module.
+        from rosgraph_msgs.msg import Log
+        got = []
+        sub = rospy.Subscriber("/rosout", Log, lambda m: got.append(m) if m.name == "/teach" else None)
+        deadline = time.monotonic() + 30
+        while sub.get_num_connections() == 0 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        name = f"no_such_control_{os.getpid()}"
+        self.assertRefused(self.call("record_control", srv.RecordControl, name, "1"), name)
+        mine = lambda: [m for m in got if name in m.msg]  # noqa: E731
+        deadline = time.monotonic() + 10
+        while not mine() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        time.sleep(0.5)                 # a second copy, if there were one, would come right after
+        sub.unregister()
+        self.assertEqual(len(mine()), 1, [m.msg for m in got])
+        self.assertEqual(mine()[0].level, Log.WARN)
+        self.assertTrue(mine()[0].msg.startswith("study.session: refused: unknown control"), mine()[0].msg)
+
     def test_refusals_and_node_keeps_serving(self):
         c = self.client
         self.assertRefused(c.submit_feedback("first"), "idle")
