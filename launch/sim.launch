@@ -1,7 +1,7 @@
 <!-- Simulation: fake arm + driver, the teach node judging every movement with the minigolf model,
      robot_state_publisher. With arm:=sim (default) the fake arm and the driver run inside the teach
-     node on a python-can virtual bus (virtual buses do not cross processes), speaking the real
-     protocol bytes, and the teach node publishes /joint_states; with arm:=driver the driver node
+     node on the simulation rig's in-process CAN bus (kinova/sim.py; it does not cross processes),
+     speaking the real protocol bytes, and the teach node publishes /joint_states; with arm:=driver the driver node
      (launch/driver.launch) runs them in its own process and the teach node commands it over ROS.
      Time: the fake arm and the driver run in lockstep on one simulated clock, published on /clock by
      whichever node owns it (use_sim_time is set for every node): as fast as the CPU allows by default,
