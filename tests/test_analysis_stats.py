@@ -97,6 +97,25 @@ def test_monte_carlo_path_is_seeded_and_brackets_the_exact_value():
     assert a.p_permutation_ci[0] <= p <= a.p_permutation_ci[1]
 
 
+def test_monte_carlo_interval_is_clopper_pearson_and_warns_nothing():
+    # Groups apart, so few resamples are as extreme (k >= 1, small): scipy's exact interval warned
+    # "divide by zero" on every such study of simulate_study. The interval must still be the
+    # Clopper-Pearson one, here from the beta quantiles, doubled like the p-value.
+    import warnings
+    from scipy.stats import beta
+    x = [1, 2, 3, 4, 5, 6, 7, 3, 4, 5]
+    y = [v + 3.5 for v in x]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        r = A.compare_groups(x, y, exact_limit=100, n_resamples=20_000, seed=1)
+    n = r.n_resamples
+    k = max(int(round(r.p_permutation / 2.0 * (n + 1))) - 1, 0)
+    assert k >= 1
+    lo = beta.ppf(0.005, k, n - k + 1)
+    hi = beta.ppf(0.995, k + 1, n - k)
+    assert r.p_permutation_ci == pytest.approx((2 * lo, 2 * hi), rel=1e-6)
+
+
 def test_z_sign_and_tie_corrected_value():
     # x = 5..8 above y = 1..4: U(x) = 16 = n1 n2, Z > 0. Without ties the normal score
     # is (U - n1 n2 / 2) / sqrt(n1 n2 (N+1) / 12) = 8 / sqrt(16 * 9 / 12) = 8 / sqrt(12).

@@ -202,3 +202,14 @@ def test_a_failed_proposal_is_journaled_as_a_pause_and_a_speed_reset(tmp_path, m
     p = A.participant_from_journal((tmp_path / "g2_01.jsonl").read_text(), "g2_01.jsonl")
     assert p.usage["speed"].tolist() == [t["uses"]["speed"] for t in rec["trials"]]
     assert rec["trials"][2]["speed"] <= 1.0 + 0.3          # trial 3 starts again from the reset slider
+
+
+def test_a_new_journal_folder_is_private(tmp_path, caplog):
+    # The Session notes a journal folder open to other users (participant data); simulate_study's own
+    # new folder is made 0700, so a simulated study prints no such note per participant.
+    jdir = tmp_path / "new" / "journals"
+    simulate.clear_journal_dir(jdir)
+    assert (jdir.stat().st_mode & 0o777) == 0o700
+    with caplog.at_level("WARNING", logger="jaco_teach"):
+        simulate.run_study(0, 1, n_trials=1, seed=0, jobs=1, progress=False, journal_dir=jdir)
+    assert not [r for r in caplog.records if "open to other users" in r.getMessage()]

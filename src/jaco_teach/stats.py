@@ -144,7 +144,11 @@ def compare_groups(x: Sequence[float], y: Sequence[float], *, exact_limit: int =
         # scipy's two-sided p is 2 (k + 1) / (n + 1), k = resamples at least as extreme on the rarer
         # side; the interval is that of the Monte Carlo error on k / n, doubled like the p-value.
         k = max(int(round(min(p, 1.0) / 2.0 * (n_resamples + 1))) - 1, 0)
-        lo, hi = stats.binomtest(min(k, n_resamples), n_resamples).proportion_ci(0.99, method="exact")
+        with warnings.catch_warnings():
+            # scipy's Clopper-Pearson root search evaluates the binomial pdf at p = 0 on its way and
+            # warns "divide by zero" for any k >= 1; the interval it returns is right (tests/test_analysis_stats.py).
+            warnings.simplefilter("ignore", RuntimeWarning)
+            lo, hi = stats.binomtest(min(k, n_resamples), n_resamples).proportion_ci(0.99, method="exact")
         ci = (float(min(1.0, 2 * lo)), float(min(1.0, 2 * hi)))
     return GroupComparison(int(x.size), int(y.size), u, z, p_asym, float(mw_exact.pvalue), bool(ties), p,
                            exact, int(n_total if exact else n_resamples), ci)

@@ -39,7 +39,11 @@ def clear_journal_dir(journal_dir: os.PathLike) -> Path:
     earlier simulated run. If any journal there is not a simulated one (a real participant's, or
     unreadable), JournalError names it and nothing is deleted."""
     d = Path(journal_dir)
-    d.mkdir(parents=True, exist_ok=True)
+    if not d.exists():
+        # 0700 like a lab's journal folder, so the Session has no note about the folder's mode to make
+        # (an existing folder keeps its mode: the Session then says, once per participant, to chmod it).
+        d.parent.mkdir(parents=True, exist_ok=True)
+        d.mkdir(mode=0o700)
     old = sorted(d.glob("*.jsonl"))
     for p in old:
         check_simulated(p)
