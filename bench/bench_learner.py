@@ -67,7 +67,7 @@ SESSION_PATH_SESSIONS = 3
 def _through_session(seed: int, folder: Path, learners, lat: list, submit: list, fsyncs: list) -> None:
     """One 40-trial Group-2 session through the Session with an fsynced journal; appends per trial the
     seconds from submit_feedback to the next pair's publication (lat) and of the call itself (submit)."""
-    from jaco_teach.nodes.demo import to_putt
+    from jaco_teach.study.sim_participant import as_seen
     from jaco_teach.study.interface import Group, Phase
     from jaco_teach.study.journal import Journal
     from jaco_teach.study.judge import MinigolfJudge
@@ -105,7 +105,7 @@ def _through_session(seed: int, folder: Path, learners, lat: list, submit: list,
             st = s.wait_for(await_fb, 120)
             if st.phase != Phase.AWAITING_FEEDBACK:
                 raise RuntimeError(f"trial {trial}: {st.phase.value}: {st.last_error}")
-            outs = [to_putt(o, task) for o in st.outcomes]
+            outs = [as_seen(o, task) for o in st.outcomes]
             # Speed and exploration requests are left out: they fall between the timed stretches.
             ans, _ = person.answer((outs[0], outs[1]), trial, st.n_fallbacks > 0)
             old = st.pair_id

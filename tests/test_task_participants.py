@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from jaco_teach.task.minigolf import PuttOutcome
+from jaco_teach.task.minigolf import Outcome
 from jaco_teach.task.participants import DEFAULTS, SimulatedParticipant, participant_params
 from jaco_teach.task.settings import load_task_config
 from jaco_teach.config import ConfigError
@@ -11,8 +11,8 @@ from jaco_teach.config import ConfigError
 
 def outcome(closest, rest_distance=None, hit=False, contact=True, rest=(0.5, -0.4)):
     rd = closest if rest_distance is None else rest_distance
-    return PuttOutcome(contact, 1.0 if contact else None, (0.5, 0.3), hit, 0.0 if hit else closest, rest,
-                       rd, False, None)
+    return Outcome(hit=hit, distance=0.0 if hit else closest, rest=rest, contact=contact,
+                   contact_time=1.0 if contact else None, launch_velocity=(0.5, 0.3), rest_distance=rd)
 
 
 @pytest.fixture

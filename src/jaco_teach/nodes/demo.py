@@ -27,9 +27,6 @@ import time
 from pathlib import Path
 from typing import Optional, Sequence
 
-# The participant's loop is the study layer's (ROS-free); to_putt stays importable from here.
-from jaco_teach.study.sim_participant import to_putt  # noqa: F401
-
 
 ARMS = {"sim": "fake arm + driver in the teach node (in-process CAN bus, real protocol bytes)",
         "driver": "driver node + fake arm (in-process CAN bus, real protocol bytes)"}

@@ -26,6 +26,7 @@ from enum import Enum, IntEnum
 from typing import Any, Callable, Optional, Sequence, Tuple
 
 from jaco_teach.config.defaults import SPEED_MAX, SPEED_MIN
+from jaco_teach.task.minigolf import Outcome   # the one result shape of a movement (re-exported)
 
 __all__ = [
     "Phase", "Group", "Controls", "Outcome", "SessionState", "Reply", "TeachClient", "FakeTeachClient",
@@ -127,21 +128,6 @@ class Controls:
         if unknown:
             raise ArgumentError(f"unknown control name(s) {unknown}")
         return cls(**{n: (n in names) for n in CONTROL_NAMES})
-
-
-@dataclass(frozen=True)
-class Outcome:
-    """Result of one executed movement on the minigolf table (simulation judge or experimenter mark).
-
-    ``distance``: closest distance of the ball to the hole, metres (None when only marked by hand).
-    ``rest``: where the ball stopped, (x, y) metres in the base frame (None when unknown).
-    """
-
-    hit: bool
-    distance: Optional[float] = None
-    rest: Optional[Tuple[float, float]] = None
-    source: str = "sim"   # sim | experimenter
-    contact: Optional[bool] = None   # the club touched the ball (None when unknown)
 
 
 @dataclass(frozen=True)

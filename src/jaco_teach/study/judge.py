@@ -21,7 +21,7 @@ class MinigolfJudge:
     """Callable judge: ``judge(t (M,) s, q (M, 6) rad) -> Outcome`` (distance m, rest (x, y) m, base frame).
 
     ``task``: a TaskConfig (config/task.yaml by default); ``model``: an ArmModel (the URDF's by default).
-    ``last``: the full PuttOutcome of the latest call (contact, launch velocity, ...).
+    ``last``: the Outcome of the latest call (the same object it returned).
     """
 
     def __init__(self, task: Any = None, model: Any = None) -> None:
@@ -42,8 +42,6 @@ class MinigolfJudge:
         q = np.asarray(q, float)
         if t.ndim != 1 or q.ndim != 2 or q.shape != (t.size, 6) or t.size < 2 or not np.all(np.isfinite(q)):
             return None
-        out = judge(t, q, self.model, self.task)
+        out = judge(t, q, self.model, self.task)   # source "sim", with what the physics knows
         self.last = out
-        return Outcome(hit=bool(out.hit), distance=float(out.closest),
-                       rest=(float(out.rest[0]), float(out.rest[1])), source="sim",
-                       contact=bool(out.contact))
+        return out

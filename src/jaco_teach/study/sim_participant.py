@@ -19,6 +19,7 @@ words of its replies (:func:`transport_failure`).
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any, Callable, Dict, List, Optional, Protocol, Sequence, Tuple
 
@@ -54,17 +55,22 @@ def transport_failure(reply: Reply) -> bool:
     return (not reply.ok) and ("not reachable" in reply.message or "failed:" in reply.message)
 
 
-def to_putt(outcome: Outcome, task: Any):
-    """The session's ``Outcome`` as the participant's ``PuttOutcome`` (what they see of the ball):
-    ``rest`` (x, y) m in the base frame (the ball's start when unknown), distance to the hole m."""
-    from jaco_teach.task.minigolf import PuttOutcome
+def as_seen(outcome: Outcome, task: Any) -> Outcome:
+    """``outcome`` with what the participant sees of the ball filled in where it is unknown (a hand
+    mark, or an outcome that came over ROS, whose message carries hit, distance, rest and contact):
+    ``rest`` (x, y) m in the base frame (the ball's start when unknown), ``rest_distance`` m to the
+    hole's centre, ``distance`` (the rest distance when unknown) and ``contact`` (True when unknown).
+    An outcome from the judge in this process already holds them all and comes back as it is."""
+    if outcome.rest is not None and outcome.rest_distance is not None and outcome.distance is not None \
+            and outcome.contact is not None:
+        return outcome
     hole = np.asarray(task.hole, float)
     rest = np.asarray(outcome.rest if outcome.rest is not None else task.ball, float)
     rd = float(np.hypot(*(rest - hole)))
-    contact = outcome.contact if outcome.contact is not None else True
-    closest = float(outcome.distance) if outcome.distance is not None else rd
-    return PuttOutcome(bool(contact), None, (0.0, 0.0), bool(outcome.hit), closest,
-                       (float(rest[0]), float(rest[1])), rd, False, None)
+    return dataclasses.replace(
+        outcome, contact=bool(outcome.contact) if outcome.contact is not None else True,
+        distance=float(outcome.distance) if outcome.distance is not None else rd,
+        rest=(float(rest[0]), float(rest[1])), rest_distance=rd)
 
 
 def _fmt_dist(o: Optional[Outcome]) -> str:
@@ -180,7 +186,7 @@ def play_session(client: Any, person: Any, task: Any, n_trials: int, trial_timeo
             else:
                 usage["refused"] += 1
         if k not in answers:
-            outs = [to_putt(o, task) if o is not None else None for o in st.outcomes]
+            outs = [as_seen(o, task) if o is not None else None for o in st.outcomes]
             if any(o is None for o in outs):
                 raise RuntimeError(f"trial {k}: the judge gave no outcome: {st.outcomes}")
             applied = hand.applied() if hand is not None else None

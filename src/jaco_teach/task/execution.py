@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .minigolf import PuttOutcome, simulate_putt
+from .minigolf import Outcome, simulate_putt
 from .settings import TaskConfig
 
 
@@ -14,7 +14,7 @@ def club_head_path(q: np.ndarray, arm, task: TaskConfig) -> np.ndarray:
     return np.asarray(arm.point_batch(np.ascontiguousarray(q, dtype=float), np.asarray(task.club_head, dtype=float)))
 
 
-def judge(t: np.ndarray, q: np.ndarray, arm, task: TaskConfig) -> PuttOutcome:
+def judge(t: np.ndarray, q: np.ndarray, arm, task: TaskConfig) -> Outcome:
     """Outcome of joint trajectory q (N, 6) rad at times t (N,) s with the club of ``task``: the one
     judge of a movement (the session's MinigolfJudge and the simulated study both use it)."""
     return simulate_putt(np.asarray(t, dtype=float), club_head_path(q, arm, task), task)

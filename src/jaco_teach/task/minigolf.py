@@ -38,30 +38,47 @@ class Roll:
 
 
 @dataclass(frozen=True)
-class PuttOutcome:
-    """One executed movement on the table.
+class Outcome:
+    """The result of one executed movement on the minigolf table: the one shape the physics, the
+    session (study.interface re-exports it), the GUI and the simulated participants share.
 
-    ``contact``: the club head touched the ball; ``contact_time`` s from the trajectory's start;
-    ``launch_velocity`` (vx, vy) m/s of the ball. ``hit``, ``closest`` (m), ``rest`` (x, y) m and
-    ``rest_distance`` (m, rest to hole centre) describe the result; a ball never touched rests where it
-    was placed.
+    ``hit``: the ball dropped into the hole. ``distance``: the smallest distance of the ball's centre
+    to the hole's centre along its path, m (0 for a hit; None when only marked by hand). ``rest``: where
+    the ball stopped, (x, y) m in the base frame (None when unknown). ``source``: who judged it, "sim"
+    (the minigolf model) or "experimenter" (a hand mark). ``contact``: the club head touched the ball
+    (None when unknown).
+
+    What only the physics knows (None / False from a hand mark or over ROS, where the message carries
+    the fields above): ``contact_time`` s from the trajectory's start, ``launch_velocity`` (vx, vy) m/s
+    of the ball, ``rest_distance`` m from the rest to the hole's centre, ``off_table`` (it rolled off)
+    and ``entry_speed`` m/s over the cup's rim (None when its path never passed over the hole). A ball
+    never touched rests where it was placed.
     """
 
-    contact: bool
-    contact_time: Optional[float]
-    launch_velocity: Tuple[float, float]
     hit: bool
-    closest: float
-    rest: Tuple[float, float]
-    rest_distance: float
-    off_table: bool
-    entry_speed: Optional[float]
+    distance: Optional[float] = None
+    rest: Optional[Tuple[float, float]] = None
+    source: str = "sim"   # sim | experimenter
+    contact: Optional[bool] = None
+    contact_time: Optional[float] = None
+    launch_velocity: Optional[Tuple[float, float]] = None
+    rest_distance: Optional[float] = None
+    off_table: bool = False
+    entry_speed: Optional[float] = None
+
+    @property
+    def closest(self) -> Optional[float]:
+        """``distance`` under the physics' name: the closest approach of the ball to the hole, m."""
+        return self.distance
 
     def to_dict(self) -> dict:
-        """JSON-able dict (the journal's ``outcome`` uses hit, distance=closest, rest)."""
-        return {"hit": self.hit, "distance": self.closest, "rest": list(self.rest),
+        """JSON-able dict of the physics' result (the simulated study's journal ``outcome``; the
+        session journals hit, distance, rest and contact of it)."""
+        return {"hit": self.hit, "distance": self.distance,
+                "rest": list(self.rest) if self.rest is not None else None,
                 "rest_distance": self.rest_distance, "contact": self.contact,
-                "contact_time": self.contact_time, "launch_velocity": list(self.launch_velocity),
+                "contact_time": self.contact_time,
+                "launch_velocity": list(self.launch_velocity) if self.launch_velocity is not None else None,
                 "off_table": self.off_table, "entry_speed": self.entry_speed}
 
 
@@ -146,7 +163,7 @@ def first_contact(t: np.ndarray, head: np.ndarray, ball_centre: np.ndarray,
     return float(t[i] + frac * dt), vel
 
 
-def simulate_putt(t: np.ndarray, head: np.ndarray, task: TaskConfig) -> PuttOutcome:
+def simulate_putt(t: np.ndarray, head: np.ndarray, task: TaskConfig) -> Outcome:
     """Outcome of a club-head path ``head`` (N, 3) m at times ``t`` (N,) s over the task's table."""
     ball = np.asarray(task.ball, dtype=float)
     hole = np.asarray(task.hole, dtype=float)
@@ -154,10 +171,13 @@ def simulate_putt(t: np.ndarray, head: np.ndarray, task: TaskConfig) -> PuttOutc
     contact = first_contact(t, head, centre, task.contact_radius)
     if contact is None:
         d = float(np.hypot(*(hole - ball)))
-        return PuttOutcome(False, None, (0.0, 0.0), False, d, (float(ball[0]), float(ball[1])), d, False, None)
+        return Outcome(hit=False, distance=d, rest=(float(ball[0]), float(ball[1])), source="sim", contact=False,
+                       contact_time=None, launch_velocity=(0.0, 0.0), rest_distance=d, off_table=False,
+                       entry_speed=None)
     tc, vel = contact
     launch = task.restitution * vel[:2]
     r = roll(ball, launch, task)
     rest_distance = float(np.hypot(r.rest[0] - hole[0], r.rest[1] - hole[1]))
-    return PuttOutcome(True, tc, (float(launch[0]), float(launch[1])), r.hit, r.closest, r.rest,
-                       rest_distance, r.off_table, r.entry_speed)
+    return Outcome(hit=r.hit, distance=r.closest, rest=r.rest, source="sim", contact=True, contact_time=tc,
+                   launch_velocity=(float(launch[0]), float(launch[1])), rest_distance=rest_distance,
+                   off_table=r.off_table, entry_speed=r.entry_speed)

@@ -56,7 +56,7 @@ import numpy as np
 from jaco_teach.config import read_section, setting
 from jaco_teach.config.defaults import SPEED_RANGE
 
-from .minigolf import PuttOutcome
+from .minigolf import Outcome
 
 _NONNEG = dict(lo=0.0)
 _SHARE = dict(lo=0.0, hi=1.0)
@@ -148,7 +148,7 @@ class SimulatedParticipant:
         ball = np.asarray(task.ball, float)
         self._dir = (hole - ball) / np.linalg.norm(hole - ball)
 
-    def perceive(self, o: PuttOutcome) -> Seen:
+    def perceive(self, o: Outcome) -> Seen:
         """Noisy perception of outcome ``o``."""
         if o.hit:
             return Seen(True, True, 0.0, 0.0)
@@ -163,7 +163,7 @@ class SimulatedParticipant:
     def _use(self, modality: str) -> bool:
         return bool(self.rng.random() < self.propensity[modality])
 
-    def answer(self, outcomes: Tuple[PuttOutcome, PuttOutcome], trial: int, has_fallback: bool,
+    def answer(self, outcomes: Tuple[Outcome, Outcome], trial: int, has_fallback: bool,
                applied: Optional[Tuple[float, float]] = None) -> Tuple[Answer, Tuple[Seen, Seen]]:
         """The participant's answer to a pair whose movements had ``outcomes`` in trial ``trial`` (1-based).
 

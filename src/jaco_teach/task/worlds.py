@@ -27,7 +27,7 @@ import numpy as np
 
 from jaco_teach.config import read_section, read_settings, setting
 
-from .minigolf import PuttOutcome
+from .minigolf import Outcome
 from .participants import participant_params
 from .settings import TaskConfig
 from .swing import StrokeDesign, SwingError, stroke_waypoints
@@ -178,7 +178,7 @@ class World:
                 "initial": self.initial, "solution": self.solution}
 
 
-def _launch(o: PuttOutcome) -> Tuple[float, float]:
+def _launch(o: Outcome) -> Tuple[float, float]:
     v = np.asarray(o.launch_velocity, dtype=float)
     return float(math.atan2(v[1], v[0])), float(np.hypot(*v))
 
