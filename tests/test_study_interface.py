@@ -6,7 +6,7 @@ import math
 import pytest
 
 from jaco_teach.config import ConfigError
-from jaco_teach.study.interface import (CONTROL_NAMES, ArgumentError, Controls, FakeTeachClient, Group, Phase,
+from jaco_teach.study.interface import (CONTROL_NAMES, ArgumentError, Controls, Group, Phase,
                                         SessionState, allowed_controls, check_exploration, check_movement,
                                         check_pair_flags, check_preference, check_speed)
 from jaco_teach.study.settings import load_study_settings, study_settings_from_dict
@@ -65,25 +65,52 @@ def test_enums_parse():
         Group.parse(3)
 
 
-def test_fake_client_walks_trials_and_refuses_like_the_session():
-    f = FakeTeachClient(group=1, n_trials=2)
-    seen = []
-    f.subscribe(seen.append)
-    assert not f.submit_feedback("first").ok
-    assert f.start_session().ok and f.state().phase == Phase.AWAITING_FEEDBACK
-    r = f.submit_feedback("first", guidance=(True, False))
-    assert not r.ok and "group 1" in r.message
-    assert not f.set_speed(math.nan).ok
-    assert f.submit_feedback("second").ok and f.state().trial == 2
-    assert f.submit_feedback("both").ok and f.state().phase == Phase.FINISHED
-    assert [c[0] for c in f.calls][:2] == ["submit_feedback", "start_session"]
-    assert isinstance(seen[-1], SessionState) and seen[-1].phase == Phase.FINISHED
-    g = FakeTeachClient(group=2)
-    g.start_session()
-    assert not g.submit_feedback("second", guidance=(True, False)).ok   # contradicts the preference
-    assert g.submit_feedback("first", save_fallback=(True, False)).ok and g.state().n_fallbacks == 1
-    assert g.load_fallback().ok
-    assert g.emergency_stop().ok and g.state().phase == Phase.PAUSED
+def test_the_desk_session_walks_trials_and_refuses_through_the_interface(tmp_path):
+    """The GUI's tests drive the real Session through the teach interface (study/desk.py): the trial
+    cycle, the group's refusals, fallbacks, a held call and a gone node, each call recorded."""
+    import threading
+    from jaco_teach.study.desk import desk_session
+    d = desk_session(tmp_path / "a", group=1, n_trials=2)
+    try:
+        f = d.client
+        seen = []
+        f.subscribe(seen.append)
+        assert not f.submit_feedback("first").ok
+        assert f.start_session().ok
+        d.awaiting(1)
+        r = f.submit_feedback("first", guidance=(True, False))
+        assert not r.ok and "group 1" in r.message
+        assert not f.set_speed(math.nan).ok
+        assert f.submit_feedback("second").ok and d.awaiting(2).trial == 2
+        assert f.submit_feedback("both").ok and f.state().phase == Phase.FINISHED
+        assert f.names()[:2] == ["submit_feedback", "start_session"]
+        d.wait(lambda st: seen and seen[-1].phase == Phase.FINISHED)
+        assert isinstance(seen[-1], SessionState)
+        assert [e["preference"] for e in d.session.journal.events if e["type"] == "feedback"] == ["second", "both"]
+    finally:
+        d.close()
+    g = desk_session(tmp_path / "b", group=2)
+    try:
+        c = g.client
+        g.start()
+        assert not c.submit_feedback("second", guidance=(True, False)).ok   # contradicts the preference
+        assert c.submit_feedback("first", save_fallback=(True, False)).ok
+        assert g.awaiting(2).n_fallbacks == 1
+        assert c.load_fallback().ok
+        g.awaiting(2)
+        gate = c.hold("replay")
+        t = threading.Thread(target=c.replay, args=(1,))
+        t.start()
+        assert gate.entered.wait(5) and g.state().phase == Phase.AWAITING_FEEDBACK   # not at the session yet
+        gate.release.set()
+        t.join(5)
+        c.fail("set_speed", ConnectionError("service /teach/set_speed is not available"))
+        with pytest.raises(ConnectionError):
+            c.set_speed(1.2)
+        assert c.named("set_speed") == [(1.2,)] and g.state().speed == 1.0
+        assert c.emergency_stop().ok and g.state().phase == Phase.PAUSED
+    finally:
+        g.close()
 
 
 def test_study_yaml_loads_and_bad_values_are_named():

@@ -1,4 +1,6 @@
-"""GUI tests: real Qt widgets on the offscreen platform, against the in-process fake teach client."""
+"""GUI tests: real Qt widgets on the offscreen platform, against a real study Session in this process
+(study/desk.py: the kinematic arm on a simulated clock, the FakeLearner unless a test asks for the
+real one), reached through the teach interface by a RecordingClient."""
 import os
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
@@ -7,7 +9,7 @@ os.environ.setdefault("XDG_RUNTIME_DIR", "/tmp")
 import pytest  # noqa: E402
 
 from jaco_teach.gui.settings import GuiSettings  # noqa: E402
-from jaco_teach.study.interface import FakeTeachClient  # noqa: E402
+from jaco_teach.study.desk import desk_session  # noqa: E402
 
 
 @pytest.fixture
@@ -17,18 +19,20 @@ def settings():
 
 
 @pytest.fixture
-def fake_factory():
-    """Make a FakeTeachClient already in trial 1, awaiting feedback."""
+def desks(tmp_path):
+    """Make desk sessions (each with its own journal folder), closed after the test.
+    ``desks(group=2, start=True, **kw)``: started, trial 1 awaiting feedback, unless ``start`` is False."""
     made = []
 
-    def make(group=2, cls=FakeTeachClient, **kw):
-        c = cls(participant="P42", group=group, **kw)
-        assert c.start_session().ok
-        made.append(c)
-        return c
+    def make(group=2, start=True, participant="P42", **kw):
+        d = desk_session(tmp_path / f"j{len(made)}", participant=participant, group=group, **kw)
+        made.append(d)
+        if start:
+            d.start()
+        return d
     yield make
-    for c in made:
-        c.close()
+    for d in made:
+        d.close()
 
 
 @pytest.fixture
@@ -41,6 +45,8 @@ def participant(qtbot, settings):
         qtbot.addWidget(w)
         w.show()
         qtbot.waitExposed(w)
+        if client.state() is not None:
+            qtbot.waitUntil(lambda: w.state is not None)     # the first state has arrived
         return w
     return make
 

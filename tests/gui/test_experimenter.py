@@ -1,10 +1,9 @@
-"""The experimenter panel against the fake teach interface."""
-import threading
-
+"""The experimenter panel against a real session (study/desk.py)."""
 from PyQt5.QtCore import Qt
 
 from jaco_teach.gui.experimenter import ExperimenterPanel
-from jaco_teach.study.interface import FakeTeachClient, Outcome, Phase
+from jaco_teach.study.desk import ScriptedJudge
+from jaco_teach.study.interface import Outcome, Phase
 
 
 def make_panel(qtbot, client, answer=True):
@@ -17,20 +16,22 @@ def make_panel(qtbot, client, answer=True):
     qtbot.addWidget(p)
     p.show()
     qtbot.waitExposed(p)
+    if client.state() is not None:
+        qtbot.waitUntil(lambda: p.state is not None)         # the first state has arrived
     return p, asked
 
 
 def names(client):
-    return [n for n, _ in client.calls]
+    return client.names()
 
 
-def test_session_controls_progress_and_journal(qtbot):
-    fake = FakeTeachClient(participant="P07", group=2, n_trials=40)
-    fake.set_state(journal_path="/data/journals/P07.jsonl")
+def test_session_controls_progress_and_journal(qtbot, desks):
+    desk = desks(participant="P07", group=2, n_trials=40, start=False)
+    fake = desk.client
     p, asked = make_panel(qtbot, fake)
     assert p.participant_value.text() == "P07"
     assert p.group_value.text() == "2 (alle Meta-Modalitäten)"
-    assert p.journal_value.text() == "/data/journals/P07.jsonl"
+    assert p.journal_value.text() == str(desk.session.journal.path)
     assert p.phase_value.text() == "Durchgang 0 von 40: nicht gestartet"
     assert p.start.isEnabled() and not p.pause.isEnabled() and not p.hit_buttons[0].isEnabled()
 
@@ -65,18 +66,20 @@ def test_session_controls_progress_and_journal(qtbot):
     assert "beendet" in p.phase_value.text()
 
 
-def test_stop_not_confirmed_sends_nothing(qtbot):
-    fake = FakeTeachClient(group=1)
-    fake.start_session()
+def test_stop_not_confirmed_sends_nothing(qtbot, desks):
+    fake = desks(group=1).client
     p, asked = make_panel(qtbot, fake, answer=False)
     qtbot.mouseClick(p.stop, Qt.LeftButton)
     assert asked and "stop_session" not in names(fake)
 
 
-def test_simulated_outcome_and_hits_are_shown(qtbot):
-    fake = FakeTeachClient(group=2)
-    fake.start_session()
-    fake.set_state(trial=5, hits=3, outcomes=(Outcome(True, 0.021, (1.2, 0.1), "sim"), None))
+def test_simulated_outcome_and_hits_are_shown(qtbot, desks):
+    miss, hit = Outcome(False, 0.3, (1.0, 0.2), "sim"), Outcome(True, 0.021, (1.2, 0.1), "sim")
+    # trials 1..4 with two hits, then trial 5: movement 1 a hit, movement 2 one the judge cannot tell
+    judge = ScriptedJudge([hit, miss, miss, miss, miss, hit, miss, miss, hit, None])
+    desk = desks(group=2, judge=judge)
+    desk.to_trial(5)
+    fake = desk.client
     p, _ = make_panel(qtbot, fake)
     assert p.outcome_labels[0].text() == "Treffer (Simulation, 0,021 m vom Loch)"   # German decimal comma
     assert p.outcome_labels[1].text() == "noch kein Ergebnis"
@@ -85,60 +88,45 @@ def test_simulated_outcome_and_hits_are_shown(qtbot):
     assert p.mode_value.text() == "simuliert (Minigolf-Modell bewertet)"
 
 
-def test_refusal_is_logged_and_shown(qtbot):
-    fake = FakeTeachClient(group=1)
+def test_refusal_is_logged_and_shown(qtbot, desks):
+    fake = desks(group=1, start=False).client
     p, _ = make_panel(qtbot, fake)
     p._mark(1, True)     # not allowed before the session starts
     qtbot.waitUntil(lambda: p.error_label.isVisible())
     want = "Treffer markieren abgelehnt: „Treffer markieren“ ist jetzt nicht möglich (Phase: nicht gestartet)"
-    assert p.error_label.text() == want
-    assert want in p.log.toPlainText()
+    qtbot.waitUntil(lambda: want in p.log.toPlainText())
+    # The label says it as the reply ("... abgelehnt: ...") or, when the session's state with its
+    # last_error arrives after the reply, as "Letzter Fehler: ..." (the two travel apart, as over ROS).
+    assert p.error_label.text() in (want, "Letzter Fehler: „Treffer markieren“ ist jetzt nicht möglich "
+                                          "(Phase: nicht gestartet)")
 
 
-class BlockingMarkClient(FakeTeachClient):
-    """mark_hit hangs (a node stuck in a service call) until released."""
-
-    def __init__(self, *a, **kw):
-        super().__init__(*a, **kw)
-        self.release = threading.Event()
-        self.entered = threading.Event()
-
-    def mark_hit(self, movement, hit, trial=0):
-        self.entered.set()
-        assert self.release.wait(10)
-        return super().mark_hit(movement, hit, trial)
-
-
-def test_emergency_stop_is_not_queued_behind_a_hanging_call(qtbot):
-    fake = BlockingMarkClient(group=2)
-    fake.start_session()
+def test_emergency_stop_is_not_queued_behind_a_hanging_call(qtbot, desks):
+    fake = desks(group=2).client
+    gate = fake.hold("mark_hit")        # a node stuck in a service call until released
     p, _ = make_panel(qtbot, fake)
     qtbot.mouseClick(p.hit_buttons[0], Qt.LeftButton)
-    qtbot.waitUntil(fake.entered.is_set)
+    qtbot.waitUntil(gate.entered.is_set)
     assert p.estop.isEnabled()
     p.estop.setFocus()
     qtbot.keyClick(p.estop, Qt.Key_Space)
     qtbot.waitUntil(lambda: "emergency_stop" in names(fake))
     qtbot.waitUntil(lambda: p.state.phase == Phase.PAUSED)
     assert p.runner.pending == 1          # the mark is still waiting
-    fake.release.set()
+    gate.release.set()
     qtbot.waitUntil(lambda: p.runner.pending == 0)
 
 
-def test_emergency_stop_enabled_before_any_state(qtbot):
-    class Silent(FakeTeachClient):
-        def subscribe(self, callback):
-            return lambda: None          # a node that has not published yet
-    fake = Silent(group=1)
+def test_emergency_stop_enabled_before_any_state(qtbot, desks):
+    fake = desks(group=1, start=False, silent=True).client     # a node that has not published yet
     p, _ = make_panel(qtbot, fake)
     assert p.state is None and p.estop.isEnabled() and not p.start.isEnabled()
     qtbot.mouseClick(p.estop, Qt.LeftButton)
     qtbot.waitUntil(lambda: "emergency_stop" in names(fake))
 
 
-def test_escape_triggers_the_emergency_stop(qtbot):
-    fake = FakeTeachClient(group=2)
-    fake.start_session()
+def test_escape_triggers_the_emergency_stop(qtbot, desks):
+    fake = desks(group=2).client
     p, _ = make_panel(qtbot, fake)
     with qtbot.waitActive(p):
         p.activateWindow()
@@ -148,22 +136,25 @@ def test_escape_triggers_the_emergency_stop(qtbot):
     assert "NOT-HALT ausgelöst" in p.log.toPlainText()
 
 
-def test_mark_rows_only_for_movements_that_were_shown(qtbot):
-    fake = FakeTeachClient(group=2)
-    fake.start_session()
-    fake.set_state(phase=Phase.EXECUTING_1, playing=1, shown=(False, False))
-    p, _ = make_panel(qtbot, fake)
+def test_mark_rows_only_for_movements_that_were_shown(qtbot, desks):
+    desk = desks(group=2, start=False)
+    desk.arm.hold()                     # the arm moves until the test lets each movement go
+    desk.start(wait=False)
+    desk.playing(1)
+    p, _ = make_panel(qtbot, desk.client)
+    assert p.state.phase == Phase.EXECUTING_1 and p.state.shown == (False, False)
     assert not p.hit_buttons[0].isEnabled() and not p.hit_buttons[1].isEnabled()
     assert p.outcome_labels[1].text() == "noch nicht gezeigt"
-    fake.set_state(phase=Phase.EXECUTING_2, playing=2)       # movement 1 has been shown
+    desk.arm.release()                  # movement 1 has been shown; movement 2 is moving
+    desk.playing(2)
     qtbot.waitUntil(lambda: p.hit_buttons[0].isEnabled())
     assert not p.hit_buttons[1].isEnabled()
 
 
-def test_a_past_trial_is_corrected_from_the_table(qtbot):
-    fake = FakeTeachClient(group=2)
-    fake.start_session()
-    fake.set_state(trial=3, marks=((True, False), (False, None), (None, None)))
+def test_a_past_trial_is_corrected_from_the_table(qtbot, desks):
+    desk = desks(group=2)
+    desk.to_trial(3, marks=lambda k: {1: (True, False), 2: (False, None)}[k])
+    fake = desk.client
     p, _ = make_panel(qtbot, fake)
     assert p.past.rowCount() == 2                            # trials 1 and 2; 3 is the current one
     assert [p.past.item(0, c).text() for c in range(3)] == ["2", "Daneben", "–"]
@@ -177,11 +168,10 @@ def test_a_past_trial_is_corrected_from_the_table(qtbot):
     qtbot.waitUntil(lambda: p.past.item(1, 2).text() == "Treffer")
 
 
-def test_the_stop_question_is_german_with_german_buttons(qtbot):
+def test_the_stop_question_is_german_with_german_buttons(qtbot, desks):
     from PyQt5.QtCore import QTimer
     from PyQt5.QtWidgets import QApplication, QMessageBox
-    fake = FakeTeachClient(group=1)
-    fake.start_session()
+    fake = desks(group=1).client
     p = ExperimenterPanel(fake)
     qtbot.addWidget(p)
     p.show()

@@ -14,17 +14,12 @@ from PyQt5.QtWidgets import (QAbstractButton, QApplication, QComboBox, QGroupBox
 from jaco_teach.gui.experimenter import ExperimenterPanel
 from jaco_teach.gui.i18n import TS_DIR
 from jaco_teach.gui.participant import ParticipantWindow
-from jaco_teach.gui.screenshots import _participant_state, states_of
+from jaco_teach.gui.screenshots import _participant_state, participant_desk, settle_window, states_of
 from jaco_teach.gui.start_dialog import StartDialog
-from jaco_teach.study.fakes import FakeLearnerFactory
-from jaco_teach.study.interface import FakeTeachClient, Group, Outcome, Phase
-from jaco_teach.study.journal import Journal
-from jaco_teach.study.local_client import LocalTeachClient
-from jaco_teach.study.ports import KinematicArm
-from jaco_teach.study.session import Session, SessionConfig
+from jaco_teach.study.desk import real_learners
+from jaco_teach.study.interface import Outcome, Phase
 
-PATH = "/home/lab/.ros/jaco_teach/journals/P07.jsonl"
-DATA = {"P07", "P12", PATH, "–", "", "offscreen"}
+DATA = {"P07", "P12", "–", "", "offscreen"}
 ENGLISH = re.compile(r"\b(the|is|not|movement|trial|session|refused|started|stopped|marked|missed|miss|hit|"
                      r"speed|phase|possible|available|feedback|of|and|to|has|been|yet|limited|slowed|waiting|"
                      r"accepted|cancelled|error|recorded|replaying|arm|with|no)\b|\b(Yes|No|The|Movement|Trial|"
@@ -98,71 +93,76 @@ def test_the_checker_finds_english_and_foreign_text():
 
 
 @pytest.mark.parametrize("group", [1, 2])
-def test_participant_window_in_every_state(qtbot, settings, group):
+def test_participant_window_in_every_state(qtbot, settings, group, tmp_path):
+    """Each state as the screenshots drive a real session (the real learner) into it."""
     seen = []
     for state in states_of(group):
-        fake = FakeTeachClient(participant="P07", group=group)
-        fake.start_session()
-        w = ParticipantWindow(fake, group, settings=settings)
-        qtbot.addWidget(w)
-        w.show()
-        _participant_state(fake, w, state, group)
-        qtbot.waitUntil(lambda: w.runner.pending == 0)
-        texts = strings(w)
-        seen += texts
-        assert german_problems(texts) == [], state
-        w.close()
+        desk = participant_desk(tmp_path / state, group, state)
+        try:
+            w = ParticipantWindow(desk.client, group, settings=settings)
+            qtbot.addWidget(w)
+            w.show()
+            settle_window(w, desk)
+            _participant_state(desk, w, state, group)
+            qtbot.waitUntil(lambda: w.runner.pending == 0)
+            texts = strings(w)
+            seen += texts
+            assert german_problems(texts) == [], state
+            w.close()
+        finally:
+            desk.close()
     assert any(t.startswith("Nicht möglich: ") for t in seen)       # a refusal was among them
     assert ("Ihre Vorführung wurde nicht übernommen." in " ".join(seen)) == (group == 2)
 
 
-def test_experimenter_panel_and_a_real_session_in_german(qtbot, settings, tmp_path):
+def test_experimenter_panel_and_a_real_session_in_german(qtbot, settings, desks):
     """A real session's replies and refusals, as the German panel and window show and log them."""
-    cfg = SessionConfig(participant="P12", group=Group(1), n_trials=2, seed=4)
-    s = Session(cfg, FakeLearnerFactory(), KinematicArm(), Journal(tmp_path / "P12.jsonl"),
-                judge=lambda t, q: Outcome(hit=False, distance=0.184, rest=(1.0, 0.0)))
-    try:
-        client = LocalTeachClient(s)
-        p = ExperimenterPanel(client, settings=settings, confirm=lambda q: False)
-        w = ParticipantWindow(client, 1, settings=settings)
-        for x in (p, w):
-            qtbot.addWidget(x)
-            x.show()
-        p._mark(1, True)                                   # refused: idle
-        p._call("start_session", client.start_session)
-        qtbot.waitUntil(lambda: p.state is not None and p.state.phase == Phase.AWAITING_FEEDBACK, timeout=10000)
-        p._mark(2, True)
-        p._call("mark_hit", lambda: client.mark_hit(1, True, 2))          # refused: a trial not started
-        w._set_speed(1.2)                                                   # refused: group 1
-        w._load_fallback_clicked()                                          # refused: group 1
-        p._call("pause_session", client.pause_session)
-        p._call("start_session", client.start_session)
-        qtbot.waitUntil(lambda: p.runner.pending == 0, timeout=10000)
-        p._estop_clicked()
-        qtbot.waitUntil(lambda: p.runner.pending == 0 and p.estop_runner.pending == 0 and w.runner.pending == 0,
-                        timeout=10000)
-        qtbot.waitUntil(lambda: "NOT-HALT: Arm angehalten, Sitzung pausiert" in p.log.toPlainText(), timeout=10000)
-        log = p.log.toPlainText()
-        assert "abgelehnt" in log and "korrigiert" not in log
-        assert "Treffer markieren: Durchgang 1, Bewegung 2: Treffer markiert" in log
-        assert "daneben (Simulation, 0,184 m vom Loch)" in p.outcome_labels[0].text()
-        for x in (p, w):
-            assert german_problems(strings(x), data=[str(s.journal.path)]) == []
-    finally:
-        s.close()
+    desk = desks(participant="P12", group=1, n_trials=2, seed=4, start=False,
+                 judge=lambda t, q: Outcome(hit=False, distance=0.184, rest=(1.0, 0.0)))
+    s = desk.session
+    client = desk.client
+    p = ExperimenterPanel(client, settings=settings, confirm=lambda q: False)
+    w = ParticipantWindow(client, 1, settings=settings)
+    for x in (p, w):
+        qtbot.addWidget(x)
+        x.show()
+    p._mark(1, True)                                   # refused: idle
+    p._call("start_session", client.start_session)
+    qtbot.waitUntil(lambda: p.state is not None and p.state.phase == Phase.AWAITING_FEEDBACK, timeout=10000)
+    p._mark(2, True)
+    p._call("mark_hit", lambda: client.mark_hit(1, True, 2))          # refused: a trial not started
+    w._set_speed(1.2)                                                   # refused: group 1
+    w._load_fallback_clicked()                                          # refused: group 1
+    p._call("pause_session", client.pause_session)
+    p._call("start_session", client.start_session)
+    qtbot.waitUntil(lambda: p.runner.pending == 0, timeout=10000)
+    p._estop_clicked()
+    qtbot.waitUntil(lambda: p.runner.pending == 0 and p.estop_runner.pending == 0 and w.runner.pending == 0,
+                    timeout=10000)
+    qtbot.waitUntil(lambda: "NOT-HALT: Arm angehalten, Sitzung pausiert" in p.log.toPlainText(), timeout=10000)
+    log = p.log.toPlainText()
+    assert "abgelehnt" in log and "korrigiert" not in log
+    assert "Treffer markieren: Durchgang 1, Bewegung 2: Treffer markiert" in log
+    assert "daneben (Simulation, 0,184 m vom Loch)" in p.outcome_labels[0].text()
+    for x in (p, w):
+        assert german_problems(strings(x), data=[str(s.journal.path)]) == []
 
 
-def test_experimenter_panel_with_an_arm_error_and_the_stop_question(qtbot, settings):
-    fake = FakeTeachClient(participant="P07", group=2)
-    fake.start_session()
-    fake.set_state(trial=9, pair_id=8, journal_path=PATH, marks=((True, None),) * 9,
-                   last_error="movement 1 not completed: tracking error 6.1 deg on joint 2",
-                   speed_note="movement 2: speed 1.80 limited to 1.42: joint 5 velocity limit")
+def test_experimenter_panel_with_an_arm_error_and_the_stop_question(qtbot, settings, desks):
+    # the real learner slows the pairs at the joints' limits (speed 1.8 from the start): a speed note
+    desk = desks(participant="P07", group=2, learners=real_learners(), speed_default=1.8)
+    desk.to_trial(9, marks=lambda k: (True, None))
+    desk.arm.fail_next = "tracking error 6.1 deg on joint 2"
+    assert desk.session.replay(1).ok                  # the arm faults: the session pauses and says why
+    desk.wait(lambda st: st.phase == Phase.PAUSED)
+    fake = desk.client
     p = ExperimenterPanel(fake, settings=settings)
     qtbot.addWidget(p)
     p.show()
+    settle_window(p, desk)
+    assert p.state.marks[:8] == ((True, None),) * 8 and p.state.speed_note
     p.select_past(3, 2)
-    assert german_problems(strings(p)) == []
+    assert german_problems(strings(p), data=[str(desk.session.journal.path)]) == []
     assert p.error_label.text() == ("Letzter Fehler: Bewegung 1 wurde nicht zu Ende ausgeführt "
                                     "(Einzelheiten im Protokoll)")
     assert "tracking error" in p.error_label.toolTip()      # the English detail, off the screen

@@ -10,8 +10,8 @@ def activate(qtbot, w):
         w.activateWindow()
 
 
-def test_group1_trial_by_keyboard_shortcuts(qtbot, fake_factory, participant):
-    fake = fake_factory(group=1)
+def test_group1_trial_by_keyboard_shortcuts(qtbot, desks, participant):
+    fake = desks(group=1).client
     w = participant(fake, Group.PREFERENCE_ONLY)
     activate(qtbot, w)
     qtbot.keyClick(w, Qt.Key_2)                          # heart movement 2 (animated click)
@@ -20,13 +20,14 @@ def test_group1_trial_by_keyboard_shortcuts(qtbot, fake_factory, participant):
     qtbot.keyClick(w, Qt.Key_1, Qt.ControlModifier)      # replay movement 1
     qtbot.waitUntil(lambda: ("replay", (1,)) in fake.calls)
     qtbot.waitUntil(lambda: w.runner.pending == 0)
+    qtbot.waitUntil(lambda: w.submit.isEnabled())         # movement 1 has been shown again
     qtbot.keyClick(w, Qt.Key_Return, Qt.ControlModifier)  # submit
     qtbot.waitUntil(lambda: any(n == "submit_feedback" for n, _ in fake.calls))
     assert [a for n, a in fake.calls if n == "submit_feedback"][0][0] == "second"
 
 
-def test_tab_order_follows_the_screen(qtbot, fake_factory, participant):
-    w = participant(fake_factory(group=2), Group.META_MODALITIES)
+def test_tab_order_follows_the_screen(qtbot, desks, participant):
+    w = participant(desks(group=2).client, Group.META_MODALITIES)
     names = [x.objectName() for x in w.focus_chain]
     assert names == ["replay1", "heart", "guidance1", "correction1", "save_fallback1",
                      "exploration", "speed",
@@ -42,8 +43,8 @@ def test_tab_order_follows_the_screen(qtbot, fake_factory, participant):
     assert [x.objectName() for x in seen] == ["replay1", "heart", "correction1", "exploration", "speed"]
 
 
-def test_space_toggles_the_focused_heart_and_mark(qtbot, fake_factory, participant):
-    fake = fake_factory(group=2)
+def test_space_toggles_the_focused_heart_and_mark(qtbot, desks, participant):
+    fake = desks(group=2).client
     w = participant(fake, Group.META_MODALITIES)
     activate(qtbot, w)
     p1 = w.panels[0]
@@ -55,12 +56,15 @@ def test_space_toggles_the_focused_heart_and_mark(qtbot, fake_factory, participa
     assert p1.mark("guidance")
 
 
-def test_shortcut_of_a_disabled_control_does_nothing(qtbot, fake_factory, participant):
+def test_shortcut_of_a_disabled_control_does_nothing(qtbot, desks, participant):
     from jaco_teach.study.interface import Phase
-    fake = fake_factory(group=1)
+    desk = desks(group=1)
+    fake = desk.client
     w = participant(fake, 1)
-    fake.set_state(phase=Phase.EXECUTING_1, playing=1)
-    qtbot.waitUntil(lambda: not w.submit.isEnabled())
+    desk.arm.hold()                        # the arm shows movement 1 again and stays on it
+    assert desk.session.replay(1).ok
+    desk.playing(1)
+    qtbot.waitUntil(lambda: w.state.phase == Phase.EXECUTING_1 and not w.submit.isEnabled())
     activate(qtbot, w)
     qtbot.keyClick(w, Qt.Key_1)
     qtbot.keyClick(w, Qt.Key_Return, Qt.ControlModifier)

@@ -4,7 +4,7 @@ import pytest
 from jaco_teach.config import ConfigError
 from jaco_teach.gui.app import wait_for_group
 from jaco_teach.gui.settings import GuiSettings, load_settings, settings_from_mapping
-from jaco_teach.study.interface import FakeTeachClient, Group
+from jaco_teach.study.interface import Group
 
 
 def test_shipped_file_loads():
@@ -30,27 +30,25 @@ def test_bad_values_are_refused_with_the_key(cfg, match):
         settings_from_mapping(cfg, where="config/gui.yaml")
 
 
-def test_group_from_the_session_state():
-    fake = FakeTeachClient(group=1)
+def test_group_from_the_session_state(desks):
+    fake = desks(group=1, start=False).client
     assert wait_for_group(fake, timeout=1.0) == Group.PREFERENCE_ONLY
 
 
-def test_no_state_is_a_clear_error():
-    class Silent(FakeTeachClient):
-        def state(self):
-            return None
+def test_no_state_is_a_clear_error(desks):
+    silent = desks(group=1, start=False, silent=True).client     # a node that has not published yet
     with pytest.raises(RuntimeError, match="no session state arrived"):
-        wait_for_group(Silent(), timeout=0.1, poll=0.02)
+        wait_for_group(silent, timeout=0.1, poll=0.02)
 
 
-def test_run_participant_takes_group_and_language_and_quits(qapp):
+def test_run_participant_takes_group_and_language_and_quits(qapp, desks):
     """The entry point used by participant_gui: group from the state, English, quits when told."""
     from PyQt5.QtWidgets import QApplication
 
     from jaco_teach.gui.app import run_participant, run_experimenter
     from jaco_teach.gui.participant import ParticipantWindow
 
-    fake = FakeTeachClient(group=1)
+    fake = desks(group=1, start=False).client
     seen = []
 
     def should_quit():

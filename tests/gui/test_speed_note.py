@@ -1,4 +1,5 @@
 """The learner's speed notes, said in the window's language (gui/speed_note.py and the window)."""
+import threading
 from dataclasses import replace
 
 import pytest
@@ -7,6 +8,7 @@ from jaco_teach.gui.app import set_language
 from jaco_teach.gui.speed_note import SpeedNotePart, parse_speed_note
 from jaco_teach.task.learner_factory import default_parts
 from jaco_teach.learning.learner import Learner
+from jaco_teach.study.desk import real_learners
 from jaco_teach.study.fakes import FakeLearnerFactory
 from jaco_teach.study.interface import Group, Phase
 
@@ -52,40 +54,107 @@ def test_a_note_it_does_not_know_is_none(note):
     assert parse_speed_note(note) is None
 
 
-def test_the_windows_say_the_note_in_german_and_in_english(qtbot, qapp, fake_factory, participant):
-    """The participant reads one short sentence; the experimenter the numbers, both in their language."""
+def _said(part, lang):
+    """What the experimenter panel says of one parsed part of the note (the translations under test)."""
+    de, en = lang == "de", lang == "en"
+    num = (lambda x: f"{x:.2f}".replace(".", ",")) if de else (lambda x: f"{x:.2f}")
+    head = (f"Bewegung {part.movement}: {num(part.requested)} × gewünscht, " if de
+            else f"Movement {part.movement}: {num(part.requested)} × asked, ")
+    if part.kind == "slowed":
+        return head + (f"für {part.share:.0f} % der Bewegung an den Gelenkgrenzen langsamer (vor allem Gelenk "
+                       f"{part.joint}), im Mittel {num(part.factor)} ×" if de else
+                       f"slower at the joint limits for {part.share:.0f} % of the movement (mostly joint "
+                       f"{part.joint}), {num(part.factor)} × on average")
+    return head + (f"wegen Gelenk {part.joint} auf {num(part.factor)} × begrenzt" if de
+                   else f"limited to {num(part.factor)} × by joint {part.joint}")
+
+
+SAID = {"local": ("Der Roboter fährt an manchen Stellen langsamer als gewünscht.",
+                   "The robot moves slower than asked in places."),
+        "clamp": ("Der Roboter fährt langsamer als gewünscht: schneller geht es bei diesen Bewegungen nicht.",
+                  "The robot moves slower than asked: these movements cannot go faster.")}
+
+
+@pytest.mark.parametrize("policy, kind", [("local", "slowed"), ("clamp", "limited")])
+def test_the_windows_say_the_note_in_german_and_in_english(qtbot, qapp, desks, participant, policy, kind):
+    """The participant reads one short sentence; the experimenter the numbers, both in their language.
+    The note is the real learner's (each limit policy), for the pair shown asked to run at 2.0."""
     from jaco_teach.gui.experimenter import ExperimenterPanel
-    note = ("movement 1: speed 1.80 slowed at the velocity limits for 31 % of the movement (mostly joint 2): "
-            "1.52 on average; movement 2: speed 1.80 limited to 1.42: joint 5 velocity limit")
-    fake = fake_factory(group=2)
+    from jaco_teach.learning.settings import load_learner_config
+    from jaco_teach.study.ports import RealLearnerFactory
+    if policy == "local":
+        learners = real_learners()
+    else:
+        cfg = load_learner_config()
+        learners = RealLearnerFactory(replace(cfg, speed=replace(cfg.speed, limit_policy=policy)))
+    desk = desks(group=2, learners=learners)
+    fake = desk.client
     w = participant(fake, Group.META_MODALITIES)
     panel = ExperimenterPanel(fake, confirm=lambda q: False)
     qtbot.addWidget(panel)
-    fake.set_state(speed=1.8, speed_note=note, speed_effective=1.42)
-    qtbot.waitUntil(lambda: w.notice_label.text() == "Der Roboter fährt an manchen Stellen langsamer als gewünscht.")
-    assert w.central.speed_effective.text() == "tatsächlich etwa 1,42 ×"
-    want_de = ("Geschwindigkeit angepasst: Bewegung 1: 1,80 × gewünscht, für 31 % der Bewegung an den "
-               "Gelenkgrenzen langsamer (vor allem Gelenk 2), im Mittel 1,52 ×; Bewegung 2: 1,80 × gewünscht, "
-               "wegen Gelenk 5 auf 1,42 × begrenzt")
+    assert fake.set_speed(2.0).ok
+    st = fake.state()
+    parts = parse_speed_note(st.speed_note)
+    assert parts and [p.movement for p in parts] == [1, 2] and all(p.kind == kind for p in parts)
+    effective = f"{st.speed_effective:.2f}"
+    qtbot.waitUntil(lambda: w.notice_label.text() == SAID[policy][0])
+    assert w.central.speed_effective.text() == f"tatsächlich etwa {effective.replace('.', ',')} ×"
+    want_de = "Geschwindigkeit angepasst: " + "; ".join(_said(p, "de") for p in parts)
     assert panel.speed_label.text() == want_de
     set_language(qapp, "en")
-    qtbot.waitUntil(lambda: w.notice_label.text() == "The robot moves slower than asked in places.")
-    want_en = ("Speed adjusted: Movement 1: 1.80 × asked, slower at the joint limits for 31 % of the movement "
-               "(mostly joint 2), 1.52 × on average; Movement 2: 1.80 × asked, limited to 1.42 × by joint 5")
+    qtbot.waitUntil(lambda: w.notice_label.text() == SAID[policy][1])
+    want_en = "Speed adjusted: " + "; ".join(_said(p, "en") for p in parts)
     qtbot.waitUntil(lambda: panel.speed_label.text() == want_en)
-    assert w.central.speed_effective.text() == "actually about 1.42 ×"
-    fake.set_state(speed_note="a note from elsewhere")
-    qtbot.waitUntil(lambda: panel.speed_label.text() == "Speed adjusted (details in the log)")
+    assert w.central.speed_effective.text() == f"actually about {effective} ×"
+
+
+def test_a_note_the_panel_cannot_read_is_in_its_tooltip(qtbot, desks):
+    """A learner's note in words the panel does not know: "adjusted", the note itself in the tooltip."""
+    from jaco_teach.gui.experimenter import ExperimenterPanel
+
+    class Worded(FakeLearnerFactory):
+        def new(self, seed):
+            lr = super().new(seed)
+            lr.set_speed = lambda factor: (factor, "a note from elsewhere")
+            return lr
+    fake = desks(group=2, learners=Worded()).client
+    panel = ExperimenterPanel(fake, confirm=lambda q: False)
+    qtbot.addWidget(panel)
+    assert fake.set_speed(1.2).ok
+    qtbot.waitUntil(lambda: panel.speed_label.text() == "Geschwindigkeit angepasst (Einzelheiten im Protokoll)")
     assert panel.speed_label.toolTip() == "a note from elsewhere"
 
 
-def test_the_note_goes_when_it_no_longer_applies(qtbot, fake_factory, participant):
-    fake = fake_factory(group=2)
+def test_the_note_goes_when_it_no_longer_applies(qtbot, desks, participant):
+    from jaco_teach.study.fakes import FakeLearner
+
+    class Slow(FakeLearner):
+        drawing = threading.Event()       # class attributes: shared by the session's forks
+        go = threading.Event()
+
+        def propose(self):
+            Slow.drawing.set()
+            assert Slow.go.wait(10), "the test did not let the learner draw"
+            return super().propose()
+
+    class SlowFactory(FakeLearnerFactory):
+        def new(self, seed):
+            return Slow(seed=seed)
+    Slow.go.set()
+    desk = desks(group=2, learners=SlowFactory())      # the FakeLearner caps the speed at 1.5
+    fake = desk.client
     w = participant(fake, Group.META_MODALITIES)
-    fake.set_state(speed=2.0, speed_note="movement 1: speed 2.00 limited to 1.50: joint 4 velocity limit")
+    assert fake.set_speed(2.0).ok and fake.state().speed_note
     qtbot.waitUntil(lambda: w.notice_label.isVisible())
-    fake.set_state(phase=Phase.PROPOSING)             # the next pair is being drawn: no note yet
+    Slow.go.clear()
+    Slow.drawing.clear()
+    assert desk.session.submit_feedback("none").ok    # the next pair is being drawn: no note yet
+    qtbot.waitUntil(Slow.drawing.is_set)
+    qtbot.waitUntil(lambda: w.state.phase == Phase.PROPOSING)
+    assert w.state.speed_note                         # the session still holds the note; the window hides it
     qtbot.waitUntil(lambda: w.notice_label.isHidden())
-    fake.set_state(phase=Phase.FINISHED)              # never on the end screen
+    Slow.go.set()
+    desk.awaiting(2)
+    assert fake.stop_session().ok                     # never on the end screen
     qtbot.waitUntil(lambda: w.pages.currentIndex() == 2)
     assert w.notice_label.isHidden()

@@ -15,8 +15,8 @@ GUI_DIR = Path(i18n.__file__).parent
 TS = GUI_DIR / "translations" / "jaco_teach_en.ts"
 
 
-def test_english_loads_and_changes_labels_then_back_to_german(qtbot, qapp, fake_factory, participant):
-    w = participant(fake_factory(group=2), Group.META_MODALITIES)
+def test_english_loads_and_changes_labels_then_back_to_german(qtbot, qapp, desks, participant):
+    w = participant(desks(group=2).client, Group.META_MODALITIES)
     assert w.panels[0].title.text() == "Bewegung 1" and w.submit.text() == "Absenden"
     translator = set_language(qapp, "en")
     assert translator is not None
@@ -36,10 +36,11 @@ def test_english_loads_and_changes_labels_then_back_to_german(qtbot, qapp, fake_
     assert w.central.speed_value.text() == "1,00 × Normaltempo"
 
 
-def test_experimenter_panel_in_english(qtbot, qapp, fake_factory):
+def test_experimenter_panel_in_english(qtbot, qapp, desks):
     set_language(qapp, "en")
-    panel = ExperimenterPanel(fake_factory(group=1), confirm=lambda q: True)
+    panel = ExperimenterPanel(desks(group=1).client, confirm=lambda q: True)
     qtbot.addWidget(panel)
+    qtbot.waitUntil(lambda: panel.state is not None)
     assert panel.estop.text() == "EMERGENCY STOP (Esc)"
     assert panel.phase_value.text() == "Trial 1 of 40: awaiting feedback"
     assert panel.group_value.text() == "1 (preference only)"

@@ -1,18 +1,11 @@
-"""The GUI against a real study Session (fake learner, kinematic arm) through LocalTeachClient.
-
-The same clicks as against the fake, but the phases, refusals, speed clamp and journal are the
-session's own: what a participant does on screen must land in the journal.
-"""
+"""A participant's trial on screen lands in the real session's journal (study/desk.py: the FakeLearner,
+the kinematic arm on a simulated clock), started from the experimenter panel as in the lab."""
 import pytest
 from PyQt5.QtCore import Qt
 
 from jaco_teach.gui.experimenter import ExperimenterPanel
-from jaco_teach.study.fakes import FakeLearnerFactory
 from jaco_teach.study.interface import Group, Outcome, Phase
-from jaco_teach.study.journal import Journal, read_events
-from jaco_teach.study.local_client import LocalTeachClient
-from jaco_teach.study.ports import KinematicArm
-from jaco_teach.study.session import Session, SessionConfig
+from jaco_teach.study.journal import read_events
 
 
 def toy_judge(t, q):
@@ -21,17 +14,11 @@ def toy_judge(t, q):
 
 
 @pytest.fixture
-def session_client(tmp_path):
-    made = []
-
+def session_client(desks):
     def make(group):
-        cfg = SessionConfig(participant="P09", group=Group(group), n_trials=3, seed=3)
-        s = Session(cfg, FakeLearnerFactory(), KinematicArm(), Journal(tmp_path / "P09.jsonl"), judge=toy_judge)
-        made.append(s)
-        return s, LocalTeachClient(s)
-    yield make
-    for s in made:
-        s.close()
+        d = desks(participant="P09", group=group, n_trials=3, seed=3, judge=toy_judge, start=False)
+        return d.session, d.client
+    return make
 
 
 def awaiting(w, trial):

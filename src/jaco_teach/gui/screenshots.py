@@ -1,8 +1,9 @@
 """Pictures of every state of the participant window (both groups) and of the experimenter panel, in
 German and English, at 1366x768 and 1920x1080.
 
-Rendered offscreen from the real widgets against the in-process fake teach client, each window fitted
-to the screen size as ``gui.app`` fits it (``fit_to``). Every picture is checked with
+Rendered offscreen from the real widgets against a real session in this process (study/desk.py: the
+real learner, the kinematic arm on a simulated clock), driven into each state through the teach
+interface, each window fitted to the screen size as ``gui.app`` fits it (``fit_to``). Every picture is checked with
 ``gui.fit.layout_problems`` before it is written; a picture with overlapping or cut controls is an
 error, not a file. ``scripts/gui_screenshots [--out DIR]`` writes them (default ``docs/screenshots/``):
 ``states/participant_g{1,2}_{de,en}_{WxH}_{state}.png``, ``states/experimenter_{de,en}_{WxH}.png``,
@@ -22,8 +23,6 @@ from typing import Callable, Dict, List, Optional, Tuple
 from jaco_teach.config import package_path
 
 SIZES: Tuple[Tuple[int, int], ...] = ((1366, 768), (1920, 1080))
-NOTE = ("movement 1: speed 1.80 slowed at the velocity limits for 31 % of the movement (mostly joint 2): 1.52 on "
-        "average")
 STATES = ("instructions", "playing", "feedback", "notices", "demonstration_not_used", "paused", "end")
 """The participant window's states pictured (Group 1 has no demonstration)."""
 
@@ -37,20 +36,70 @@ class LayoutError(RuntimeError):
     """A window to be pictured has overlapping, cut or squeezed controls."""
 
 
-def _participant_state(fake, w, state: str, group: int) -> None:
-    """Put ``w`` (and its fake client) into ``state``."""
-    from jaco_teach.study.interface import Phase
-    base = dict(trial=7, pair_id=6, n_fallbacks=1 if group == 2 else 0, exploration=2, speed=1.2,
-                speed_note="", speed_effective=1.2, marks_missing=(), playing=0, waiting_for_arm=False)
+SHORT_RECORDING = ((0.0,), ((0.0,) * 6,))
+"""A demonstration of one sample, t (1,) s and q (1, 6) rad: the learner does not use it."""
+
+
+def participant_desk(journal_dir, group: int, state: str, lang: str = "de"):
+    """The desk session the participant window is pictured against in ``state``: participant P07 of
+    ``group``, the real learner, hand marks. For "notices" the submit waits for the marks (as with the
+    real arm); Group 1, which has no slider, runs "playing" and "notices" at a default speed of 1.8
+    (the experimenter's setting), so that its window shows the speed sentence too."""
+    from jaco_teach.study.desk import desk_session, real_learners
+    fast = {"speed_default": 1.8} if group == 1 and state in ("playing", "notices") else {}
+    return desk_session(journal_dir, participant="P07", group=group, lang=lang, learners=real_learners(),
+                        submit_waits_for_marks=state == "notices", **fast)
+
+
+def settle_window(w, desk, timeout: float = 10.0) -> None:
+    """Process Qt events until ``w`` (a participant window or the experimenter panel) shows the
+    session's state now and its calls are done (wall s ``timeout``, TimeoutError otherwise)."""
+    import time
+
+    from PyQt5.QtWidgets import QApplication
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        QApplication.processEvents()
+        if w.runner.pending == 0 and w.state == desk.state():
+            return
+        time.sleep(0.005)
+    raise TimeoutError(f"the window did not catch up with the session ({desk.state().phase.value})")
+
+
+def _participant_state(desk, w, state: str, group: int) -> None:
+    """Drive ``desk`` (the :func:`participant_desk` of ``state``, not started yet) and its window ``w``
+    into ``state``: trial 7 (a fallback saved in trial 1 for Group 2, whose speed is 1.2), or the
+    instructions."""
+    import numpy as np
     if state == "instructions":
-        fake.set_state(**dict(base, phase=Phase.IDLE, trial=0, pair_id=-1))
-    elif state == "playing":
-        fake.set_state(**dict(base, phase=Phase.EXECUTING_1, playing=1, speed=1.8, speed_note=NOTE,
-                              speed_effective=1.52))
-    elif state in ("feedback", "notices", "demonstration_not_used"):
-        fake.set_state(**dict(base, phase=Phase.AWAITING_FEEDBACK,
-                              **({"speed": 1.8, "speed_note": NOTE, "speed_effective": 1.52,
-                                  "marks_missing": (2,)} if state == "notices" else {})))
+        settle_window(w, desk)
+        return
+    s = desk.session
+    desk.start()
+    if group == 2:
+        s.mark_hit(1, True)
+        s.mark_hit(2, False)
+        assert s.submit_feedback("first", save_fallback=(True, False)).ok
+        desk.awaiting(2)
+        assert s.set_speed(1.2).ok
+    desk.to_trial(6, preference="none")
+    s.mark_hit(1, False)
+    s.mark_hit(2, False)
+    if group == 2 and state in ("playing", "notices"):
+        assert s.set_speed(1.8).ok             # the real learner slows the movements at the joints' limits
+    if state == "playing":
+        desk.arm.hold()                        # the arm shows movement 1 of trial 7
+        assert s.submit_feedback("none").ok
+        desk.playing(1)
+        settle_window(w, desk)
+        return
+    assert s.submit_feedback("none").ok
+    desk.awaiting(7)
+    if state in ("feedback", "notices", "demonstration_not_used"):
+        s.mark_hit(1, False)
+        if state != "notices":
+            s.mark_hit(2, True)                # "notices": the submit waits for the mark of movement 2
+        settle_window(w, desk)
         w.panels[0].heart.click()
         if group == 2:
             w.panels[0].marks["guidance"].click()
@@ -59,14 +108,45 @@ def _participant_state(fake, w, state: str, group: int) -> None:
         if state == "notices":
             w._set_speed(5.0 if group == 2 else 1.2)    # refused (out of range / group 1): a refusal shown
         if state == "demonstration_not_used":
-            from jaco_teach.study.interface import Reply
-            w._show_reply("stop_demonstration", Reply.accept(
-                "demonstration stopped but not used: a recording needs at least 3 samples, got 1"), None)
+            desk.arm.demo_recording = (np.asarray(SHORT_RECORDING[0]), np.asarray(SHORT_RECORDING[1]))
+            w._demonstration_clicked()                   # start ...
+            w.runner.wait(3000)
+            desk.wait(lambda st: st.phase.value == "demonstrating")
+            settle_window(w, desk)
+            w._demonstration_clicked()                   # ... and stop: the learner declines the recording
+            w.runner.wait(3000)
     elif state == "paused":
-        fake.set_state(**dict(base, phase=Phase.PAUSED))
+        assert s.pause_session().ok
     elif state == "end":
-        fake.set_state(**dict(base, phase=Phase.FINISHED, trial=40))
-    w.runner.wait(3000)
+        assert s.stop_session().ok
+    settle_window(w, desk)
+
+
+def experimenter_desk(journal_dir, lang: str = "de"):
+    """The desk session the experimenter panel is pictured against (Group 2, the simulation judges)."""
+    from jaco_teach.study.desk import ScriptedJudge, desk_session, real_learners
+    from jaco_teach.study.interface import Outcome
+    hit, miss = Outcome(True, 0.0, (1.0, 0.2), "sim"), Outcome(False, 0.25, (1.2, 0.05), "sim")
+    marks = ((True, False), (False, False), (False, True), (False, False), (True, True), (False, False))
+    script = [hit if m else miss for pair in marks for m in pair] + [Outcome(False, 0.184, (1.31, 0.12), "sim")]
+    return desk_session(journal_dir, participant="P07", group=2, lang=lang, learners=real_learners(),
+                        judge=ScriptedJudge(script, then=miss))
+
+
+def _experimenter_state(desk, panel) -> None:
+    """Trial 7 of ``desk`` (an :func:`experimenter_desk`), started from ``panel``: movement 1 judged,
+    movement 2 moving at 1.8."""
+    s = desk.session
+    panel._call("start_session", desk.client.start_session)
+    panel.runner.wait(3000)
+    desk.awaiting(1)
+    desk.to_trial(6, preference="second")
+    assert s.set_speed(1.8).ok
+    desk.arm.hold()
+    assert s.submit_feedback("none").ok
+    desk.playing(1)
+    desk.arm.release()
+    desk.playing(2)
 
 
 def render(out_dir: Path, sizes: Tuple[Tuple[int, int], ...] = SIZES,
@@ -77,8 +157,6 @@ def render(out_dir: Path, sizes: Tuple[Tuple[int, int], ...] = SIZES,
     from PyQt5.QtCore import QSize
     from PyQt5.QtWidgets import QApplication
 
-    from jaco_teach.study.interface import FakeTeachClient, Outcome, Phase
-
     from .app import application, set_language
     from .experimenter import ExperimenterPanel
     from .fit import layout_problems, settle
@@ -86,6 +164,8 @@ def render(out_dir: Path, sizes: Tuple[Tuple[int, int], ...] = SIZES,
     from .start_dialog import StartDialog
 
     app = application()
+    tmp = tempfile.TemporaryDirectory(prefix="jaco_teach_shots_")
+    journals = Path(tmp.name) / "journals"      # the desk sessions' journals, removed after
     states_dir = out_dir / "states"
     states_dir.mkdir(parents=True, exist_ok=True)
     written: List[Path] = []
@@ -108,35 +188,38 @@ def render(out_dir: Path, sizes: Tuple[Tuple[int, int], ...] = SIZES,
             tag = f"{wd}x{ht}"
             for group in (1, 2):
                 for state in states_of(group):
-                    fake = FakeTeachClient(participant="P07", group=group, lang=lang)
-                    fake.start_session()
-                    w = ParticipantWindow(fake, group)
-                    w.show()
-                    scale = w.fit_to(size)
-                    _participant_state(fake, w, state, group)
-                    path = states_dir / f"participant_g{group}_{lang}_{tag}_{state}.png"
-                    shoot(w, path, scroll_ok=ht < 700, must_see=[w.submit], scale=scale)
-                    if (wd, ht) == (1366, 768) and state in ("feedback", "playing"):
-                        overview[str(path)] = (f"participant_g{group}_{lang}.png" if state == "feedback"
-                                               else f"participant_g{group}_{lang}_playing.png")
-                    w.close()
-            fake = FakeTeachClient(participant="P07", group=2, lang=lang)
-            fake.start_session()
-            fake.set_state(trial=7, pair_id=6, hits=2, phase=Phase.EXECUTING_2, playing=2, shown=(True, False),
-                           outcomes=(Outcome(False, 0.184, (1.31, 0.12), "sim"), None), speed=1.8, speed_note=NOTE,
-                           marks=((True, False), (False, False), (False, True), (False, False), (True, True),
-                                  (False, False), (None, None)),
-                           journal_path="/home/lab/.ros/jaco_teach/journals/P07.jsonl")
-            p = ExperimenterPanel(fake, confirm=lambda q: False)
-            p.show()
-            scale = p.fit_to(size)
-            p.select_past(5, 1)
-            p._log(p.tr("{call}: {message}").format(call=p.tr("Start"), message=p.tr("Sitzung gestartet")))
-            path = states_dir / f"experimenter_{lang}_{tag}.png"
-            shoot(p, path, scroll_ok=True, must_see=[p.estop, p.start, p.pause, p.stop, *p.hit_buttons], scale=scale)
-            if (wd, ht) == (1366, 768):
-                overview[str(path)] = f"experimenter_{lang}.png"
-            p.close()
+                    desk = participant_desk(journals / f"g{group}_{state}_{lang}_{tag}", group, state, lang)
+                    try:
+                        w = ParticipantWindow(desk.client, group)
+                        w.show()
+                        settle_window(w, desk)            # fitted with the session's state in, as in the lab
+                        scale = w.fit_to(size)
+                        _participant_state(desk, w, state, group)
+                        path = states_dir / f"participant_g{group}_{lang}_{tag}_{state}.png"
+                        shoot(w, path, scroll_ok=ht < 700, must_see=[w.submit], scale=scale)
+                        if (wd, ht) == (1366, 768) and state in ("feedback", "playing"):
+                            overview[str(path)] = (f"participant_g{group}_{lang}.png" if state == "feedback"
+                                                   else f"participant_g{group}_{lang}_playing.png")
+                        w.close()
+                    finally:
+                        desk.close()
+            desk = experimenter_desk(journals / f"experimenter_{lang}_{tag}", lang)
+            try:
+                p = ExperimenterPanel(desk.client, confirm=lambda q: False)
+                p.show()
+                settle_window(p, desk)
+                scale = p.fit_to(size)
+                _experimenter_state(desk, p)
+                settle_window(p, desk)
+                p.select_past(5, 1)
+                path = states_dir / f"experimenter_{lang}_{tag}.png"
+                shoot(p, path, scroll_ok=True, must_see=[p.estop, p.start, p.pause, p.stop, *p.hit_buttons],
+                      scale=scale)
+                if (wd, ht) == (1366, 768):
+                    overview[str(path)] = f"experimenter_{lang}.png"
+                p.close()
+            finally:
+                desk.close()
         # the start dialog, with an id that breaks the rule (the message says why)
         d = StartDialog(tempfile.mkdtemp(prefix="jaco_teach_shots_"))
         d.pid.setText("P07 ")
@@ -150,6 +233,7 @@ def render(out_dir: Path, sizes: Tuple[Tuple[int, int], ...] = SIZES,
         written.append(dst)
     set_language(app, "de")
     QApplication.processEvents()
+    tmp.cleanup()
     return written
 
 

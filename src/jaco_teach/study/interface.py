@@ -3,11 +3,12 @@
 This module is the seam between the participant GUI (and the experimenter panel) and the study
 session. It holds only plain data (:class:`SessionState`, :class:`Controls`, :class:`Reply`), the
 validation of command arguments that every implementation shares, the rule saying which controls a
-group may use in which phase, the abstract :class:`TeachClient`, and :class:`FakeTeachClient`, an
-in-process client with no learner and no arm for GUI tests.
+group may use in which phase, and the abstract :class:`TeachClient`. :class:`Outcome` is the task's
+(``task.minigolf.Outcome``, the one result shape of a movement), re-exported here.
 
-Two real implementations exist: the ROS client (services of the teach node, ``ros.teach_client``)
-and ``study.local_client.LocalTeachClient`` which wraps an in-process ``Session`` directly.
+One Session (study/session.py) implements the interface. Two clients reach it: the ROS client
+(services of the teach node, ``ros.teach_client``) and ``study.local_client.LocalTeachClient``, which
+calls an in-process ``Session`` directly (the GUI's tests drive a real session that way, study/desk.py).
 
 Stability: the GUI is built against this file. Extend it (new optional fields with defaults, new
 methods with default implementations), never rename or remove.
@@ -29,7 +30,7 @@ from jaco_teach.config.defaults import SPEED_MAX, SPEED_MIN
 from jaco_teach.task.minigolf import Outcome   # the one result shape of a movement (re-exported)
 
 __all__ = [
-    "Phase", "Group", "Controls", "Outcome", "SessionState", "Reply", "TeachClient", "FakeTeachClient",
+    "Phase", "Group", "Controls", "Outcome", "SessionState", "Reply", "TeachClient",
     "PREFERENCES", "CONTROL_NAMES", "RECORDABLE_CONTROLS", "EXPLORATION_LEVELS",
     "allowed_controls", "check_feedback", "check_preference", "check_pair_flags", "check_movement", "check_exploration",
     "check_speed", "ArgumentError",
@@ -234,7 +235,7 @@ class Reply:
 
 
 # ---------------------------------------------------------------------------------------------
-# Argument checks shared by every implementation (session, node, fakes), so all refuse alike.
+# Argument checks shared by the session and the clients, so all refuse alike.
 
 def check_preference(value: Any) -> str:
     """Normalise a preference ('none'|'first'|'second'|'both', any case) or raise ArgumentError."""
@@ -329,7 +330,7 @@ def allowed_controls(group: Group, phase: Phase, *, n_fallbacks: int = 0,
 
 
 def text_of(code: str, **params: Any) -> str:
-    """English message of a ``study.messages`` code (shorthand for the fakes)."""
+    """English message of a ``study.messages`` code."""
     from .messages import text
     return text(code, **params)
 
@@ -423,7 +424,7 @@ class TeachClient(ABC):
 
 
 class _Subscribers:
-    """Thread-safe callback list; used by the fake and the real clients."""
+    """Thread-safe callback list (the session's subscribers)."""
 
     def __init__(self) -> None:
         self._lock = threading.Lock()
@@ -445,7 +446,3 @@ class _Subscribers:
         for cb in cbs:
             cb(state)
 
-
-# The GUI's test double lives in its own module; importing it here keeps the interface's names whole
-# (the GUI and its tests are built against this file). It imports this module, so it comes last.
-from .fake_client import FakeTeachClient  # noqa: E402

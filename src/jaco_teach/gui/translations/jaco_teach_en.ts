@@ -1311,22 +1311,4 @@
         <translation>Please confirm that the session is to be resumed.</translation>
     </message>
 </context>
-<context>
-    <name>p</name>
-    <message>
-        <location filename="../screenshots.py" line="131" />
-        <source>{call}: {message}</source>
-        <translation>{call}: {message}</translation>
-    </message>
-    <message>
-        <location filename="../screenshots.py" line="131" />
-        <source>Start</source>
-        <translation>Start</translation>
-    </message>
-    <message>
-        <location filename="../screenshots.py" line="131" />
-        <source>Sitzung gestartet</source>
-        <translation>Session started</translation>
-    </message>
-</context>
 </TS>
