@@ -57,10 +57,11 @@ class DeskArm(SimClockArm):
         self.waiting = 0          # movements waiting for their release now
 
     def hold(self, on: bool = True) -> None:
-        """Movements wait for :meth:`release` (``on``) or run at once again (not ``on``)."""
+        """Movements wait for :meth:`release` (``on``) or run at once again (not ``on``: the waiting
+        ones go on too)."""
+        if on and not self._held:
+            self._go = threading.Semaphore(0)      # no release left over from an earlier hold
         self._held = bool(on)
-        if not on:
-            self._go.release(1000)
 
     def release(self, n: int = 1) -> None:
         """Let ``n`` held movements go."""
@@ -74,7 +75,7 @@ class DeskArm(SimClockArm):
             self._cancel.clear()
             self.waiting += 1
             try:
-                while not self._go.acquire(timeout=0.01):
+                while self._held and not self._go.acquire(timeout=0.01):
                     if self._cancel.is_set():
                         t, q = np.asarray(trajectory.t, float), np.asarray(trajectory.q, float)
                         return Followed(False, t[:1], q[:1], error="cancelled", cancelled=True)
