@@ -122,6 +122,15 @@ def test_experimenter_panel_fits_and_keeps_the_emergency_stop_on_screen(qtbot, s
     qtbot.wait(1)
     assert p.rect().contains(rect_in(p, p.estop)) and p.estop.isVisible()
     assert p.scroll.isAncestorOf(p.start) and not p.scroll.isAncestorOf(p.estop)
+    # then the arm faults on a replay: the session pauses, the panel shows the arm's error
+    p.scroll.verticalScrollBar().setValue(0)
+    desk.arm.fail_next = "tracking error 6.1 deg on joint 2"
+    assert desk.session.replay(1).ok
+    desk.wait(lambda st: st.phase == Phase.PAUSED)
+    settle_window(p, desk)
+    assert p.state.last_error.startswith("movement 1 not completed")
+    assert p.error_label.isVisible() and p.speed_label.isVisible()
+    assert layout_problems(p, scroll_ok=True, must_see=must) == []
 
 
 def test_the_checker_sees_an_overlap_and_a_squeezed_button(qtbot):
