@@ -103,3 +103,10 @@ checker:
   # figure of 200 deg/s^2 (also the fake arm's position-loop bound, config/fake_arm.yaml), so the arm's
   # own loop has room to follow, as velocity_margin leaves for speed. The speed factor respects it too.
   acceleration_limit: 3.14159265
+  # Not in the paper: a proposed movement whose club head would pass the ball's centre farther than this
+  # share of the task's contact radius (config/task.yaml) is redrawn, as an unsafe one is: a swing that
+  # misses the ball shows the participant nothing (15 % of the draws in development world 4 did). The
+  # margin under 1 leaves room for the real ball and club not being where the model has them. Never
+  # applied to a demonstration or the mean. 0 = off (the paper). On the development worlds 0.8 and 1.0
+  # both brought Group 2's first hit from 11.43 to 10.4 trials (docs/learner.md, "Worlds").
+  contact_reach: 0.8           # [-] of task.contact_radius

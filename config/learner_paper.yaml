@@ -21,3 +21,6 @@ speed:
   # The paper speeds up "all movements after trajectories were generated" and does not say what
   # happens at a joint's limit; clamp slows such a movement as a whole, the closest reading.
   limit_policy: clamp
+
+checker:
+  contact_reach: 0.0                 # a draw that misses the ball is shown like any other

@@ -59,6 +59,63 @@ def test_club_head_clearance_except_near_the_ball(parts, mean_traj):
     assert not r.ok and "club head" in r.reason
 
 
+def test_contact_rule_redraws_a_head_that_passes_the_ball(parts, mean_traj):
+    chk, task = parts.checker, parts.task
+    head = chk.head_positions(mean_traj.q)
+    centre = np.array([task.ball[0], task.ball[1], task.table_z + task.ball_radius])
+    # The path's distance is that of its segments: here from 200 points on each one.
+    u = np.linspace(0.0, 1.0, 200)[:, None, None]
+    dense = (head[:-1] + u * (head[1:] - head[:-1])).reshape(-1, 3)
+    assert chk.passes_ball(mean_traj.q) == pytest.approx(np.linalg.norm(dense - centre, axis=1).min(), abs=1e-6)
+    assert chk.passes_ball(mean_traj.q) < task.contact_radius          # the initial swing meets the ball
+
+    def mk(reach, shift):
+        cfg = replace(chk.cfg, contact_reach=reach)
+        return TrajectoryChecker(chk.arm, cfg, chk.table_z, (task.ball[0] + shift, task.ball[1]),
+                                 tuple(chk.club_head), task.ball_radius, task.contact_radius)
+    assert mk(0.8, 0.0).check_contact(mean_traj.q).ok
+    # The ball 0.2 m along x: the same swing passes it by.
+    far = mk(0.8, 0.2)
+    d = far.passes_ball(mean_traj.q)
+    r = far.check_contact(mean_traj.q)
+    assert d > 0.8 * task.contact_radius and not r.ok and "passes" in r.reason and f"{d:.3f}" in r.reason
+    assert far.check(mean_traj).ok                      # not a safety rule: a demonstration may miss
+    assert mk(0.0, 0.2).check_contact(mean_traj.q).ok   # off: the paper's rule
+    # A checker told nothing of the ball's size cannot apply the rule.
+    bare = TrajectoryChecker(chk.arm, replace(chk.cfg, contact_reach=0.8), chk.table_z,
+                             (task.ball[0] + 0.2, task.ball[1]), tuple(chk.club_head))
+    assert bare.passes_ball(mean_traj.q) is None and bare.check_contact(mean_traj.q).ok
+
+
+def test_the_learner_redraws_proposals_that_would_miss_the_ball(parts):
+    # With the rule on, no proposed movement misses the ball (the judge's own contact test) and the
+    # redraws name the rule; with it off, the same seed proposes misses.
+    from jaco_teach.task.execution import judge
+    from jaco_teach.learning.feedback import Feedback, Preference
+
+    def run(reach):
+        cfg = replace(parts.config, checker=replace(parts.config.checker, contact_reach=reach))
+        chk = TrajectoryChecker.from_config(parts.arm, cfg.checker, parts.task)
+        lr = Learner(cfg, parts.model, chk, 11, initial_mean=parts.initial_mean.copy())
+        lr.set_exploration(3)
+        misses, late, reasons = 0, 0, []
+        for _ in range(16):
+            p = lr.propose_pair()
+            reasons += list(p.rejections)
+            miss = sum(not judge(tr.t, tr.q, parts.arm, parts.task).contact for tr in p.trajectories)
+            # Within the pair budget the pair was found whole, under the rule; past it, safety only.
+            if len(p.rejections) <= cfg.proposal.max_redraws:
+                misses += miss
+            else:
+                late += miss
+            lr.give_feedback(p.pair_id, Feedback(Preference.FIRST))
+        return misses, late, reasons
+    off, off_late, _ = run(0.0)
+    on, _, reasons = run(0.8)
+    assert off > 0 and on == 0           # the same seed: within the budget, misses only without the rule
+    assert any("from the ball's centre" in r for r in reasons)
+
+
 def test_nan_is_rejected(parts, mean_traj):
     q = mean_traj.q.copy()
     q[3, 0] = np.nan

@@ -186,7 +186,7 @@ def test_a_version_1_state_resumes_as_it_drew(parts):
     p = lr.propose_pair()
     lr.give_feedback(p.pair_id, Feedback(Preference.SECOND))
     d = json.loads(lr.to_json())
-    assert d["version"] == 4
+    assert d["version"] == 5
     d["version"] = 1
     del d["spread_scale"]
     for sec, key in (("exploration", "spread"), ("exploration", "heading_sd_deg"), ("exploration", "speed_sd"),
@@ -202,7 +202,7 @@ def test_a_version_1_state_resumes_as_it_drew(parts):
     assert old.cfg.proposal.mirrored is False and old.cfg.speed.limit_policy == "clamp"
     assert old.cfg.exploration.shape_rate == 0.0 and old.cfg.pibb.spare_latest_guidance is True
     np.testing.assert_array_equal(old.mean, lr.mean)
-    # A version-4 state reads back exactly, the new settings included.
+    # A current (version-5) state reads back exactly, the new settings included.
     again = Learner.from_json(lr.to_json(), parts.model, parts.checker)
     assert again.to_json() == lr.to_json() and again.cfg.proposal.mirrored is True
 
@@ -227,7 +227,7 @@ def test_a_version_2_state_resumes_as_it_drew(parts):
     assert old.cfg.proposal.mirrored is True and old.cfg.exploration.shape_rate == lr.cfg.exploration.shape_rate
     np.testing.assert_array_equal(old.mean, lr.mean)
     np.testing.assert_array_equal(old.shape, lr.shape)
-    # Written again, it is a version-4 state that says what it does.
+    # Written again, it is a current state that says what it does.
     assert json.loads(old.to_json())["config"]["pibb"]["spare_latest_guidance"] is True
 
 

@@ -65,6 +65,7 @@ def test_the_papers_learner_config_differs_only_in_the_documented_switches():
     assert paper.proposal.mirrored is False
     assert paper.speed.limit_policy == "clamp"
     assert paper.exploration.spread == "joint" and paper.pibb.history == "all"
+    assert paper.checker.contact_reach == 0.0
     import dataclasses
     back = dataclasses.replace(
         paper, pibb=dataclasses.replace(paper.pibb, keep_demonstration_sample=True, spare_latest_guidance=False,
@@ -72,5 +73,6 @@ def test_the_papers_learner_config_differs_only_in_the_documented_switches():
         exploration=dataclasses.replace(paper.exploration, shape_rate=shipped.exploration.shape_rate,
                                         spread=shipped.exploration.spread),
         proposal=dataclasses.replace(paper.proposal, mirrored=True),
-        speed=dataclasses.replace(paper.speed, limit_policy="local"))
+        speed=dataclasses.replace(paper.speed, limit_policy="local"),
+        checker=dataclasses.replace(paper.checker, contact_reach=shipped.checker.contact_reach))
     assert back == shipped

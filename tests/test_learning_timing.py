@@ -169,7 +169,36 @@ def test_a_version_3_state_keeps_its_timing_spread_and_history(parts):
     a = old._timed(q, qd, 1.8)
     b = retime_within_limits_v3(parts.model.t, q, qd, 1.8, parts.checker.vmax, parts.checker.amax)
     np.testing.assert_array_equal(a.t, b.t)
-    # Written again it is a version-4 state that says so, and it reads back bit for bit.
+    # Written again it is a version-5 state that says so, and it reads back bit for bit.
     again = json.loads(old.to_json())
-    assert again["version"] == 4 and again["config"]["speed"]["limit_policy"] == "local_v3"
+    assert again["version"] == 5 and again["config"]["speed"]["limit_policy"] == "local_v3"
     assert Learner.from_json(old.to_json(), parts.model, parts.checker).to_json() == old.to_json()
+
+
+def test_a_version_4_state_resumes_without_the_contact_rule(parts):
+    # Version 4 came before checker.contact_reach: a resumed version-4 session must not start redrawing
+    # the draws that miss the ball, or it would draw differently from the session it continues.
+    lr = Learner(parts.config, parts.model, parts.checker, 5, initial_mean=parts.initial_mean.copy())
+    assert lr.cfg.checker.contact_reach == 0.8
+    p = lr.propose_pair()
+    lr.give_feedback(p.pair_id, Feedback(Preference.FIRST))
+    d = json.loads(lr.to_json())
+    assert d["version"] == 5 and d["config"]["checker"]["contact_reach"] == 0.8
+    d["version"] = 4
+    del d["config"]["checker"]["contact_reach"]
+    old = Learner.from_json(json.dumps(d), parts.model, parts.checker)
+    assert old.cfg.checker.contact_reach == 0.0
+    again = json.loads(old.to_json())
+    assert again["version"] == 5 and again["config"]["checker"]["contact_reach"] == 0.0
+    assert Learner.from_json(old.to_json(), parts.model, parts.checker).to_json() == old.to_json()
+    # And it draws as a version-4 learner did: misses are shown, not redrawn (exploration raised so the
+    # first pairs hold some).
+    from jaco_teach.task.execution import judge
+    old.set_exploration(4)
+    shown = []
+    for _ in range(8):
+        p = old.propose_pair()
+        shown += [judge(tr.t, tr.q, parts.arm, parts.task).contact for tr in p.trajectories]
+        assert not any("from the ball's centre" in r for r in p.rejections)
+        old.give_feedback(p.pair_id, Feedback(Preference.FIRST))
+    assert not all(shown)

@@ -11,7 +11,7 @@ strike. Positions come from the arm model's forward kinematics (the compiled ext
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Tuple
+from typing import Optional, Tuple
 
 import numpy as np
 
@@ -34,11 +34,16 @@ class TrajectoryChecker:
     """
 
     def __init__(self, arm, cfg: CheckerConfig, table_z: float, ball: Tuple[float, float],
-                 club_head: Tuple[float, float, float]) -> None:
+                 club_head: Tuple[float, float, float], ball_radius: Optional[float] = None,
+                 contact_radius: Optional[float] = None) -> None:
         self.arm = arm
         self.cfg = cfg
         self.table_z = float(table_z)
         self.ball = np.asarray(ball, dtype=float)
+        # The contact rule (cfg.contact_reach > 0) needs where the ball's centre is and how near the head
+        # must come to touch it; without them (a checker built by hand) it is off.
+        self.ball_centre = None if ball_radius is None else np.array([ball[0], ball[1], table_z + ball_radius])
+        self.contact_radius = None if contact_radius is None else float(contact_radius)
         self.club_head = np.asarray(club_head, dtype=float)
         self.lower = np.asarray(arm.lower, dtype=float) + cfg.joint_margin
         self.upper = np.asarray(arm.upper, dtype=float) - cfg.joint_margin
@@ -49,7 +54,7 @@ class TrajectoryChecker:
     @classmethod
     def from_config(cls, arm, cfg: CheckerConfig, task) -> "TrajectoryChecker":
         """Checker for the table, ball and club of a :class:`jaco_teach.task.settings.TaskConfig`."""
-        return cls(arm, cfg, task.table_z, task.ball, task.club_head)
+        return cls(arm, cfg, task.table_z, task.ball, task.club_head, task.ball_radius, task.contact_radius)
 
     def max_speed(self, qd: np.ndarray) -> Tuple[float, int]:
         """Largest speed factor keeping ``qd`` (N, 6) rad/s (at speed 1.0) within the velocity limits,
@@ -126,6 +131,35 @@ class TrajectoryChecker:
         it is timed, which is the slow part."""
         res = self._joint_limits(t, q)
         return self._clearance(t, q) if res.ok else res
+
+    def check_contact(self, q: np.ndarray, contact_reach: Optional[float] = None) -> CheckResult:
+        """Whether the club head's path for joints ``q`` (N, 6) rad comes within ``contact_reach`` (default
+        the checker config's) x the task's contact radius of the ball's centre (always ok when the rule is
+        off or the checker knows no ball size). Not a safety rule: the learner redraws a proposal that
+        would miss the ball, since a participant learns nothing from it, but a demonstration or the mean
+        is never refused for it."""
+        share = self.cfg.contact_reach if contact_reach is None else float(contact_reach)
+        if not share > 0 or self.contact_radius is None:
+            return CheckResult(True)
+        reach = share * self.contact_radius
+        d = self.passes_ball(q)
+        if d is None or d <= reach:
+            return CheckResult(True)
+        return CheckResult(False, f"club head passes {d:.3f} m from the ball's centre (it must come within "
+                                  f"{reach:.3f} m to touch it)")
+
+    def passes_ball(self, q: np.ndarray) -> Optional[float]:
+        """Closest distance (m) of the club head's path (the segments between the samples of ``q`` (N, 6)
+        rad) to the ball's centre; None when the checker does not know the ball's centre."""
+        if self.ball_centre is None:
+            return None
+        head = self.head_positions(q)
+        a, b = head[:-1], head[1:]
+        ab = b - a
+        den = np.einsum("ij,ij->i", ab, ab)
+        u = np.clip(np.einsum("ij,ij->i", self.ball_centre - a, ab) / np.where(den > 0, den, 1.0), 0.0, 1.0)
+        d = a + u[:, None] * ab - self.ball_centre
+        return float(np.sqrt(np.einsum("ij,ij->i", d, d).min()))
 
     def _joint_limits(self, t: np.ndarray, q: np.ndarray) -> CheckResult:
         q = np.asarray(q, dtype=float)

@@ -39,7 +39,7 @@ from .timing import Trajectory, retime, retime_within_limits
 from .timing_v3 import retime_within_limits_v3
 
 STATE_FORMAT = "jaco_teach.learner"
-STATE_VERSION = 4
+STATE_VERSION = 5
 
 
 @dataclass(frozen=True)
@@ -222,12 +222,17 @@ class Learner:
                            limit=f"joint {j + 1} {what} limit")
         return retime(self.model.t, q, qd, speed)
 
-    def _candidate(self, q: np.ndarray, qd: np.ndarray) -> Tuple[Optional[Trajectory], CheckResult]:
+    def _candidate(self, q: np.ndarray, qd: np.ndarray,
+                   contact: bool = False) -> Tuple[Optional[Trajectory], CheckResult]:
         # The path first: most rejected draws run the head into the table, and the path check costs
         # two FK batches where timing a movement within the acceleration limit costs a time-optimal
         # pass and a cap search. A speed factor retimes the same samples, so the outcome is the same
         # as timing first and checking everything (``_check``); only a cheaper rejection.
         res = self.checker.check_path(self.model.t, q)
+        if res.ok and contact:
+            # A draw that misses the ball shows nothing. The learner's own setting, not the checker's:
+            # a resumed version-4 state keeps it off.
+            res = self.checker.check_contact(q, self.cfg.checker.contact_reach)
         if not res.ok:
             return None, res
         traj = self._timed(q, qd, self.speed)
@@ -262,7 +267,10 @@ class Learner:
             ws, qs, qds = self.model.sample(self.mean, chol, np.vstack([e, -e]))
             trajs: List[Trajectory] = []
             for k in range(2):
-                traj, res = self._candidate(qs[k], qds[k])
+                # The contact rule holds while the pair is redrawn whole; once that budget is spent,
+                # the movement-by-movement redraws check safety only, so the rule never leaves the
+                # participant without a pair that safety alone would have allowed.
+                traj, res = self._candidate(qs[k], qds[k], contact=True)
                 if not res.ok:
                     redraws[k] += 1
                     reasons.append(f"movement {k + 1}: {res.reason}")

@@ -154,6 +154,10 @@ class CheckerConfig:
     flange_clearance: float = setting(0.10, lo=0.0, unit="m")
     # per joint: 180 deg/s^2, 10 % under Kinova's 200
     acceleration_limit: float = setting(3.14159265, lo=0.0, lo_open=True, hi=100.0, unit="rad/s^2")
+    # Not in the paper: a proposed movement whose club head would not come within contact_reach x the
+    # task's contact radius of the ball's centre is redrawn (it would show the participant nothing);
+    # never applied to a demonstration or the mean. 0 = off, the paper's rule (learner_paper.yaml).
+    contact_reach: float = setting(0.8, lo=0.0, hi=1.0)
 
 
 @dataclass(frozen=True)

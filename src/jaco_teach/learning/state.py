@@ -1,7 +1,7 @@
 """Reading a serialised learner state back (the writer is ``Learner.to_json``), with checks.
 
-Format ``jaco_teach.learner`` version 4 (versions 1-3 are read too, and resume as they drew and timed:
-version 3 predates the task-space spread (``spread_scale``, ``exploration.spread``), the bounded
+Format ``jaco_teach.learner`` version 5 (versions 1-4 are read too, and resume as they drew and timed:
+version 4 predates the contact rule (``checker.contact_reach``, read back as 0, off); version 3 predates the task-space spread (``spread_scale``, ``exploration.spread``), the bounded
 history (``pibb.history``) and the monotone ``local`` speed policy (it reads back as ``local_v3``);
 version 2 also ``proposal.redraw``, ``exploration.shape_floor`` and ``pibb.spare_latest_guidance``;
 version 1 also ``proposal.mirrored``, the ``local`` speed policy and the adapted shape): a JSON object
@@ -51,9 +51,14 @@ def decode_state(cls, s: str, model, checker):
         raise StateError(f"learner state is not valid JSON: {exc}") from None
     if not isinstance(d, dict) or d.get("format") != "jaco_teach.learner":
         raise StateError("learner state: not a jaco_teach.learner state")
-    if d.get("version") not in (1, 2, 3, 4):
+    if d.get("version") not in (1, 2, 3, 4, 5):
         raise StateError(f"learner state: version {d.get('version')!r} is not supported (this reader knows "
-                         f"1 to 4)")
+                         f"1 to 5)")
+    if d["version"] < 5 and isinstance(d.get("config"), dict):
+        # Version 4 came before the contact rule: its draws were never redrawn for missing the ball.
+        conf = dict(d["config"])
+        conf["checker"] = {"contact_reach": 0.0, **dict(conf.get("checker") or {})}
+        d["config"] = conf
     if d["version"] < 4 and isinstance(d.get("config"), dict):
         # Version 3 came before the task-space spread, the bounded history and the monotone local policy.
         conf = dict(d["config"])
