@@ -45,7 +45,7 @@ def test_shipped_config_draws_mirrored_pairs_and_keeps_the_local_policy(parts):
 def test_pairs_are_mirrored_about_the_mean_or_two_independent_draws(parts, mirrored):
     lr = _learner(parts, 21, mirrored=mirrored)
     checked = 0
-    for _ in range(8):
+    for _ in range(16):
         rng = _clone_rng(lr)
         if mirrored:                       # one draw e: mean + e and mean - e
             e = rng.standard_normal((1, parts.model.n_weights))

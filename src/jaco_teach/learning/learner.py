@@ -267,9 +267,6 @@ class Learner:
             ws, qs, qds = self.model.sample(self.mean, chol, np.vstack([e, -e]))
             trajs: List[Trajectory] = []
             for k in range(2):
-                # The contact rule holds while the pair is redrawn whole; once that budget is spent,
-                # the movement-by-movement redraws check safety only, so the rule never leaves the
-                # participant without a pair that safety alone would have allowed.
                 traj, res = self._candidate(qs[k], qds[k], contact=True)
                 if not res.ok:
                     redraws[k] += 1
@@ -296,7 +293,10 @@ class Learner:
             w, q, qd = ws[k], qs[k], qds[k]
             tries = 0
             while True:
-                traj, res = self._candidate(q, qd)
+                # The contact rule holds for the first half of this slot's budget; the rest checks
+                # safety only, so the rule never leaves the participant without a movement (or the
+                # session without a pair) that safety alone would have allowed.
+                traj, res = self._candidate(q, qd, contact=tries < self.cfg.proposal.max_redraws // 2)
                 if res.ok:
                     break
                 reasons.append(f"movement {k + 1}: {res.reason}")
