@@ -5,7 +5,8 @@ import pytest
 
 from jaco_teach.config import ConfigError
 from jaco_teach.gui.compose import GuiParams, compose_experimenter, compose_participant
-from jaco_teach.study.interface import FakeTeachClient, Group
+from jaco_teach.study.desk import desk_session
+from jaco_teach.study.interface import Group
 
 
 def read(**values):
@@ -51,40 +52,42 @@ def english_then_german(qapp):
     set_language(qapp, "de")
 
 
-def test_participant_window_with_the_given_group(english_then_german):
+def test_participant_window_with_the_given_group(english_then_german, tmp_path):
+    # A real Session at the desk (study/desk.py) behind the teach interface, as the GUI tests use.
     from jaco_teach.gui.participant import ParticipantWindow
-    client = FakeTeachClient(group=2)
-    parts = compose_participant(read(group=1, lang="en"), client)
+    desk = desk_session(tmp_path, group=2)
+    parts = compose_participant(read(group=1, lang="en"), desk.client)
     try:
         assert isinstance(parts.widget, ParticipantWindow) and parts.widget.group == Group(1)
         assert parts.translator is not None      # English installs a translator; German needs none
     finally:
         parts.close()
-        client.close()
+        desk.close()
 
 
-def test_participant_window_takes_the_sessions_group_or_says_none_came():
-    client = FakeTeachClient(group=1)
-    parts = compose_participant(read(), client)
+def test_participant_window_takes_the_sessions_group_or_says_none_came(tmp_path):
+    desk = desk_session(tmp_path / "a", group=1)
+    parts = compose_participant(read(), desk.client)
     try:
         assert parts.widget.group == Group(1) and parts.translator is None
     finally:
         parts.close()
+        desk.close()
+    silent = desk_session(tmp_path / "b", group=1, silent=True)     # a teach node that publishes nothing
+    try:
+        with pytest.raises(RuntimeError, match="no session state arrived within 0.2 s"):
+            compose_participant(read(state_timeout=0.2), silent.client)
+    finally:
+        silent.close()
 
-    class Silent(FakeTeachClient):
-        def state(self):
-            return None
-    with pytest.raises(RuntimeError, match="no session state arrived within 0.2 s"):
-        compose_participant(read(state_timeout=0.2), Silent())
 
-
-def test_experimenter_panel():
+def test_experimenter_panel(tmp_path):
     from jaco_teach.gui.experimenter import ExperimenterPanel
-    client = FakeTeachClient()
-    parts = compose_experimenter(read(screen=0, fullscreen=True), client)
+    desk = desk_session(tmp_path)
+    parts = compose_experimenter(read(screen=0, fullscreen=True), desk.client)
     try:
         assert isinstance(parts.widget, ExperimenterPanel) and parts.params.screen_number == 0
         assert parts.run(should_quit=lambda: True) == 0     # the node's should_quit ends the event loop
     finally:
         parts.close()
-        client.close()
+        desk.close()

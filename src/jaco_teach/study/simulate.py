@@ -331,3 +331,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     if jdir is not None:
         print(f"wrote {len(recs)} journals to {jdir} (analyse with: analyze_study {jdir})")
     return 0
+
+
+if __name__ == "__main__":   # python -m jaco_teach.study.simulate, as scripts/simulate_study
+    sys.exit(main())
