@@ -19,7 +19,7 @@ from typing import Any, Mapping, Sequence
 
 import yaml
 
-from .reader import D2R, ConfigError, check_value, read_section, setting  # noqa: F401  (the package's API)
+from .reader import D2R, ConfigError, check_value, param_number, read_section, setting  # noqa: F401  (the package's API)
 
 PACKAGE_ROOT = Path(__file__).resolve().parents[3]
 """The catkin package's root folder (holds ``config/``, ``urdf/``, ``launch/``)."""

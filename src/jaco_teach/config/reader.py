@@ -37,7 +37,7 @@ import typing
 from dataclasses import dataclass
 from typing import Any, Callable, Mapping, Optional
 
-__all__ = ["ConfigError", "D2R", "UNITS", "Spec", "setting", "read_section", "check_value", "spec_of",
+__all__ = ["ConfigError", "D2R", "UNITS", "Spec", "setting", "read_section", "check_value", "param_number", "spec_of",
            "file_key", "declared_keys"]
 
 
@@ -358,6 +358,17 @@ def _sequence(item: Any, fixed: Optional[tuple], spec: Spec, raw: Any, where: st
     inner = dataclasses.replace(spec, length=None, min_length=None, coerce=None, check=None)
     return tuple(_typed(item if item is not None else fixed[i], inner, x, where, f"{key}[{i}]")
                  for i, x in enumerate(raw))
+
+
+def param_number(v: Any) -> Any:
+    """A ROS parameter typed as text on a command line (``_timeout:=10``, ``"2.5"``) as the int or float it
+    spells; any other value unchanged, for :func:`check_value` to accept or refuse with its message."""
+    if isinstance(v, str):
+        try:
+            return float(v) if any(c in v for c in ".eE") else int(v)
+        except ValueError:
+            return v
+    return v
 
 
 def check_value(cls: type, name: str, raw: Any, where: str) -> Any:

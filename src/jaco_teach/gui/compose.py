@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 from typing import Any, Callable, Optional
 
-from jaco_teach.config import check_value, setting
+from jaco_teach.config import check_value, param_number, setting
 from jaco_teach.study.interface import Group, TeachClient
 from jaco_teach.study.settings import StudySettings
 
@@ -30,19 +30,9 @@ def _flag(v: Any) -> Any:
     return v
 
 
-def _number(v: Any) -> Any:
-    # a number given as text on a command line ("10") is that number; anything else is refused below
-    if isinstance(v, str):
-        try:
-            return float(v) if any(c in v for c in ".eE") else int(v)
-        except ValueError:
-            return v
-    return v
-
-
 def _group(v: Any) -> Any:
     # unset, "" and 0 all mean "the session's group"
-    return 0 if v is None or (isinstance(v, str) and v.strip() == "") else _number(v)
+    return 0 if v is None or (isinstance(v, str) and v.strip() == "") else param_number(v)
 
 
 def _ns(v: Any) -> Any:
@@ -58,11 +48,11 @@ class GuiParams:
     ns: str = setting("/teach", coerce=_ns, doc="the teach node's namespace")
     group: int = setting(0, lo=0, hi=2, coerce=_group, doc="1 | 2; 0 = the session's (participant only)")
     lang: str = setting("de", choices=("de", "en"))
-    timeout: float = setting(10.0, lo=0, lo_open=True, hi=3600, unit="s", coerce=_number,
+    timeout: float = setting(10.0, lo=0, lo_open=True, hi=3600, unit="s", coerce=param_number,
                              doc="how long a service call waits for the teach node")
-    state_timeout: float = setting(30.0, lo=0, lo_open=True, hi=3600, unit="s", coerce=_number,
+    state_timeout: float = setting(30.0, lo=0, lo_open=True, hi=3600, unit="s", coerce=param_number,
                                    doc="participant with group 0: how long it waits for the first state")
-    screen: int = setting(-1, lo=-1, hi=63, coerce=_number, doc="screen number; -1 = the primary")
+    screen: int = setting(-1, lo=-1, hi=63, coerce=param_number, doc="screen number; -1 = the primary")
     fullscreen: bool = setting(False, coerce=_flag, doc="full screen on that screen (the kiosk)")
 
     @classmethod

@@ -16,22 +16,12 @@ import threading
 from dataclasses import dataclass, fields
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
-from jaco_teach.config import check_value, setting
+from jaco_teach.config import check_value, param_number, setting
 
 from . import markers as M
 from .settings import StudySettings
 
 log = logging.getLogger(__name__)
-
-
-def _number(v: Any) -> Any:
-    # a number typed on a command line ("15") is that number; anything else is refused by the reader
-    if isinstance(v, str):
-        try:
-            return float(v) if any(c in v for c in ".eE") else int(v)
-        except ValueError:
-            return v
-    return v
 
 
 def _text(v: Any) -> Any:
@@ -52,8 +42,8 @@ class MarkersParams:
     lang: str = setting("", coerce=_text, doc="de | en; empty = the session's language")
     learner_config: str = setting("", coerce=_text, check=_existing_file,
                                   doc="learner YAML (empty = config/learner.yaml); must be the teach node's")
-    max_points: int = setting(200, lo=2, hi=100000, coerce=_number, doc="points per club-head path")
-    arm_rate: float = setting(15.0, lo=0, hi=1000, unit="Hz", coerce=_number,
+    max_points: int = setting(200, lo=2, hi=100000, coerce=param_number, doc="points per club-head path")
+    arm_rate: float = setting(15.0, lo=0, hi=1000, unit="Hz", coerce=param_number,
                               doc="stick-figure arm redraws per second; 0 = no arm")
 
     @classmethod
