@@ -100,7 +100,7 @@ def test_the_windows_say_the_note_in_german_and_in_english(qtbot, qapp, desks, p
     qtbot.waitUntil(lambda: w.notice_label.text() == SAID[policy][0])
     assert w.central.speed_effective.text() == f"tatsächlich etwa {effective.replace('.', ',')} ×"
     want_de = "Geschwindigkeit angepasst: " + "; ".join(_said(p, "de") for p in parts)
-    assert panel.speed_label.text() == want_de
+    qtbot.waitUntil(lambda: panel.speed_label.text() == want_de)     # the panel's own copy of the state
     set_language(qapp, "en")
     qtbot.waitUntil(lambda: w.notice_label.text() == SAID[policy][1])
     want_en = "Speed adjusted: " + "; ".join(_said(p, "en") for p in parts)

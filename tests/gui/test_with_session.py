@@ -39,7 +39,9 @@ def test_group2_trial_lands_in_the_journal(qtbot, session_client, participant):
     w = participant(client, Group.META_MODALITIES)
     panel = start(qtbot, client)
     qtbot.waitUntil(awaiting(w, 1), timeout=10000)
-    assert panel.outcome_labels[0].text().endswith("m vom Loch)")      # the judge's verdict is shown
+    # The judge's verdict is shown. The panel is a subscriber of its own: its copy of the state may come
+    # after the participant window's, so wait for it rather than assume it.
+    qtbot.waitUntil(lambda: panel.outcome_labels[0].text().endswith("m vom Loch)"), timeout=10000)
     p1, p2 = w.panels
     qtbot.mouseClick(p1.heart, Qt.LeftButton)
     p1.marks["guidance"].click()
