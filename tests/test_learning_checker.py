@@ -132,12 +132,12 @@ class RejectFirst(TrajectoryChecker):
         self.left, self.then_accept = n, then_accept
         self.paths = 0
 
-    def check_path(self, t, q):
+    def check_path(self, t, q, contact_reach=0.0):
         self.paths += 1
         if self.left > 0:
             self.left -= 1
             return CheckResult(False, "rejected for the test")
-        return CheckResult(True, "") if self.then_accept else super().check_path(t, q)
+        return CheckResult(True, "") if self.then_accept else super().check_path(t, q, contact_reach)
 
     def check_timing(self, traj):
         return CheckResult(True, "") if self.then_accept else super().check_timing(traj)
@@ -200,7 +200,7 @@ class RejectSecondSlot(RejectFirst):
         super().__init__(base, 0, then_accept=True)
         self.seen, self.left_second = 0, n
 
-    def check_path(self, t, q):
+    def check_path(self, t, q, contact_reach=0.0):
         self.seen += 1
         if self.seen % 2 == 0 and self.left_second > 0:
             self.left_second -= 1

@@ -124,13 +124,14 @@ class TrajectoryChecker:
                                       f"beyond its limit {self.amax[j]:.2f} rad/s^2")
         return CheckResult(True)
 
-    def check_path(self, t: np.ndarray, q: np.ndarray) -> CheckResult:
+    def check_path(self, t: np.ndarray, q: np.ndarray, contact_reach: float = 0.0) -> CheckResult:
         """The rules that depend on the path alone, joint samples ``q`` (N, 6) rad at times ``t`` (N,) s (only
         for the messages): finite values, joint limits, end-effector and club-head clearance above the
         table (FK). A speed factor retimes the same samples, so a movement can be checked here before
-        it is timed, which is the slow part."""
+        it is timed, which is the slow part. ``contact_reach`` > 0 also applies the contact rule
+        (:meth:`check_contact`) on the head positions the clearance check computed."""
         res = self._joint_limits(t, q)
-        return self._clearance(t, q) if res.ok else res
+        return self._clearance(t, q, contact_reach) if res.ok else res
 
     def check_contact(self, q: np.ndarray, contact_reach: Optional[float] = None) -> CheckResult:
         """Whether the club head's path for joints ``q`` (N, 6) rad comes within ``contact_reach`` (default
@@ -139,27 +140,30 @@ class TrajectoryChecker:
         would miss the ball, since a participant learns nothing from it, but a demonstration or the mean
         is never refused for it."""
         share = self.cfg.contact_reach if contact_reach is None else float(contact_reach)
-        if not share > 0 or self.contact_radius is None:
-            return CheckResult(True)
-        reach = share * self.contact_radius
-        d = self.passes_ball(q)
-        if d is None or d <= reach:
-            return CheckResult(True)
-        return CheckResult(False, f"club head passes {d:.3f} m from the ball's centre (it must come within "
-                                  f"{reach:.3f} m to touch it)")
+        return self._contact(self.head_positions(q), share)
 
     def passes_ball(self, q: np.ndarray) -> Optional[float]:
         """Closest distance (m) of the club head's path (the segments between the samples of ``q`` (N, 6)
         rad) to the ball's centre; None when the checker does not know the ball's centre."""
-        if self.ball_centre is None:
-            return None
-        head = self.head_positions(q)
+        return None if self.ball_centre is None else self._ball_distance(self.head_positions(q))
+
+    def _ball_distance(self, head: np.ndarray) -> float:
         a, b = head[:-1], head[1:]
         ab = b - a
         den = np.einsum("ij,ij->i", ab, ab)
         u = np.clip(np.einsum("ij,ij->i", self.ball_centre - a, ab) / np.where(den > 0, den, 1.0), 0.0, 1.0)
         d = a + u[:, None] * ab - self.ball_centre
         return float(np.sqrt(np.einsum("ij,ij->i", d, d).min()))
+
+    def _contact(self, head: np.ndarray, share: float) -> CheckResult:
+        if not share > 0 or self.contact_radius is None or self.ball_centre is None:
+            return CheckResult(True)
+        reach = share * self.contact_radius
+        d = self._ball_distance(head)
+        if d <= reach:
+            return CheckResult(True)
+        return CheckResult(False, f"club head passes {d:.3f} m from the ball's centre (it must come within "
+                                  f"{reach:.3f} m to touch it)")
 
     def _joint_limits(self, t: np.ndarray, q: np.ndarray) -> CheckResult:
         q = np.asarray(q, dtype=float)
@@ -174,7 +178,7 @@ class TrajectoryChecker:
                                       f"{lim:.3f} rad at t={t[i]:.2f} s")
         return CheckResult(True)
 
-    def _clearance(self, t: np.ndarray, q: np.ndarray) -> CheckResult:
+    def _clearance(self, t: np.ndarray, q: np.ndarray, contact_reach: float = 0.0) -> CheckResult:
         flange, _ = self.arm.fk_batch(np.ascontiguousarray(q, dtype=float))
         fz = np.asarray(flange)[:, 2] - self.table_z
         bad = fz < self.cfg.flange_clearance
@@ -192,4 +196,4 @@ class TrajectoryChecker:
             where = "near the ball" if near[i] else "away from the ball"
             return CheckResult(False, f"club head {hz[i]:.3f} m above the table {where} at t={t[i]:.2f} s "
                                       f"(needs {need[i]:.3f} m)")
-        return CheckResult(True)
+        return self._contact(head, contact_reach)

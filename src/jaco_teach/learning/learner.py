@@ -228,11 +228,9 @@ class Learner:
         # two FK batches where timing a movement within the acceleration limit costs a time-optimal
         # pass and a cap search. A speed factor retimes the same samples, so the outcome is the same
         # as timing first and checking everything (``_check``); only a cheaper rejection.
-        res = self.checker.check_path(self.model.t, q)
-        if res.ok and contact:
-            # A draw that misses the ball shows nothing. The learner's own setting, not the checker's:
-            # a resumed version-4 state keeps it off.
-            res = self.checker.check_contact(q, self.cfg.checker.contact_reach)
+        # A draw that misses the ball shows nothing (the contact rule). The learner's own setting, not
+        # the checker's: a resumed version-4 state keeps it off.
+        res = self.checker.check_path(self.model.t, q, self.cfg.checker.contact_reach if contact else 0.0)
         if not res.ok:
             return None, res
         traj = self._timed(q, qd, self.speed)

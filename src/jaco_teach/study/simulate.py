@@ -237,6 +237,15 @@ def _report_replications(rep: dict) -> str:
     return "\n".join(lines)
 
 
+def _write_json(out: Path, name: str, result: dict, report: str) -> None:
+    # The figures as JSON in ``out``, then the report and where it went.
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / name, "w") as f:
+        json.dump(result, f, indent=1)
+    print(report)
+    print(f"wrote {out}/{name} ({result['wall_time_s']} s)")
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """Command line of scripts/simulate_study."""
     ap = argparse.ArgumentParser(prog="simulate_study", description=__doc__.splitlines()[0])
@@ -296,11 +305,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         except (ConfigError, ValueError) as exc:
             print(f"simulate_study: --worlds {a.worlds}: {exc}", file=sys.stderr)
             return 2
-        a.out.mkdir(parents=True, exist_ok=True)
-        with open(a.out / "worlds.json", "w") as f:
-            json.dump(res, f, indent=1)
-        print(report_worlds(res))
-        print(f"wrote {a.out}/worlds.json ({res['wall_time_s']} s)")
+        _write_json(a.out, "worlds.json", res, report_worlds(res))
         return 0
     if a.replications > 1:
         rep = replicate(a.n1, a.n2, a.trials, range(a.seed, a.seed + a.replications), a.jobs or None,
@@ -308,11 +313,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         rep["learner_config"] = lcfg or "config/learner.yaml"
         rep["world"] = a.world
         rep["wall_time_s"] = round(time.monotonic() - t0, 2)
-        a.out.mkdir(parents=True, exist_ok=True)
-        with open(a.out / "replications.json", "w") as f:
-            json.dump(rep, f, indent=1)
-        print(_report_replications(rep))
-        print(f"wrote {a.out}/replications.json ({rep['wall_time_s']} s)")
+        _write_json(a.out, "replications.json", rep, _report_replications(rep))
         return 0
     jdir = None if a.no_journals else (a.journal_dir or a.out / "journals")
     try:
