@@ -7,7 +7,7 @@ from PyQt5.QtCore import QRect, QSize
 from PyQt5.QtWidgets import QPushButton, QWidget
 
 from jaco_teach.gui.experimenter import ExperimenterPanel
-from jaco_teach.gui.fit import layout_problems, rect_in
+from jaco_teach.gui.fit import layout_problems, rect_in, settle
 from jaco_teach.gui.participant import ParticipantWindow
 from jaco_teach.gui.app import set_language
 from jaco_teach.gui.screenshots import settle_window
@@ -88,7 +88,7 @@ def test_participant_window_fits(qtbot, settings, lang, group, size, desks):
             w._error_text = f"Nicht möglich: {refusal}" if refusal else ""
             w._info_code = info
             w._apply_state(w.state)
-            qtbot.wait(1)
+            settle(w)
             if name == "every notice":
                 assert w.error_label.isVisible() and w.notice_label.isVisible() and w.info_label.isVisible()
             if name == "paused":
@@ -119,7 +119,7 @@ def test_experimenter_panel_fits_and_keeps_the_emergency_stop_on_screen(qtbot, s
     assert layout_problems(p, scroll_ok=True, must_see=must) == []
     # NOT-HALT lies outside the scrolling part: on screen whatever is scrolled
     p.scroll.verticalScrollBar().setValue(p.scroll.verticalScrollBar().maximum())
-    qtbot.wait(1)
+    settle(p)
     assert p.rect().contains(rect_in(p, p.estop)) and p.estop.isVisible()
     assert p.scroll.isAncestorOf(p.start) and not p.scroll.isAncestorOf(p.estop)
     # then the arm faults on a replay: the session pauses, the panel shows the arm's error
@@ -161,7 +161,7 @@ def test_a_squeezed_layout_is_found(qtbot, settings, desks):
     settle_window(w, desk)
     w.apply_scale(1.0)
     w.resize(QSize(1024, 600))
-    qtbot.wait(1)
+    settle(w)
     assert layout_problems(w) != []             # at full size the trial screen cannot fit 1024x600
 
 
@@ -179,6 +179,7 @@ def test_place_opens_on_the_chosen_screen_fullscreen_and_refuses_a_missing_one(q
     qtbot.waitExposed(w)
     assert w.isFullScreen() and w.windowHandle().screen() is screen
     assert w.size() == screen.geometry().size()
+    settle(w)
     assert layout_problems(w, scroll_ok=screen.geometry().height() < 700, must_see=[w.submit]) == []
     with pytest.raises(ValueError, match="there is no screen 7"):
         place(w, 7)

@@ -107,14 +107,31 @@ def layout_problems(win: QWidget, scroll_ok: bool = False, must_see: Sequence[QW
     return found
 
 
-def settle(widget: QWidget) -> None:
-    """Let ``widget``'s layouts take their geometry now (style, sizes, scroll areas)."""
+def _geometry(widget: QWidget) -> tuple:
+    """Where ``widget`` and every widget in it are, px, and which are visible."""
+    return tuple((w.geometry().getRect(), w.isVisible()) for w in [widget] + widget.findChildren(QWidget))
+
+
+def settle(widget: QWidget, passes: int = 20) -> None:
+    """Let ``widget``'s layouts take their geometry now (style, sizes, scroll areas): layout passes
+    until nothing moves, at most ``passes``.
+
+    One pass is not enough: a new text in a word-wrapped label is laid out height-for-width, and a
+    scroll area's body follows one pass later (the experimenter panel's marks box came out 53 px
+    taller after one pass than at rest, which put its buttons out of view).
+    """
     widget.ensurePolished()
-    for lay in [widget.layout()] + [w.layout() for w in widget.findChildren(QWidget)]:
-        if lay is not None:
-            lay.activate()
-    QApplication.sendPostedEvents()
-    QApplication.processEvents()
+    before = None
+    for _ in range(passes):
+        for lay in [widget.layout()] + [w.layout() for w in widget.findChildren(QWidget)]:
+            if lay is not None:
+                lay.activate()
+        QApplication.sendPostedEvents()
+        QApplication.processEvents()
+        now = _geometry(widget)
+        if now == before:
+            return
+        before = now
 
 
 def fit_scale(apply: Callable[[float], None], widget: QWidget, size: QSize,

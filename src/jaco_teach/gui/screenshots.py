@@ -53,14 +53,18 @@ def participant_desk(journal_dir, group: int, state: str, lang: str = "de"):
 
 def settle_window(w, desk, timeout: float = 10.0) -> None:
     """Process Qt events until ``w`` (a participant window or the experimenter panel) shows the
-    session's state now and its calls are done (wall s ``timeout``, TimeoutError otherwise)."""
+    session's state now, its calls are done and its layout is at rest (wall s ``timeout``,
+    TimeoutError otherwise)."""
     import time
 
     from PyQt5.QtWidgets import QApplication
+
+    from .fit import settle
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         QApplication.processEvents()
         if w.runner.pending == 0 and w.state == desk.state():
+            settle(w)            # the new state's texts take more than one layout pass
             return
         time.sleep(0.005)
     raise TimeoutError(f"the window did not catch up with the session ({desk.state().phase.value})")
@@ -172,7 +176,7 @@ def render(out_dir: Path, sizes: Tuple[Tuple[int, int], ...] = SIZES,
     overview: Dict[str, str] = {}
 
     def shoot(widget, path: Path, scroll_ok: bool = False, must_see=(), scale: float = 1.0) -> None:
-        app.processEvents()
+        settle(widget)
         found = layout_problems(widget, scroll_ok=scroll_ok, must_see=must_see)
         if found:
             raise LayoutError(f"{path.name}: " + "; ".join(found[:5]))
