@@ -119,16 +119,18 @@ def test_demonstration_fits_and_forgets_the_past(learner, parts):
         p = learner.propose_pair()
         learner.give_feedback(p.pair_id, fb(Preference.FIRST))
     assert learner.samples.shape[0] == 6
-    shown = learner.propose_pair().trajectories[0]
+    # The path of the first movement shown, at an even pace (the movement as run may be slowed where a
+    # joint meets its limit: a local time warp, not part of the path).
+    ts, qs, _ = parts.model.trajectory(learner.propose_pair().weights[0])
     t = np.linspace(0.0, 4.0, 200)       # a slower human recording of the same path
-    q = np.stack([np.interp(t, shown.t * 4.0 / shown.t[-1], shown.q[:, j]) for j in range(6)], axis=1)
+    q = np.stack([np.interp(t, ts * 4.0 / ts[-1], qs[:, j]) for j in range(6)], axis=1)
     w = learner.demonstrate(t, q)
     assert np.array_equal(learner.mean, w)
     assert learner.pending_pair_id is None
     assert learner.samples.shape == (1, parts.model.n_weights) and learner.kinds.tolist() == [Kind.DEMONSTRATION]
     # The fit reproduces the demonstrated path.
     _, qf, _ = parts.model.trajectory(w)
-    assert np.max(np.abs(qf - shown.q)) < 0.01
+    assert np.max(np.abs(qf - qs)) < 0.01
     # The paper's literal rule (config): nothing kept at all.
     cfg = replace(parts.config, pibb=replace(parts.config.pibb, keep_demonstration_sample=False))
     lit = Learner(cfg, parts.model, parts.checker, 1, initial_mean=parts.initial_mean.copy())

@@ -97,7 +97,8 @@ def test_the_windows_say_the_note_in_german_and_in_english(qtbot, qapp, desks, p
     parts = parse_speed_note(st.speed_note)
     assert parts and [p.movement for p in parts] == [1, 2] and all(p.kind == kind for p in parts)
     effective = f"{st.speed_effective:.2f}"
-    qtbot.waitUntil(lambda: w.notice_label.text() == SAID[policy][0])
+    # the window's copy of the state at 2.0 (the pair at 1.0 may already carry the same short sentence)
+    qtbot.waitUntil(lambda: w.state == st and w.notice_label.text() == SAID[policy][0])
     assert w.central.speed_effective.text() == f"tatsächlich etwa {effective.replace('.', ',')} ×"
     want_de = "Geschwindigkeit angepasst: " + "; ".join(_said(p, "de") for p in parts)
     qtbot.waitUntil(lambda: panel.speed_label.text() == want_de)     # the panel's own copy of the state
