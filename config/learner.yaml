@@ -48,14 +48,13 @@ exploration:
   # config/learner_paper.yaml). task: initial_std's shape scaled once, when the learner starts, so that
   # at the middle level the draws spread the club head's heading where it meets the ball by at most
   # heading_sd_deg and its speed there by at most speed_sd (of that speed), whichever is reached first,
-  # from the arm model's FK and Jacobian along the initial movement. On the development worlds of
-  # config/worlds.yaml, with the contact rule below (a wider draw that would miss the ball is redrawn),
-  # 12 deg / 0.24 brought Group 2's first hit from 10.29 to 9.92 trials and Group 1's from 17.10 to
-  # 14.30 (seed 1 of the participants: 11.22 -> 10.45, 17.58 -> 14.42); 15 / 0.30 brought Group 1 on
-  # so far (12.54) that fewer studies showed Group 2 ahead (75 %); 5.5 / 0.12 was worse (docs/learner.md).
+  # from the arm model's FK and Jacobian along the initial movement. 9 deg / 0.18 is about what the
+  # fixed sigma gives in the median development world of config/worlds.yaml (6-20 deg there); on those
+  # worlds 5.5 deg / 0.12 was worse (14.06 trials to Group 2's first hit), 9 / 0.18 and 12 / 0.24 as
+  # good as the fixed sigma (11.58, 11.46 against 11.39) with more studies where Group 2 hits more.
   spread: task
-  heading_sd_deg: 12.0                 # [deg] SD of the head's heading at the ball, middle level
-  speed_sd: 0.24                       # [-] SD of the head's speed at the ball / that speed, middle level
+  heading_sd_deg: 9.0                  # [deg] SD of the head's heading at the ball, middle level
+  speed_sd: 0.18                       # [-] SD of the head's speed at the ball / that speed, middle level
   # [-] task only: share of the shape kept along the weights that move the head's passage at the ball
   # (height, offset across the swing), which decide only whether it touches the ball. 1 = keep all;
   # 0.05 removed the misses but slowed learning on the development worlds (12.95 against 11.58 trials).

@@ -74,8 +74,8 @@ class ExplorationConfig:
     # by at most ``speed_sd`` (a fraction of the initial movement's head speed there), from the model's
     # forward kinematics and Jacobian (learning/spread.py).
     spread: str = setting("task", choices=("joint", "task"))
-    heading_sd_deg: float = setting(12.0, lo=0.0, hi=45.0, lo_open=True, unit="deg")  # stays in deg
-    speed_sd: float = setting(0.24, **_UNIT)
+    heading_sd_deg: float = setting(9.0, lo=0.0, hi=45.0, lo_open=True, unit="deg")  # stays in deg
+    speed_sd: float = setting(0.18, **_UNIT)
     # "task" only: share of the shape kept in the directions that move the head's point of passage at
     # the ball (height, offset across the swing): they decide only whether it meets the ball (1 = all).
     contact_keep: float = setting(1.0, **_UNIT)
