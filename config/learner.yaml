@@ -110,3 +110,29 @@ checker:
   # applied to a demonstration or the mean. 0 = off (the paper). On the development worlds 0.8 and 1.0
   # both brought Group 2's first hit from 11.43 to 10.4 trials (docs/learner.md, "Worlds").
   contact_reach: 0.8           # [-] of task.contact_radius
+
+# Not in the paper: a posterior over where the ball should go (learning/aim.py; docs/learner.md, "Better
+# than the paper"). Each answer "A's ball came closer than B's" is read in task coordinates of the launch,
+# heading and 2 ln speed relative to the initial movement's, which the learner computes from the arm
+# model where the club head meets the ball (it knows nothing of the hole). Pairs are centred in heading on
+# the posterior, their launch spread is narrowed towards it (never widened), and the most informative of
+# a few draws is shown first. The launch speed stays PIBB^2's and the slider's unless speed: true.
+# false = PIBB^2's mean alone decides the pair's centre (config/learner_paper.yaml).
+aim:
+  enabled: true
+  speed: false                  # also centre the launch speed on the posterior's
+  size: 1.0                     # [-] the pairs' launch SD / the posterior's SD (then the floors)
+  floor_deg: 1.5                # [deg] lowest heading SD of the pairs, at the default exploration level
+  floor_speed: 0.05             # [-] lowest SD of 2 ln speed of the pairs, at the default level
+  step: 2.0                     # [draw SDs] largest centring step per pair, per coordinate
+  candidates: 16                # draws ranked by the expected information of their answer
+  cells: 256                    # posterior cells that rank them (systematic resampling)
+  lapse: 0.1                    # [-] share of answers taken as random
+  noise_abs: 0.03               # [hole distances] SD of a judged difference of two misses ...
+  noise_rel: 0.2                # [-] ... growing by this share of the two misses' mean
+  restart_sd: 0.15              # [task units] a demonstration or loaded fallback: evidence of this SD about its launch (0 = none)
+  marks: true                   # a guidance mark: an answer "better than the last marked"; a correction: "worse than it"
+  respect_marks: true           # centre only by the share of PIBB^2's weight not on marked or shown movements
+  heading_range_deg: 25.0       # [deg] the target's heading within +- this of the initial launch's (uniform prior)
+  speed_range: [-1.5, 2.5]      # [2 ln speed ratio] and its speed within these (0.47x .. 3.5x the initial)
+  grid: 61                      # cells per axis of the posterior

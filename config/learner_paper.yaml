@@ -24,3 +24,6 @@ speed:
 
 checker:
   contact_reach: 0.0                 # a draw that misses the ball is shown like any other
+
+aim:
+  enabled: false                     # pairs are drawn about PIBB^2's mean alone

@@ -172,7 +172,9 @@ def test_fallback_save_counts_as_guidance_and_load_acts_as_demonstration(learner
 def test_exploration_decreases_over_time_at_every_level(parts, level):
     # The paper's fixed shape Sigma0 (shape adaptation has its own tests in test_learning_shape.py) and
     # its fixed size (few rejected draws, so most pairs are the first draw).
-    cfg = replace(parts.config, exploration=replace(parts.config.exploration, shape_rate=0.0, spread="joint"))
+    # The aim posterior off too: it centres and narrows the draws (test_learning_aim.py).
+    cfg = replace(parts.config, exploration=replace(parts.config.exploration, shape_rate=0.0, spread="joint"),
+                  aim=replace(parts.config.aim, enabled=False))
     lr = Learner(cfg, parts.model, parts.checker, 3, initial_mean=parts.initial_mean.copy())
     lr.set_exploration(level)
     scales, checked = [], 0

@@ -20,8 +20,10 @@ def parts():
 
 
 def _learner(parts, seed, **changes):
-    # The fixed sigma (spread: joint): these tests are about pairs and timing, not the spread's size.
-    cfg = replace(parts.config, exploration=replace(parts.config.exploration, spread="joint"))
+    # The fixed sigma (spread: joint) and no aim posterior (it centres and narrows the pairs,
+    # test_learning_aim.py): these tests are about pairs and timing, not the spread's size or centre.
+    cfg = replace(parts.config, exploration=replace(parts.config.exploration, spread="joint"),
+                  aim=replace(parts.config.aim, enabled=False))
     if "mirrored" in changes:
         cfg = replace(cfg, proposal=replace(cfg.proposal, mirrored=changes["mirrored"]))
     if "policy" in changes:
@@ -186,8 +188,9 @@ def test_a_version_1_state_resumes_as_it_drew(parts):
     p = lr.propose_pair()
     lr.give_feedback(p.pair_id, Feedback(Preference.SECOND))
     d = json.loads(lr.to_json())
-    assert d["version"] == 5
+    assert d["version"] == 6
     d["version"] = 1
+    del d["aim"], d["config"]["aim"]        # version 6 added the aim posterior
     del d["spread_scale"]
     for sec, key in (("exploration", "spread"), ("exploration", "heading_sd_deg"), ("exploration", "speed_sd"),
                      ("pibb", "history"), ("pibb", "history_size"), ("pibb", "history_min_share")):
@@ -202,7 +205,7 @@ def test_a_version_1_state_resumes_as_it_drew(parts):
     assert old.cfg.proposal.mirrored is False and old.cfg.speed.limit_policy == "clamp"
     assert old.cfg.exploration.shape_rate == 0.0 and old.cfg.pibb.spare_latest_guidance is True
     np.testing.assert_array_equal(old.mean, lr.mean)
-    # A current (version-5) state reads back exactly, the new settings included.
+    # A current (version-6) state reads back exactly, the new settings included.
     again = Learner.from_json(lr.to_json(), parts.model, parts.checker)
     assert again.to_json() == lr.to_json() and again.cfg.proposal.mirrored is True
 
@@ -215,6 +218,7 @@ def test_a_version_2_state_resumes_as_it_drew(parts):
     lr.give_feedback(p.pair_id, Feedback(Preference.FIRST, guidance=(True, False)))
     d = json.loads(lr.to_json())
     d["version"] = 2
+    del d["aim"], d["config"]["aim"]        # version 6 added the aim posterior
     del d["spread_scale"]
     for sec, key in (("exploration", "spread"), ("exploration", "heading_sd_deg"), ("exploration", "speed_sd"),
                      ("pibb", "history"), ("pibb", "history_size"), ("pibb", "history_min_share")):

@@ -13,7 +13,7 @@ def test_shipped_config_holds_the_paper_values():
     assert load_learner_config().exploration.levels[2] == 1.0
     # Every section of the shipped file is read (nothing silently defaulted by a typo).
     assert set(read_yaml(config_dir() / "learner.yaml")) == {"pibb", "exploration", "speed", "promp",
-                                                             "proposal", "checker"}
+                                                             "proposal", "checker", "aim"}
 
 
 def test_empty_config_gives_the_defaults():
@@ -66,6 +66,7 @@ def test_the_papers_learner_config_differs_only_in_the_documented_switches():
     assert paper.speed.limit_policy == "clamp"
     assert paper.exploration.spread == "joint" and paper.pibb.history == "all"
     assert paper.checker.contact_reach == 0.0
+    assert paper.aim.enabled is False
     import dataclasses
     back = dataclasses.replace(
         paper, pibb=dataclasses.replace(paper.pibb, keep_demonstration_sample=True, spare_latest_guidance=False,
@@ -74,5 +75,6 @@ def test_the_papers_learner_config_differs_only_in_the_documented_switches():
                                         spread=shipped.exploration.spread),
         proposal=dataclasses.replace(paper.proposal, mirrored=True),
         speed=dataclasses.replace(paper.speed, limit_policy="local"),
-        checker=dataclasses.replace(paper.checker, contact_reach=shipped.checker.contact_reach))
+        checker=dataclasses.replace(paper.checker, contact_reach=shipped.checker.contact_reach),
+        aim=dataclasses.replace(paper.aim, enabled=True))
     assert back == shipped

@@ -156,6 +156,7 @@ def test_a_version_3_state_keeps_its_timing_spread_and_history(parts):
     lr.give_feedback(p.pair_id, Feedback(Preference.FIRST))
     d = json.loads(lr.to_json())
     d["version"] = 3
+    del d["aim"], d["config"]["aim"]        # version 6 added the aim posterior
     del d["spread_scale"]
     for sec, key in (("exploration", "spread"), ("exploration", "heading_sd_deg"), ("exploration", "speed_sd"),
                      ("pibb", "history"), ("pibb", "history_size"), ("pibb", "history_min_share")):
@@ -169,9 +170,9 @@ def test_a_version_3_state_keeps_its_timing_spread_and_history(parts):
     a = old._timed(q, qd, 1.8)
     b = retime_within_limits_v3(parts.model.t, q, qd, 1.8, parts.checker.vmax, parts.checker.amax)
     np.testing.assert_array_equal(a.t, b.t)
-    # Written again it is a version-5 state that says so, and it reads back bit for bit.
+    # Written again it is a version-6 state that says so, and it reads back bit for bit.
     again = json.loads(old.to_json())
-    assert again["version"] == 5 and again["config"]["speed"]["limit_policy"] == "local_v3"
+    assert again["version"] == 6 and again["config"]["speed"]["limit_policy"] == "local_v3"
     assert Learner.from_json(old.to_json(), parts.model, parts.checker).to_json() == old.to_json()
 
 
@@ -183,13 +184,14 @@ def test_a_version_4_state_resumes_without_the_contact_rule(parts):
     p = lr.propose_pair()
     lr.give_feedback(p.pair_id, Feedback(Preference.FIRST))
     d = json.loads(lr.to_json())
-    assert d["version"] == 5 and d["config"]["checker"]["contact_reach"] == 0.8
+    assert d["version"] == 6 and d["config"]["checker"]["contact_reach"] == 0.8
     d["version"] = 4
+    del d["aim"], d["config"]["aim"]        # version 6 added the aim posterior
     del d["config"]["checker"]["contact_reach"]
     old = Learner.from_json(json.dumps(d), parts.model, parts.checker)
     assert old.cfg.checker.contact_reach == 0.0
     again = json.loads(old.to_json())
-    assert again["version"] == 5 and again["config"]["checker"]["contact_reach"] == 0.0
+    assert again["version"] == 6 and again["config"]["checker"]["contact_reach"] == 0.0
     assert Learner.from_json(old.to_json(), parts.model, parts.checker).to_json() == old.to_json()
     # And it draws as a version-4 learner did: misses are shown, not redrawn (exploration raised so the
     # first pairs hold some).

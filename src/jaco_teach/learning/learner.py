@@ -28,18 +28,19 @@ from typing import Any, List, Optional, Tuple
 
 import numpy as np
 
-from . import pibb, shape
+from . import aim, pibb, shape
 from .checker import CheckResult, TrajectoryChecker
 from .errors import FeedbackError, ProposalError, StateError
-from .feedback import CheckedFeedback, Feedback, Kind, pair_rewards, validate_feedback
+from .feedback import CheckedFeedback, Feedback, Kind, Preference, pair_rewards, validate_feedback
 from .promp import MovementModel
 from .settings import LearnerConfig
-from .spread import ContactSpread, damped_shape, size_spread
+from .spread import ContactSpread, contact_gradient, damped_shape, size_spread
 from .timing import Trajectory, retime, retime_within_limits
 from .timing_v3 import retime_within_limits_v3
 
 STATE_FORMAT = "jaco_teach.learner"
-STATE_VERSION = 5
+_FALLBACK_SAMPLES = 5        # kept samples tried, by weight, when the mean movement fails the check
+STATE_VERSION = 6
 
 
 @dataclass(frozen=True)
@@ -92,6 +93,17 @@ class _Pending:
     # levels[level] * cov_scale the pair was drawn at: its step is normalised by it (shape.advance_path),
     # whatever level the participant picks while the pair awaits feedback. None: a state written before.
     scale: Optional[float] = None
+    # Task coordinates ((heading, 2 ln speed) x 2, learning/aim.py) of the two movements as proposed, for
+    # the aim posterior; None when it is off or a movement misses the ball.
+    launches: Optional[Tuple[Tuple[float, float], ...]] = None
+
+
+@dataclass(frozen=True)
+class _AimDraw:
+    centre: np.ndarray                  # (D*K,) rad, the pair's centre
+    Q: Optional[np.ndarray]             # (D*K, D*K) change of the unit draws (None: none)
+    TA: Optional[np.ndarray]            # (2, D*K) launch offset per unit draw, after the change
+    at: Optional[np.ndarray]            # (2,) the centre's launch at the asked speed
 
 
 def _is_int(v: Any) -> bool:
@@ -142,6 +154,192 @@ class Learner:
         self.n_updates = 0
         self.next_pair_id = 1
         self._pending: Optional[_Pending] = None
+        self._init_aim(mean)
+
+    # ----------------------------------------------------------------- aim
+    def _init_aim(self, mean: np.ndarray) -> None:
+        # The aim posterior (learning/aim.py): the initial movement's launch is the origin of its
+        # coordinates, and the launch's gradient at the ball (heading, 2 ln speed per rad of weight), from
+        # the initial movement, maps the draws into them. Off when the initial movement misses the ball
+        # or the checker knows no ball size (nothing to be relative to).
+        self.aim_v0: Optional[np.ndarray] = None
+        self.aim_jac: Optional[np.ndarray] = None
+        self.aim_evidence: List[Tuple[float, ...]] = []
+        self.aim_loglik: Optional[np.ndarray] = None
+        self.aim_best: Optional[Tuple[float, float]] = None    # the last marked launch (aim.marks)
+        if not self.cfg.aim.enabled or self.checker.ball_centre is None or self.checker.contact_radius is None:
+            return
+        _, q, qd = self.model.trajectory(mean)
+        v0 = self._traj_launch(self._timed(q, qd, self.cfg.speed.default))
+        if v0 is None:
+            return
+        _, v, grad, _ = contact_gradient(self.model, self.checker.arm, mean, self.checker.club_head,
+                                         self.checker.ball_centre)
+        sp = float(np.hypot(*v))
+        if not sp > 1e-3:
+            return
+        u = v / sp
+        self.aim_v0 = v0
+        self.aim_jac = np.stack([np.array([-u[1], u[0]]) @ grad / sp, 2.0 * (u @ grad) / sp])
+        self.aim_loglik = np.zeros(self.cfg.aim.grid ** 2)
+
+    @functools.cached_property
+    def _aim_model(self) -> aim.AimModel:
+        a = self.cfg.aim
+        return aim.AimModel(math.radians(a.heading_range_deg), (a.speed_range[0], a.speed_range[1]), a.grid,
+                            a.lapse, a.noise_abs, a.noise_rel)
+
+    @functools.cached_property
+    def _aim_grid(self) -> Tuple[np.ndarray, np.ndarray]:
+        return self._aim_model.grid()
+
+    def _aim_add(self, item: Tuple[float, ...], sd: Optional[float] = None) -> None:
+        # One piece of evidence: (0, better (2), worse (2)) an answer, or (1, launch (2), sd) a launch
+        # shown to be good. The state keeps the list, and the posterior is their sum in this order, so a
+        # resumed learner has it bit for bit.
+        gh, gs = self._aim_grid
+        if item[0] == 0:
+            ll = aim.answer_loglik(self._aim_model, gh, gs, np.array(item[1:3]), np.array(item[3:5]))
+        else:
+            sd = float(item[3]) if sd is None else float(sd)
+            item = (1, item[1], item[2], sd)
+            ll = aim.shown_loglik(gh, gs, np.array(item[1:3]), sd)
+        self.aim_loglik = self.aim_loglik + ll
+        self.aim_evidence.append(tuple(float(v) for v in item))
+
+    def aim_posterior(self) -> Optional[Tuple[np.ndarray, np.ndarray]]:
+        """Mean (2,) and covariance (2, 2) of the launch the answers point to, in task coordinates relative
+        to the initial movement's launch (heading rad, 2 ln speed ratio; learning/aim.py); None when the
+        aim posterior is off."""
+        if self.aim_loglik is None:
+            return None
+        return aim.posterior_moments(self.aim_loglik, *self._aim_grid)
+
+    def _traj_launch(self, traj: Trajectory) -> Optional[np.ndarray]:
+        # The launch (2,) m/s of a timed movement; None when the head misses the ball.
+        head = self.checker.head_positions(traj.q)
+        return aim.launch(traj.t, head, self.checker.ball_centre, self.checker.contact_radius)
+
+    def _path_launch(self, w: np.ndarray) -> Optional[np.ndarray]:
+        # The launch (2,) m/s of weights w at the movement's own timing (speed 1.0, before any slowing at
+        # a joint's limit): its heading is the path's, and its speed is what the slider scales.
+        t, q, _ = self.model.trajectory(w)
+        head = self.checker.head_positions(q)
+        return aim.launch(t, head, self.checker.ball_centre, self.checker.contact_radius)
+
+    def _pair_launches(self, trajs: List[Trajectory]) -> Optional[Tuple[Tuple[float, float], ...]]:
+        # The task coordinates of the two movements as they will run, kept for the answer to come.
+        if self.aim_loglik is None:
+            return None
+        out = []
+        for tr in trajs:
+            v = self._traj_launch(tr)
+            if v is None:
+                return None
+            x = aim.coords(v, self.aim_v0)
+            out.append((float(x[0]), float(x[1])))
+        return tuple(out)
+
+    def _aim_draw(self, chol: np.ndarray) -> Optional[_AimDraw]:
+        # The next pair's centre and how its draws change (learning/aim.py): the mean moved, with the least
+        # change in the draws' metric and none of the launch's speed (unless aim.speed), until its heading
+        # is the posterior's (at most aim.step draw SDs at a time: a linear step, and the checker judges
+        # the result); the draws' launch offsets narrowed from their own covariance towards the
+        # posterior's (aim.size x its SD, not below the floors, times the exploration level's share of
+        # the default level's, so the participant's level still widens or narrows them).
+        if self.aim_loglik is None:
+            return None
+        a = self.cfg.aim
+        m, P = aim.posterior_moments(self.aim_loglik, *self._aim_grid)
+        A = self.aim_jac @ chol                          # (2, D*K): launch offset per unit draw
+        C = A @ A.T
+        if not np.linalg.cond(C) < 1e10:
+            return None
+        pinv = A.T @ np.linalg.inv(C)                    # (D*K, 2)
+        sd_draw = np.sqrt(np.diag(C))
+        centre = self.mean.copy()
+        v = None
+        pull = 1.0 - self._shown_share() if a.respect_marks else 1.0
+        for _ in range(2):                               # two Newton steps on the linearised launch
+            v = self._path_launch(centre)
+            if v is None:
+                break
+            step = pull * (m - aim.coords(v, self.aim_v0))
+            if not a.speed:
+                step[1] = 0.0
+            step = np.minimum(np.maximum(step, -a.step * sd_draw), a.step * sd_draw)
+            if not np.max(np.abs(step)) > 1e-4:
+                break
+            centre = centre + chol @ (pinv @ step)
+            v = None
+        ex = self.cfg.exploration
+        floor = np.diag([math.radians(a.floor_deg) ** 2, a.floor_speed ** 2])
+        want = (a.size ** 2 * P + floor) * (ex.levels[self.exploration] / ex.levels[ex.default_level])
+        T = aim.narrowing(C, want)
+        Q = pinv @ (T - np.eye(2)) @ A                   # (D*K, D*K): unit draw eps -> eps + Q eps
+        if v is None:
+            v = self._path_launch(centre)
+        # For ranking the draws only: the slider scales the launch speed, the heading stays.
+        at = None if v is None else aim.coords(v, self.aim_v0) + np.array([0.0, 2.0 * math.log(self.speed)])
+        return _AimDraw(centre, Q, T @ A, at)
+
+    def _shown_share(self) -> float:
+        # The share of PIBB^2's weight that sits on what the participant marked or showed (guidance marks,
+        # saved fallbacks, a demonstration or a loaded fallback): that much of the mean is theirs, and the
+        # pair's centre follows it rather than the posterior (aim.respect_marks).
+        if not len(self.rewards):
+            return 0.0
+        w = pibb.sample_weights(pibb.normalise_rewards(self.rewards, pibb.eliteness(self.kinds, self.cfg.pibb)))
+        return float(w[(self.kinds == Kind.GUIDANCE) | (self.kinds == Kind.DEMONSTRATION)].sum())
+
+    def _ordered_draws(self, draw: Optional[_AimDraw], n: int) -> np.ndarray:
+        # aim.candidates unit draws (k, D*K), the most informative first: the expected information of the
+        # answer about the target (learning/aim.py), the pair's launches predicted linearly about the
+        # centre's. Without the aim, one plain draw.
+        if draw is None:
+            return self.rng.standard_normal((1, n))
+        eps = self._shaped(self.rng.standard_normal((self.cfg.aim.candidates, n)), draw.Q)
+        if draw.at is None or len(eps) == 1:
+            return eps
+        gh, gs = aim.representative_cells(self.aim_loglik, *self._aim_grid, n=self.cfg.aim.cells)
+        d = eps @ draw.TA.T                              # (k, 2) launch offsets
+        gain = aim.information(self._aim_model, gh, gs, draw.at + d, draw.at - d)
+        return eps[np.argsort(-gain, kind="stable")]
+
+    def _aim_answer(self, p: _Pending, preference: Preference) -> None:
+        # The pair's launches as it ran (as timed when it was proposed: a speed set after it ran is for the
+        # next pair), the better first. Both and none say nothing of where the ball should go, nor does a
+        # pair with a movement that missed the ball.
+        if self.aim_loglik is None or p.launches is None or preference not in (Preference.FIRST, Preference.SECOND):
+            return
+        better, worse = (p.launches[0], p.launches[1]) if preference == Preference.FIRST \
+            else (p.launches[1], p.launches[0])
+        self._aim_add((0, *better, *worse))
+
+    def _aim_marked(self, p: _Pending, fb: CheckedFeedback) -> None:
+        # A guidance mark (or a save as fallback, which counts as one) says "better than the best so far":
+        # an answer against the last marked launch. A correction says "worse than the best": an answer
+        # for the last marked launch against it. (aim.marks; a launch itself says nothing of the target.)
+        if self.aim_loglik is None or p.launches is None or not self.cfg.aim.marks:
+            return
+        for k in range(2):
+            if fb.correction[k] and self.aim_best is not None:
+                self._aim_add((0, *self.aim_best, *p.launches[k]))
+        for k in range(2):
+            if fb.guidance[k] or fb.save_fallback[k]:
+                if self.aim_best is not None:
+                    self._aim_add((0, *p.launches[k], *self.aim_best))
+                self.aim_best = tuple(p.launches[k])
+
+    def _aim_shown(self, w: np.ndarray) -> None:
+        # A demonstration or a loaded fallback: the participant shows where the ball should go. Its launch
+        # at the speed in force is evidence: a Gaussian of SD aim.restart_sd about it (0: none).
+        if self.aim_loglik is None or not self.cfg.aim.restart_sd > 0:
+            return
+        _, q, qd = self.model.trajectory(w)
+        v = self._traj_launch(self._timed(q, qd, self.speed))
+        if v is not None:
+            self._aim_add((1, *aim.coords(v, self.aim_v0)), self.cfg.aim.restart_sd)
 
     # ----------------------------------------------------------------- queries
     @property
@@ -246,23 +444,33 @@ class Learner:
                                       f"{self.cfg.speed.min:.2f}, to stay within {why}")
         return res
 
+    @staticmethod
+    def _shaped(eps: np.ndarray, Q: Optional[np.ndarray]) -> np.ndarray:
+        # Unit draws eps (S, D*K) changed by the aim's Q (D*K, D*K): eps + Q eps per row.
+        return eps if Q is None else eps + eps @ Q.T
+
     def _pair_from_pending(self) -> ProposedPair:
         p = self._pending
         return ProposedPair(p.pair_id, p.weights.copy(), self.trajectories_for(p.weights), p.redraws,
                             p.rejections, p.from_mean)
 
-    def _mirrored_pair(self, chol: np.ndarray, redraws: List[int],
+    def _mirrored_pair(self, chol: np.ndarray, draw: Optional[_AimDraw], redraws: List[int],
                        reasons: List[str]) -> Optional[Tuple[np.ndarray, List[Trajectory]]]:
         # Redraw the whole pair while either movement is rejected, so the pair stays mean +- e. (An
         # independent redraw of one slot would show two unrelated movements, and the preference would no
         # longer say which way along one direction is better. In 720 simulated Group-2 sessions of the
         # previous learner, 74 % of first pairs and 18 % of all pairs needed a redraw.) Counts each
         # rejected candidate in ``redraws`` and its reason in ``reasons``; None when max_redraws + 1
-        # pairs were all rejected.
+        # pairs were all rejected. With the aim posterior (``draw``), pairs about its centre, the most
+        # informative of each batch of candidates first.
         n = self.model.n_weights
+        centre = self.mean if draw is None else draw.centre
+        queue = np.zeros((0, n))
         for _ in range(self.cfg.proposal.max_redraws + 1):
-            e = self.rng.standard_normal((1, n))
-            ws, qs, qds = self.model.sample(self.mean, chol, np.vstack([e, -e]))
+            if not len(queue):
+                queue = self._ordered_draws(draw, n)
+            e, queue = queue[:1], queue[1:]
+            ws, qs, qds = self.model.sample(centre, chol, np.vstack([e, -e]))
             trajs: List[Trajectory] = []
             for k in range(2):
                 traj, res = self._candidate(qs[k], qds[k], contact=True)
@@ -275,16 +483,18 @@ class Learner:
                 return ws, trajs
         return None
 
-    def _pair_by_movement(self, chol: np.ndarray, redraws: List[int], reasons: List[str],
+    def _pair_by_movement(self, chol: np.ndarray, draw: Optional[_AimDraw], redraws: List[int], reasons: List[str],
                           from_mean: List[bool], rng_state: dict) -> Tuple[np.ndarray, List[Trajectory]]:
         # Each slot on its own: its candidate, redrawn independently while rejected, then the mean.
         n = self.model.n_weights
+        centre = self.mean if draw is None else draw.centre
+        Q = None if draw is None else draw.Q
         if self.cfg.proposal.mirrored:
-            e = self.rng.standard_normal((1, n))
+            e = self._shaped(self.rng.standard_normal((1, n)), Q)
             eps = np.vstack([e, -e])
         else:
-            eps = self.rng.standard_normal((2, n))
-        ws, qs, qds = self.model.sample(self.mean, chol, eps)
+            eps = self._shaped(self.rng.standard_normal((2, n)), Q)
+        ws, qs, qds = self.model.sample(centre, chol, eps)
         weights = np.empty((2, n))
         trajs: List[Trajectory] = []
         for k in range(2):
@@ -299,11 +509,8 @@ class Learner:
                     break
                 reasons.append(f"movement {k + 1}: {res.reason}")
                 if tries >= self.cfg.proposal.max_redraws:
-                    w = self.mean.copy()
-                    _, q, qd = self.model.trajectory(w)
-                    traj = self._timed(q, qd, self.speed)
-                    res = self._check(traj)
-                    if not res.ok:
+                    w, traj, res = self._fallback_movement()
+                    if traj is None:
                         self.rng.bit_generator.state = rng_state
                         raise ProposalError(
                             f"no safe movement found for movement {k + 1} after {redraws[k]} redraws, and the "
@@ -312,11 +519,29 @@ class Learner:
                     break
                 tries += 1
                 redraws[k] += 1
-                w1, q1, qd1 = self.model.sample(self.mean, chol, self.rng.standard_normal((1, n)))
+                w1, q1, qd1 = self.model.sample(centre, chol, self._shaped(self.rng.standard_normal((1, n)), Q))
                 w, q, qd = w1[0], q1[0], qd1[0]
             weights[k] = w
             trajs.append(traj)
         return weights, trajs
+
+    def _fallback_movement(self) -> Tuple[np.ndarray, Optional[Trajectory], CheckResult]:
+        # What a slot shows when its redraw budget ran out: the mean movement; when that fails too (an
+        # average of safe movements need not be safe), the kept sample of the highest weight that passes
+        # at the current speed (each was shown once), so the session can go on. (weights, trajectory,
+        # the mean's check); trajectory None when nothing passes.
+        _, q, qd = self.model.trajectory(self.mean)
+        traj = self._timed(q, qd, self.speed)
+        res = self._check(traj)
+        if res.ok or not len(self.samples):
+            return self.mean.copy(), (traj if res.ok else None), res
+        weights = pibb.sample_weights(pibb.normalise_rewards(self.rewards, pibb.eliteness(self.kinds, self.cfg.pibb)))
+        for i in np.argsort(-weights, kind="stable")[:_FALLBACK_SAMPLES]:
+            _, q, qd = self.model.trajectory(self.samples[i])
+            tr = self._timed(q, qd, self.speed)
+            if self._check(tr).ok:
+                return self.samples[i].copy(), tr, res
+        return self.mean.copy(), None, res
 
     def propose_pair(self) -> ProposedPair:
         """The next pair to show, each movement checked. While a pair awaits feedback, the same pair
@@ -333,17 +558,19 @@ class Learner:
             return self._pair_from_pending()
         rng_state = self.rng.bit_generator.state
         chol = self.draw_chol()
+        draw = self._aim_draw(chol)
         prop = self.cfg.proposal
         redraws = [0, 0]
         reasons: List[str] = []
         from_mean = [False, False]
-        found = self._mirrored_pair(chol, redraws, reasons) if prop.mirrored and prop.redraw == "pair" else None
+        found = self._mirrored_pair(chol, draw, redraws, reasons) if prop.mirrored and prop.redraw == "pair" else None
         if found is not None:
             weights, trajs = found[0].copy(), list(found[1])
         else:
-            weights, trajs = self._pair_by_movement(chol, redraws, reasons, from_mean, rng_state)
+            weights, trajs = self._pair_by_movement(chol, draw, redraws, reasons, from_mean, rng_state)
         self._pending = _Pending(self.next_pair_id, weights, (redraws[0], redraws[1]), tuple(reasons),
-                                 (from_mean[0], from_mean[1]), scale=self.exploration_scale())
+                                 (from_mean[0], from_mean[1]), scale=self.exploration_scale(),
+                                 launches=self._pair_launches(trajs))
         self.next_pair_id += 1
         return ProposedPair(self._pending.pair_id, weights.copy(), list(trajs), tuple(redraws),
                             tuple(reasons), tuple(from_mean))
@@ -408,6 +635,8 @@ class Learner:
         if ex.shape_rate > 0:
             self.shape, self.path, self._shape_chol = new_shape, new_path, new_chol
         self.samples, self.rewards, self.kinds = W, R, K
+        self._aim_answer(p, fb.preference)
+        self._aim_marked(p, fb)
         self.mean = mean
         self.cov_scale *= self.cfg.pibb.covariance_decay
         self.n_updates += 1
@@ -417,6 +646,7 @@ class Learner:
     # ----------------------------------------------------------------- demonstration and fallback
     def _restart_from(self, w: np.ndarray) -> None:
         # A new start forgets the past, the steps that shaped the exploration included.
+        self._aim_shown(w)
         self.mean = w.copy()
         self._reset_shape()
         if self.cfg.pibb.keep_demonstration_sample:
@@ -516,10 +746,15 @@ class Learner:
             "fallbacks": [w.tolist() for w in self._fallbacks],
             "exploration": self.exploration, "speed": self.speed,
             "n_updates": self.n_updates, "next_pair_id": self.next_pair_id,
+            "aim": None if self.aim_loglik is None else {
+                "v0": self.aim_v0.tolist(), "jac": self.aim_jac.tolist(),
+                "evidence": [list(e) for e in self.aim_evidence],
+                "best": None if self.aim_best is None else list(self.aim_best)},
             "pending": None if p is None else {
                 "pair_id": p.pair_id, "weights": p.weights.tolist(), "redraws": list(p.redraws),
                 "rejections": list(p.rejections), "from_mean": list(p.from_mean), "save": list(p.save),
-                **({} if p.scale is None else {"scale": p.scale})},
+                **({} if p.scale is None else {"scale": p.scale}),
+                **({} if p.launches is None else {"launches": [list(x) for x in p.launches]})},
             "rng": self.rng.bit_generator.state,
         }
         return d

@@ -142,6 +142,39 @@ class ProposalConfig:
 
 
 @dataclass(frozen=True)
+class AimConfig:
+    """The aim posterior (not in the paper; learning/aim.py, docs/learner.md "Better than the paper").
+
+    ``enabled``: pairs are centred in heading on the posterior of the launch the answers point to, their
+    launch spread narrowed towards it (never widened), and the most informative of ``candidates`` draws
+    is shown first. ``speed``: centre the launch speed too (off: the speed stays PIBB^2's and the
+    slider's). Task coordinates are the heading (rad) and 2 ln of the speed ratio to the initial launch."""
+
+    enabled: bool = True
+    speed: bool = False
+    size: float = setting(1.0, lo=0.0, lo_open=True, hi=10.0)
+    floor_deg: float = setting(1.5, lo=0.0, hi=45.0, unit="deg")
+    floor_speed: float = setting(0.05, lo=0.0, hi=2.0)
+    step: float = setting(2.0, lo=0.0, lo_open=True, hi=100.0)
+    candidates: int = setting(16, lo=1, hi=1000)
+    cells: int = setting(256, lo=16, hi=100000)
+    lapse: float = setting(0.1, lo=0.0, hi=0.5, lo_open=True, hi_open=True)
+    noise_abs: float = setting(0.03, lo=0.0, lo_open=True, hi=10.0)
+    noise_rel: float = setting(0.2, lo=0.0, hi=10.0)
+    restart_sd: float = setting(0.15, lo=0.0, hi=10.0)
+    marks: bool = True
+    respect_marks: bool = True
+    heading_range_deg: float = setting(25.0, lo=0.0, lo_open=True, hi=90.0, unit="deg")
+    speed_range: Tuple[float, ...] = setting((-1.5, 2.5), length=2)
+    grid: int = setting(61, lo=3, hi=401)
+
+    def validate(self) -> None:
+        """speed_range low < high."""
+        if not self.speed_range[0] < self.speed_range[1]:
+            raise ValueError(f"'speed_range' must be [low, high] with low < high, got {list(self.speed_range)}")
+
+
+@dataclass(frozen=True)
 class CheckerConfig:
     """Margins of the trajectory check (fractions of limits, radians, metres above the table) and the
     joints' acceleration limit (rad/s^2)."""
@@ -170,12 +203,14 @@ class LearnerConfig:
     promp: PrompConfig = field(default_factory=PrompConfig)
     proposal: ProposalConfig = field(default_factory=ProposalConfig)
     checker: CheckerConfig = field(default_factory=CheckerConfig)
+    aim: AimConfig = field(default_factory=AimConfig)
 
     def to_dict(self) -> dict:
         """Plain JSON-able dict (tuples as lists); :meth:`from_dict` reads it back."""
         d = dataclasses.asdict(self)
         d["exploration"]["levels"] = list(self.exploration.levels)
         d["promp"]["initial_std"] = list(self.promp.initial_std)
+        d["aim"]["speed_range"] = list(self.aim.speed_range)
         return d
 
     @classmethod

@@ -1,13 +1,13 @@
 """Reading a serialised learner state back (the writer is ``Learner.to_json``), with checks.
 
-Format ``jaco_teach.learner`` version 5 (versions 1-4 are read too, and resume as they drew and timed:
-version 4 predates the contact rule (``checker.contact_reach``, read back as 0, off); version 3 predates the task-space spread (``spread_scale``, ``exploration.spread``), the bounded
+Format ``jaco_teach.learner`` version 6 (versions 1-5 are read too, and resume as they drew and timed:
+version 5 predates the aim posterior (``aim``, read back as off); version 4 predates the contact rule (``checker.contact_reach``, read back as 0, off); version 3 predates the task-space spread (``spread_scale``, ``exploration.spread``), the bounded
 history (``pibb.history``) and the monotone ``local`` speed policy (it reads back as ``local_v3``);
 version 2 also ``proposal.redraw``, ``exploration.shape_floor`` and ``pibb.spare_latest_guidance``;
 version 1 also ``proposal.mirrored``, the ``local`` speed policy and the adapted shape): a JSON object
 with the config, the mean, the base spread and its task-space size, the exploration shape (null = Sigma0) and path, the
-kept samples with rewards and kinds, the fallbacks, the controls, the pending pair, and numpy's PCG64
-state. Anything missing, mis-shaped or non-finite raises :class:`errors.StateError`.
+kept samples with rewards and kinds, the fallbacks, the controls, the pending pair, the aim posterior's
+origin, launch gradient and evidence (null when it is off), and numpy's PCG64 state. Anything missing, mis-shaped or non-finite raises :class:`errors.StateError`.
 """
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ from .spread import damped_shape
 
 _KEYS = {"format", "version", "config", "n_dof", "n_basis", "mean", "cov_scale", "spread_scale", "spread_damped",
          "shape", "path", "samples", "rewards", "kinds", "fallbacks", "exploration", "speed", "n_updates", "next_pair_id", "pending",
-         "rng"}
+         "rng", "aim"}
 
 
 def _array(v: Any, shape: tuple, what: str) -> np.ndarray:
@@ -51,9 +51,15 @@ def decode_state(cls, s: str, model, checker):
         raise StateError(f"learner state is not valid JSON: {exc}") from None
     if not isinstance(d, dict) or d.get("format") != "jaco_teach.learner":
         raise StateError("learner state: not a jaco_teach.learner state")
-    if d.get("version") not in (1, 2, 3, 4, 5):
+    if d.get("version") not in (1, 2, 3, 4, 5, 6):
         raise StateError(f"learner state: version {d.get('version')!r} is not supported (this reader knows "
-                         f"1 to 5)")
+                         f"1 to 6)")
+    if d["version"] < 6 and isinstance(d.get("config"), dict):
+        # Version 5 came before the aim posterior: its pairs were centred on PIBB^2's mean alone.
+        conf = dict(d["config"])
+        conf["aim"] = {"enabled": False, **dict(conf.get("aim") or {})}
+        d["config"] = conf
+        d.setdefault("aim", None)
     if d["version"] < 5 and isinstance(d.get("config"), dict):
         # Version 4 came before the contact rule: its draws were never redrawn for missing the ball.
         conf = dict(d["config"])
@@ -157,7 +163,8 @@ def decode_state(cls, s: str, model, checker):
             obj._pending = _Pending(int(p["pair_id"]), _array(p["weights"], (2, n), "pending.weights"),
                                     tuple(int(x) for x in p["redraws"]), tuple(str(x) for x in p["rejections"]),
                                     tuple(bool(x) for x in p["from_mean"]), [bool(x) for x in p["save"]],
-                                    scale=None if p.get("scale") is None else float(p["scale"]))
+                                    scale=None if p.get("scale") is None else float(p["scale"]),
+                                    launches=_launches(p.get("launches")))
             if obj._pending.scale is not None and not (math.isfinite(obj._pending.scale) and obj._pending.scale > 0):
                 raise StateError("learner state: pending.scale must be a positive number")
         except (KeyError, TypeError, ValueError) as exc:
@@ -166,6 +173,9 @@ def decode_state(cls, s: str, model, checker):
             raise StateError(f"learner state: malformed pending pair: {exc}") from None
         if len(obj._pending.save) != 2 or obj._pending.pair_id >= obj.next_pair_id:
             raise StateError("learner state: malformed pending pair")
+    _read_aim(obj, d["aim"], cfg, n)
+    if obj._pending is not None and obj._pending.launches is not None and obj.aim_loglik is None:
+        raise StateError("learner state: the pending pair has launches but the aim posterior is off")
     try:
         bg = np.random.PCG64()
         bg.state = d["rng"]
@@ -173,3 +183,43 @@ def decode_state(cls, s: str, model, checker):
         raise StateError(f"learner state: bad random generator state: {exc}") from None
     obj.rng = np.random.Generator(bg)
     return obj
+
+
+def _launches(v: Any):
+    # The pending pair's task coordinates for the aim posterior: None, or 2 x (heading, 2 ln speed).
+    if v is None:
+        return None
+    a = _array(v, (2, 2), "pending.launches")
+    return ((float(a[0, 0]), float(a[0, 1])), (float(a[1, 0]), float(a[1, 1])))
+
+
+def _read_aim(obj, v: Any, cfg: LearnerConfig, n: int) -> None:
+    # The aim posterior's origin, launch gradient and evidence; the posterior itself is their sum again,
+    # in the order they came, so it reads back bit for bit.
+    obj.aim_v0, obj.aim_jac, obj.aim_evidence, obj.aim_loglik, obj.aim_best = None, None, [], None, None
+    if v is None:
+        return
+    if not cfg.aim.enabled:
+        raise StateError("learner state: it holds an aim posterior, but its config has aim.enabled false")
+    if not isinstance(v, dict) or set(v) != {"v0", "jac", "evidence", "best"}:
+        raise StateError("learner state: 'aim' must hold exactly 'v0', 'jac', 'evidence' and 'best'")
+    if v["best"] is not None:
+        b = _array(v["best"], (2,), "aim.best")
+        obj.aim_best = (float(b[0]), float(b[1]))
+    obj.aim_v0 = _array(v["v0"], (2,), "aim.v0")
+    if not np.hypot(*obj.aim_v0) > 0:
+        raise StateError("learner state: 'aim.v0' must be a non-zero velocity")
+    obj.aim_jac = _array(v["jac"], (2, n), "aim.jac")
+    ev = v["evidence"]
+    if not isinstance(ev, list):
+        raise StateError("learner state: 'aim.evidence' must be a list")
+    obj.aim_loglik = np.zeros(cfg.aim.grid ** 2)
+    for i, e in enumerate(ev):
+        ok = isinstance(e, list) and len(e) in (4, 5) and e[0] in (0, 1) and len(e) == (5 if e[0] == 0 else 4)
+        if ok:
+            a = _array(e[1:], (len(e) - 1,), f"aim.evidence[{i}]")
+            ok = e[0] == 0 or a[2] > 0
+        if not ok:
+            raise StateError(f"learner state: 'aim.evidence[{i}]' must be [0, 4 numbers] (an answer) or "
+                             f"[1, 2 numbers, an SD > 0] (a launch shown good)")
+        obj._aim_add((int(e[0]), *a.tolist()))
