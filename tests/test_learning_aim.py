@@ -193,7 +193,8 @@ def test_a_demonstration_or_a_loaded_fallback_is_evidence_of_where_to_aim(parts)
 
 def pair_launch(lr, w):
     _, q, qd = lr.model.trajectory(w)
-    return aim.coords(lr._traj_launch(lr._timed(q, qd, lr.speed)), lr.aim_v0)
+    tr = lr._timed(q, qd, lr.speed)
+    return aim.coords(lr._launch(tr.t, tr.q), lr.aim_v0)
 
 
 def test_state_round_trip_keeps_the_posterior_bit_for_bit_and_draws_alike(parts):

@@ -170,7 +170,8 @@ class Learner:
         if not self.cfg.aim.enabled or self.checker.ball_centre is None or self.checker.contact_radius is None:
             return
         _, q, qd = self.model.trajectory(mean)
-        v0 = self._traj_launch(self._timed(q, qd, self.cfg.speed.default))
+        tr = self._timed(q, qd, self.cfg.speed.default)
+        v0 = self._launch(tr.t, tr.q)
         if v0 is None:
             return
         _, v, grad, _ = contact_gradient(self.model, self.checker.arm, mean, self.checker.club_head,
@@ -193,7 +194,7 @@ class Learner:
     def _aim_grid(self) -> Tuple[np.ndarray, np.ndarray]:
         return self._aim_model.grid()
 
-    def _aim_add(self, item: Tuple[float, ...], sd: Optional[float] = None) -> None:
+    def _aim_add(self, item: Tuple[float, ...]) -> None:
         # One piece of evidence: (0, better (2), worse (2)) an answer, or (1, launch (2), sd) a launch
         # shown to be good. The state keeps the list, and the posterior is their sum in this order, so a
         # resumed learner has it bit for bit.
@@ -201,9 +202,7 @@ class Learner:
         if item[0] == 0:
             ll = aim.answer_loglik(self._aim_model, gh, gs, np.array(item[1:3]), np.array(item[3:5]))
         else:
-            sd = float(item[3]) if sd is None else float(sd)
-            item = (1, item[1], item[2], sd)
-            ll = aim.shown_loglik(gh, gs, np.array(item[1:3]), sd)
+            ll = aim.shown_loglik(gh, gs, np.array(item[1:3]), float(item[3]))
         self.aim_loglik = self.aim_loglik + ll
         self.aim_evidence.append(tuple(float(v) for v in item))
 
@@ -215,17 +214,15 @@ class Learner:
             return None
         return aim.posterior_moments(self.aim_loglik, *self._aim_grid)
 
-    def _traj_launch(self, traj: Trajectory) -> Optional[np.ndarray]:
-        # The launch (2,) m/s of a timed movement; None when the head misses the ball.
-        head = self.checker.head_positions(traj.q)
-        return aim.launch(traj.t, head, self.checker.ball_centre, self.checker.contact_radius)
+    def _launch(self, t: np.ndarray, q: np.ndarray) -> Optional[np.ndarray]:
+        # The launch (2,) m/s of joints q (N, 6) rad at times t (N,) s; None when the head misses the ball.
+        return aim.launch(t, self.checker.head_positions(q), self.checker.ball_centre, self.checker.contact_radius)
 
     def _path_launch(self, w: np.ndarray) -> Optional[np.ndarray]:
-        # The launch (2,) m/s of weights w at the movement's own timing (speed 1.0, before any slowing at
-        # a joint's limit): its heading is the path's, and its speed is what the slider scales.
+        # The launch of weights w at the movement's own timing (speed 1.0, before any slowing at a joint's
+        # limit): its heading is the path's, and its speed is what the slider scales.
         t, q, _ = self.model.trajectory(w)
-        head = self.checker.head_positions(q)
-        return aim.launch(t, head, self.checker.ball_centre, self.checker.contact_radius)
+        return self._launch(t, q)
 
     def _pair_launches(self, trajs: List[Trajectory]) -> Optional[Tuple[Tuple[float, float], ...]]:
         # The task coordinates of the two movements as they will run, kept for the answer to come.
@@ -233,7 +230,7 @@ class Learner:
             return None
         out = []
         for tr in trajs:
-            v = self._traj_launch(tr)
+            v = self._launch(tr.t, tr.q)
             if v is None:
                 return None
             x = aim.coords(v, self.aim_v0)
@@ -289,7 +286,7 @@ class Learner:
         # pair's centre follows it rather than the posterior (aim.respect_marks).
         if not len(self.rewards):
             return 0.0
-        w = pibb.sample_weights(pibb.normalise_rewards(self.rewards, pibb.eliteness(self.kinds, self.cfg.pibb)))
+        w = pibb.kept_weights(self.rewards, self.kinds, self.cfg.pibb)
         return float(w[(self.kinds == Kind.GUIDANCE) | (self.kinds == Kind.DEMONSTRATION)].sum())
 
     def _ordered_draws(self, draw: Optional[_AimDraw], n: int) -> np.ndarray:
@@ -337,9 +334,10 @@ class Learner:
         if self.aim_loglik is None or not self.cfg.aim.restart_sd > 0:
             return
         _, q, qd = self.model.trajectory(w)
-        v = self._traj_launch(self._timed(q, qd, self.speed))
+        tr = self._timed(q, qd, self.speed)
+        v = self._launch(tr.t, tr.q)
         if v is not None:
-            self._aim_add((1, *aim.coords(v, self.aim_v0)), self.cfg.aim.restart_sd)
+            self._aim_add((1, *aim.coords(v, self.aim_v0), self.cfg.aim.restart_sd))
 
     # ----------------------------------------------------------------- queries
     @property
@@ -535,7 +533,7 @@ class Learner:
         res = self._check(traj)
         if res.ok or not len(self.samples):
             return self.mean.copy(), (traj if res.ok else None), res
-        weights = pibb.sample_weights(pibb.normalise_rewards(self.rewards, pibb.eliteness(self.kinds, self.cfg.pibb)))
+        weights = pibb.kept_weights(self.rewards, self.kinds, self.cfg.pibb)
         for i in np.argsort(-weights, kind="stable")[:_FALLBACK_SAMPLES]:
             _, q, qd = self.model.trajectory(self.samples[i])
             tr = self._timed(q, qd, self.speed)

@@ -65,9 +65,15 @@ def weighted_mean(samples: np.ndarray, weights: np.ndarray) -> np.ndarray:
     return np.asarray(weights, dtype=float) @ np.asarray(samples, dtype=float)
 
 
+def kept_weights(rewards: np.ndarray, kinds: np.ndarray, cfg: PibbConfig) -> np.ndarray:
+    """Weights (n,) of the kept samples from their rewards (n,) and kinds (n,): eliteness, normalisation,
+    exponentiated and normalised."""
+    return sample_weights(normalise_rewards(rewards, eliteness(kinds, cfg)))
+
+
 def update(samples: np.ndarray, rewards: np.ndarray, kinds: np.ndarray, cfg: PibbConfig) -> tuple:
     """Weights (n,) and new mean (D*K,) of the kept samples (rewards already decayed and appended)."""
-    w = sample_weights(normalise_rewards(rewards, eliteness(kinds, cfg)))
+    w = kept_weights(rewards, kinds, cfg)
     return w, weighted_mean(samples, w)
 
 
