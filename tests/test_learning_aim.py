@@ -65,14 +65,33 @@ def test_miss_matches_a_ball_rolled_point_by_point():
         == pytest.approx(0.5)
 
 
+def test_miss_over_cells_is_the_plain_miss_to_the_bit():
+    # miss_at computes what depends on the heading or the speed alone once per distinct value; the
+    # numbers must be the plain form's exactly (a resumed learner sums the same posterior).
+    rng = np.random.default_rng(8)
+    grid = MODEL.grid()
+    assert grid.size == MODEL.n ** 2
+    assert np.array_equal(grid.gh[:3], [-MODEL.heading_range] * 3)           # heading-major
+    x = rng.uniform([-0.6, -1.5], [0.6, 2.5], size=(40, 2))
+    assert np.array_equal(aim.miss_at(grid, x), aim.miss(grid.gh, grid.gs, x))
+    assert np.array_equal(aim.miss_at(grid, x[0]), aim.miss(grid.gh, grid.gs, x[0]))
+    gh, gs = rng.choice([-0.2, 0.0, 0.1], 300), rng.uniform(-1.0, 2.0, 300)
+    cells = aim.Cells.of(gh, gs)
+    assert np.array_equal(cells.gh, gh) and np.array_equal(cells.gs, gs) and cells.h.size == 3
+    assert np.array_equal(aim.miss_at(cells, x), aim.miss(gh, gs, x))
+    sub = cells.take(np.array([5, 5, 0]))
+    assert np.array_equal(sub.gh, gh[[5, 5, 0]]) and np.array_equal(sub.gs, gs[[5, 5, 0]])
+
+
 def test_answer_probability_is_a_probability_of_one_of_two():
-    gh, gs = MODEL.grid()
+    grid = MODEL.grid()
+    gh, gs = grid.gh, grid.gs
     a, b = np.array([0.05, 0.3]), np.array([-0.1, 0.9])
-    p = aim.answer_probability(MODEL, gh, gs, a, b)
-    q = aim.answer_probability(MODEL, gh, gs, b, a)
+    p = aim.answer_probability(MODEL, grid, a, b)
+    q = aim.answer_probability(MODEL, grid, b, a)
     assert np.allclose(p + q, 1.0)
     assert np.all((p >= MODEL.lapse - 1e-12) & (p <= 1 - MODEL.lapse + 1e-12))
-    assert np.allclose(aim.answer_probability(MODEL, gh, gs, a, a), 0.5)
+    assert np.allclose(aim.answer_probability(MODEL, grid, a, a), 0.5)
     # Where the target is at a, a's ball is judged the closer one with the highest probability there is.
     at_a = np.argmin(np.hypot(gh - a[0], gs - a[1]))
     assert p[at_a] > 0.85
@@ -99,16 +118,17 @@ def test_narrowing_narrows_to_the_wanted_covariance_and_never_widens():
 
 def test_information_favours_the_pair_that_splits_the_posterior():
     gh = np.concatenate([np.full(50, -0.1), np.full(50, 0.1)])    # the target is left or right
-    gs = np.zeros(100)
-    split = aim.information(MODEL, gh, gs, np.array([[-0.1, 0.0]]), np.array([[0.1, 0.0]]))[0]
-    same_side = aim.information(MODEL, gh, gs, np.array([[0.3, 0.0]]), np.array([[0.5, 0.0]]))[0]
+    cells = aim.Cells.of(gh, np.zeros(100))
+    split = aim.information(MODEL, cells, np.array([[-0.1, 0.0]]), np.array([[0.1, 0.0]]))[0]
+    same_side = aim.information(MODEL, cells, np.array([[0.3, 0.0]]), np.array([[0.5, 0.0]]))[0]
     assert split > 0.2 > same_side >= 0.0
-    assert aim.information(MODEL, gh, gs, np.array([[0.1, 0.2]]), np.array([[0.1, 0.2]]))[0] \
+    assert aim.information(MODEL, cells, np.array([[0.1, 0.2]]), np.array([[0.1, 0.2]]))[0] \
         == pytest.approx(0.0, abs=1e-12)
 
 
 def test_the_posterior_finds_a_target_from_answers_alone():
-    gh, gs = MODEL.grid()
+    grid = MODEL.grid()
+    gh = grid.gh
     target = np.array([math.radians(-7.0), 1.1])
     rng = np.random.default_rng(6)
     ll = np.zeros(gh.size)
@@ -117,15 +137,16 @@ def test_the_posterior_finds_a_target_from_answers_alone():
         b = target + rng.normal(0.0, [0.15, 0.5])
         ma, mb = (aim.miss(np.array([target[0]]), np.array([target[1]]), x)[0] for x in (a, b))
         better, worse = (a, b) if ma < mb else (b, a)
-        ll += aim.answer_loglik(MODEL, gh, gs, better, worse)
-    m, P = aim.posterior_moments(ll, gh, gs)
+        ll += aim.answer_loglik(MODEL, grid, better, worse)
+    m, P = aim.posterior_moments(ll, grid)
     assert abs(m[0] - target[0]) < math.radians(1.5) and abs(m[1] - target[1]) < 0.1
     assert math.sqrt(P[0, 0]) < math.radians(3.0)
     # The representative cells stand for the same posterior, and are the same every time.
-    ch, cs = aim.representative_cells(ll, gh, gs, n=256)
-    assert np.mean(ch) == pytest.approx(m[0], abs=math.radians(0.5))
-    assert np.mean(cs) == pytest.approx(m[1], abs=0.03)
-    assert np.array_equal(ch, aim.representative_cells(ll, gh, gs, n=256)[0])
+    rep = aim.representative_cells(ll, grid, n=256)
+    assert rep.size == 256
+    assert np.mean(rep.gh) == pytest.approx(m[0], abs=math.radians(0.5))
+    assert np.mean(rep.gs) == pytest.approx(m[1], abs=0.03)
+    assert np.array_equal(rep.ih, aim.representative_cells(ll, grid, n=256).ih)
 
 
 # ------------------------------------------------------------------ the learner

@@ -48,12 +48,52 @@ class AimModel:
     noise_abs: float = 0.03
     noise_rel: float = 0.2
 
-    def grid(self) -> Tuple[np.ndarray, np.ndarray]:
-        """Cell centres (n*n,) of the target's heading (rad) and of its 2 ln speed ratio, heading-major."""
+    def grid(self) -> "Cells":
+        """The n*n cells over the target (a uniform prior over them), heading-major."""
         h = np.linspace(-self.heading_range, self.heading_range, self.n)
         s = np.linspace(self.speed_range[0], self.speed_range[1], self.n)
-        hh, ss = np.meshgrid(h, s, indexing="ij")
-        return hh.reshape(-1), ss.reshape(-1)
+        ih, js = np.meshgrid(np.arange(self.n), np.arange(self.n), indexing="ij")
+        return Cells(h, s, ih.reshape(-1), js.reshape(-1))
+
+
+@dataclass(frozen=True)
+class Cells:
+    """Cells over the target launch: cell k is at heading ``h[ih[k]]`` rad and 2 ln speed ratio
+    ``s[js[k]]``. The target grid takes n headings and n speeds to n*n cells, so what depends on the
+    heading or on the speed alone (a cosine, an exponential) is computed n times, not n*n times.
+
+    ``h`` (a,) rad, ``s`` (b,), ``ih`` and ``js`` (N,) indices into them."""
+
+    h: np.ndarray
+    s: np.ndarray
+    ih: np.ndarray
+    js: np.ndarray
+
+    @classmethod
+    def of(cls, gh: np.ndarray, gs: np.ndarray) -> "Cells":
+        """The cells at headings ``gh`` (N,) rad and 2 ln speed ratios ``gs`` (N,)."""
+        h, ih = np.unique(np.asarray(gh, dtype=float), return_inverse=True)
+        s, js = np.unique(np.asarray(gs, dtype=float), return_inverse=True)
+        return cls(h, s, ih.reshape(-1), js.reshape(-1))
+
+    @property
+    def gh(self) -> np.ndarray:
+        """Heading (N,) rad of each cell."""
+        return self.h[self.ih]
+
+    @property
+    def gs(self) -> np.ndarray:
+        """2 ln speed ratio (N,) of each cell."""
+        return self.s[self.js]
+
+    @property
+    def size(self) -> int:
+        """Number of cells N."""
+        return int(self.ih.size)
+
+    def take(self, idx: np.ndarray) -> "Cells":
+        """The cells ``idx`` (M,) of these, in that order (repeats allowed)."""
+        return Cells(self.h, self.s, self.ih[idx], self.js[idx])
 
 
 def launch(t: np.ndarray, head: np.ndarray, centre: np.ndarray, radius: float) -> Optional[np.ndarray]:
@@ -90,7 +130,8 @@ def miss(gh: np.ndarray, gs: np.ndarray, x: np.ndarray) -> np.ndarray:
     """How far the ball of launch ``x`` (..., 2) misses the hole, for a target at each of the cells
     (``gh``, ``gs``) (N,): the mean of its closest approach to the hole and its rest distance, in units of
     the hole's distance, shape (..., N). It rolls straight from the ball to exp(x_s - s*) times the
-    target's rolling distance, at x_h - h* off the line to the hole."""
+    target's rolling distance, at x_h - h* off the line to the hole. (The plain form; the learner uses
+    :func:`miss_at`, which gives the same numbers over :class:`Cells`.)"""
     x = np.asarray(x, dtype=float)
     rho = np.exp(x[..., 1, None] - gs)
     dh = x[..., 0, None] - gh
@@ -102,27 +143,38 @@ def miss(gh: np.ndarray, gs: np.ndarray, x: np.ndarray) -> np.ndarray:
     return 0.5 * (closest + rest)
 
 
-def answer_probability(model: AimModel, gh: np.ndarray, gs: np.ndarray, first: np.ndarray,
-                       second: np.ndarray) -> np.ndarray:
+def miss_at(cells: Cells, x: np.ndarray) -> np.ndarray:
+    """:func:`miss` (..., N) for the target at each of ``cells`` (N) and launches ``x`` (..., 2), the same
+    numbers computed per distinct heading and speed of the cells."""
+    x = np.asarray(x, dtype=float)
+    rho = np.exp(x[..., 1, None] - cells.s)[..., cells.js]
+    dh = x[..., 0, None] - cells.h
+    c = np.cos(dh)[..., cells.ih]
+    sn = np.abs(np.sin(dh))[..., cells.ih]
+    rest = np.sqrt(np.maximum(rho * rho - 2.0 * rho * c + 1.0, 0.0))
+    closest = np.where(c <= 0.0, 1.0, np.where(rho >= c, sn, rest))
+    return 0.5 * (closest + rest)
+
+
+def answer_probability(model: AimModel, cells: Cells, first: np.ndarray, second: np.ndarray) -> np.ndarray:
     """P (..., N) that the ball of launch ``first`` (..., 2) is judged closer to the hole than that of
-    ``second`` (..., 2), for a target at each cell (``gh``, ``gs``) (N,)."""
-    da = miss(gh, gs, first)
-    db = miss(gh, gs, second)
+    ``second`` (..., 2), for a target at each of ``cells`` (N)."""
+    da = miss_at(cells, first)
+    db = miss_at(cells, second)
     sd = model.noise_abs + model.noise_rel * 0.5 * (da + db)
     return model.lapse + (1.0 - 2.0 * model.lapse) * ndtr((db - da) / sd)
 
 
-def answer_loglik(model: AimModel, gh: np.ndarray, gs: np.ndarray, better: np.ndarray,
-                  worse: np.ndarray) -> np.ndarray:
-    """Log-likelihood (N,) at the cells (``gh``, ``gs``) of "the ball of launch ``better`` (2,) came closer
-    to the hole than that of ``worse`` (2,)"."""
-    return np.log(answer_probability(model, gh, gs, better, worse))
+def answer_loglik(model: AimModel, cells: Cells, better: np.ndarray, worse: np.ndarray) -> np.ndarray:
+    """Log-likelihood (N,) at ``cells`` (N) of "the ball of launch ``better`` (2,) came closer to the hole
+    than that of ``worse`` (2,)"."""
+    return np.log(answer_probability(model, cells, better, worse))
 
 
-def shown_loglik(gh: np.ndarray, gs: np.ndarray, x: np.ndarray, sd: float) -> np.ndarray:
-    """Log-likelihood (N,) at the cells of "the target is near the launch ``x`` (2,)": a Gaussian of SD
-    ``sd`` in task coordinates (a demonstration, or a fallback the participant loads)."""
-    return -0.5 * ((gh - x[0]) ** 2 + (gs - x[1]) ** 2) / (sd * sd)
+def shown_loglik(cells: Cells, x: np.ndarray, sd: float) -> np.ndarray:
+    """Log-likelihood (N,) at ``cells`` (N) of "the target is near the launch ``x`` (2,)": a Gaussian of
+    SD ``sd`` in task coordinates (a demonstration, or a fallback the participant loads)."""
+    return -0.5 * ((cells.gh - x[0]) ** 2 + (cells.gs - x[1]) ** 2) / (sd * sd)
 
 
 def entropy(p):
@@ -131,33 +183,31 @@ def entropy(p):
     return -(q * np.log(q) + (1.0 - q) * np.log1p(-q))
 
 
-def posterior_moments(loglik: np.ndarray, gh: np.ndarray, gs: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+def posterior_moments(loglik: np.ndarray, cells: Cells) -> Tuple[np.ndarray, np.ndarray]:
     """Mean (2,) and covariance (2, 2) of the target launch (heading rad, 2 ln speed ratio) under the
-    log-posterior ``loglik`` (N,) at the cells ``gh``, ``gs`` (N,)."""
+    log-posterior ``loglik`` (N,) at ``cells`` (N)."""
     w = np.exp(loglik - loglik.max())
     w /= w.sum()
-    X = np.stack([gh, gs])
+    X = np.stack([cells.gh, cells.gs])
     m = X @ w
     d = X - m[:, None]
     return m, (d * w) @ d.T
 
 
-def representative_cells(loglik: np.ndarray, gh: np.ndarray, gs: np.ndarray,
-                         n: int = 256) -> Tuple[np.ndarray, np.ndarray]:
-    """``n`` cells (heading rad (n,), 2 ln speed ratio (n,)), each standing for 1/n of the posterior
-    ``loglik`` (N,), by systematic resampling: deterministic, so a resumed learner ranks as it ranked."""
+def representative_cells(loglik: np.ndarray, cells: Cells, n: int = 256) -> Cells:
+    """``n`` of ``cells`` (N), each standing for 1/n of the posterior ``loglik`` (N,), by systematic
+    resampling: deterministic, so a resumed learner ranks as it ranked."""
     w = np.exp(loglik - loglik.max())
     c = np.cumsum(w)
     idx = np.minimum(np.searchsorted(c, (np.arange(n) + 0.5) * (c[-1] / n)), w.size - 1)
-    return gh[idx], gs[idx]
+    return cells.take(idx)
 
 
-def information(model: AimModel, gh: np.ndarray, gs: np.ndarray, first: np.ndarray,
-                second: np.ndarray) -> np.ndarray:
+def information(model: AimModel, cells: Cells, first: np.ndarray, second: np.ndarray) -> np.ndarray:
     """Expected information (nats) (k,) of the answer to each of k pairs ``first`` / ``second`` (k, 2)
-    about the target, over equally weighted posterior cells (``gh``, ``gs``) (N,): the entropy of the
-    predicted answer less its mean entropy given the target (as in CMA-ES-IG's query selection)."""
-    q = answer_probability(model, gh, gs, first, second)
+    about the target, over equally weighted posterior ``cells`` (N): the entropy of the predicted answer
+    less its mean entropy given the target (as in CMA-ES-IG's query selection)."""
+    q = answer_probability(model, cells, first, second)
     return entropy(q.mean(axis=-1)) - entropy(q).mean(axis=-1)
 
 

@@ -191,18 +191,17 @@ class Learner:
                             a.lapse, a.noise_abs, a.noise_rel)
 
     @functools.cached_property
-    def _aim_grid(self) -> Tuple[np.ndarray, np.ndarray]:
+    def _aim_grid(self) -> aim.Cells:
         return self._aim_model.grid()
 
     def _aim_add(self, item: Tuple[float, ...]) -> None:
         # One piece of evidence: (0, better (2), worse (2)) an answer, or (1, launch (2), sd) a launch
         # shown to be good. The state keeps the list, and the posterior is their sum in this order, so a
         # resumed learner has it bit for bit.
-        gh, gs = self._aim_grid
         if item[0] == 0:
-            ll = aim.answer_loglik(self._aim_model, gh, gs, np.array(item[1:3]), np.array(item[3:5]))
+            ll = aim.answer_loglik(self._aim_model, self._aim_grid, np.array(item[1:3]), np.array(item[3:5]))
         else:
-            ll = aim.shown_loglik(gh, gs, np.array(item[1:3]), float(item[3]))
+            ll = aim.shown_loglik(self._aim_grid, np.array(item[1:3]), float(item[3]))
         self.aim_loglik = self.aim_loglik + ll
         self.aim_evidence.append(tuple(float(v) for v in item))
 
@@ -212,7 +211,7 @@ class Learner:
         aim posterior is off."""
         if self.aim_loglik is None:
             return None
-        return aim.posterior_moments(self.aim_loglik, *self._aim_grid)
+        return aim.posterior_moments(self.aim_loglik, self._aim_grid)
 
     def _launch(self, t: np.ndarray, q: np.ndarray) -> Optional[np.ndarray]:
         # The launch (2,) m/s of joints q (N, 6) rad at times t (N,) s; None when the head misses the ball.
@@ -247,7 +246,7 @@ class Learner:
         if self.aim_loglik is None:
             return None
         a = self.cfg.aim
-        m, P = aim.posterior_moments(self.aim_loglik, *self._aim_grid)
+        m, P = aim.posterior_moments(self.aim_loglik, self._aim_grid)
         A = self.aim_jac @ chol                          # (2, D*K): launch offset per unit draw
         C = A @ A.T
         if not np.linalg.cond(C) < 1e10:
@@ -298,9 +297,9 @@ class Learner:
         eps = self._shaped(self.rng.standard_normal((self.cfg.aim.candidates, n)), draw.Q)
         if draw.at is None or len(eps) == 1:
             return eps
-        gh, gs = aim.representative_cells(self.aim_loglik, *self._aim_grid, n=self.cfg.aim.cells)
+        cells = aim.representative_cells(self.aim_loglik, self._aim_grid, n=self.cfg.aim.cells)
         d = eps @ draw.TA.T                              # (k, 2) launch offsets
-        gain = aim.information(self._aim_model, gh, gs, draw.at + d, draw.at - d)
+        gain = aim.information(self._aim_model, cells, draw.at + d, draw.at - d)
         return eps[np.argsort(-gain, kind="stable")]
 
     def _aim_answer(self, p: _Pending, preference: Preference) -> None:
