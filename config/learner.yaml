@@ -127,7 +127,7 @@ aim:
   step: 2.0                     # [draw SDs] largest centring step per pair, per coordinate
   candidates: 16                # draws ranked by the expected information of their answer
   cells: 256                    # posterior cells that rank them (systematic resampling)
-  lapse: 0.1                    # [-] share of answers taken as random
+  lapse: 0.05                   # [-] share of answers taken as random (chosen on the development worlds)
   noise_abs: 0.03               # [hole distances] SD of a judged difference of two misses ...
   noise_rel: 0.2                # [-] ... growing by this share of the two misses' mean
   restart_sd: 0.15              # [task units] a demonstration or loaded fallback: evidence of this SD about its launch (0 = none)

@@ -190,13 +190,19 @@ def test_answers_become_evidence_and_only_answers_that_say_something(parts):
 def test_pairs_follow_the_heading_the_answers_point_to(parts):
     # A participant who always prefers the ball further to the left (larger heading): the pairs' centre
     # turns left trial after trial, much further than one draw's spread.
+    # (Far from where this world's ball should go, the table rejects many draws; a pair whose redraws
+    # ran out may show a movement that misses the ball, and "both" says nothing of it.)
     lr = make_learner(5, parts)
     centres = []
     for _ in range(12):
         pair = lr.propose_pair()
+        if lr._pending.launches is None:
+            lr.give_feedback(pair.pair_id, Feedback("both"))
+            continue
         (h1, _), (h2, _) = lr._pending.launches
         centres.append(0.5 * (h1 + h2))
         lr.give_feedback(pair.pair_id, Feedback("first" if h1 > h2 else "second"))
+    assert len(centres) >= 8
     assert centres[-1] - centres[0] > math.radians(8.0)
     assert lr.aim_posterior()[0][0] > math.radians(8.0)
 
@@ -324,8 +330,8 @@ def test_a_guidance_mark_holds_the_centre_on_the_marked_movement(parts):
             pair = lr.propose_pair()
             lr.give_feedback(pair.pair_id, Feedback("first", guidance=(k == 3, False)))
         assert lr._shown_share() > 0.5
-        pair = lr.propose_pair()
-        offsets[respect] = np.linalg.norm(pair.weights.mean(axis=0) - lr.mean)
+        # The centre itself (a pair whose redraws ran out is two draws redrawn apart, whose mean is not it).
+        offsets[respect] = np.linalg.norm(lr._aim_draw(lr.draw_chol()).centre - lr.mean)
     assert offsets[True] < 0.5 * offsets[False]
 
 

@@ -44,7 +44,7 @@ class AimModel:
     heading_range: float = math.radians(25.0)
     speed_range: Tuple[float, float] = (-1.5, 2.5)
     n: int = 61
-    lapse: float = 0.1
+    lapse: float = 0.05
     noise_abs: float = 0.03
     noise_rel: float = 0.2
 

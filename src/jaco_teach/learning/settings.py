@@ -158,7 +158,7 @@ class AimConfig:
     step: float = setting(2.0, lo=0.0, lo_open=True, hi=100.0)
     candidates: int = setting(16, lo=1, hi=1000)
     cells: int = setting(256, lo=16, hi=100000)
-    lapse: float = setting(0.1, lo=0.0, hi=0.5, lo_open=True, hi_open=True)
+    lapse: float = setting(0.05, lo=0.0, hi=0.5, lo_open=True, hi_open=True)
     noise_abs: float = setting(0.03, lo=0.0, lo_open=True, hi=10.0)
     noise_rel: float = setting(0.2, lo=0.0, hi=10.0)
     restart_sd: float = setting(0.15, lo=0.0, hi=10.0)
