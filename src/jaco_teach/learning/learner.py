@@ -223,16 +223,20 @@ class Learner:
         t, q, _ = self.model.trajectory(w)
         return self._launch(t, q)
 
+    def _coords(self, tr: Trajectory) -> Optional[np.ndarray]:
+        # Task coordinates (2,) of the launch of tr as timed (learning/aim.py); None when it misses the ball.
+        v = self._launch(tr.t, tr.q)
+        return None if v is None else aim.coords(v, self.aim_v0)
+
     def _pair_launches(self, trajs: List[Trajectory]) -> Optional[Tuple[Tuple[float, float], ...]]:
         # The task coordinates of the two movements as they will run, kept for the answer to come.
         if self.aim_loglik is None:
             return None
         out = []
         for tr in trajs:
-            v = self._launch(tr.t, tr.q)
-            if v is None:
+            x = self._coords(tr)
+            if x is None:
                 return None
-            x = aim.coords(v, self.aim_v0)
             out.append((float(x[0]), float(x[1])))
         return tuple(out)
 
@@ -332,11 +336,9 @@ class Learner:
         # at the speed in force is evidence: a Gaussian of SD aim.restart_sd about it (0: none).
         if self.aim_loglik is None or not self.cfg.aim.restart_sd > 0:
             return
-        _, q, qd = self.model.trajectory(w)
-        tr = self._timed(q, qd, self.speed)
-        v = self._launch(tr.t, tr.q)
-        if v is not None:
-            self._aim_add((1, *aim.coords(v, self.aim_v0), self.cfg.aim.restart_sd))
+        x = self._coords(self._timed_now(w))
+        if x is not None:
+            self._aim_add((1, *x, self.cfg.aim.restart_sd))
 
     # ----------------------------------------------------------------- queries
     @property
@@ -362,11 +364,12 @@ class Learner:
         w = np.atleast_2d(np.asarray(weights, dtype=float))
         if w.shape[1] != self.model.n_weights or not np.all(np.isfinite(w)):
             raise FeedbackError(f"weights must be finite with {self.model.n_weights} columns, got {w.shape}")
-        out = []
-        for row in w:
-            _, q, qd = self.model.trajectory(row)
-            out.append(self._timed(q, qd, self.speed))
-        return out
+        return [self._timed_now(row) for row in w]
+
+    def _timed_now(self, w: np.ndarray) -> Trajectory:
+        # The movement of weights w (D*K,) timed at the speed factor in force, not checked.
+        _, q, qd = self.model.trajectory(w)
+        return self._timed(q, qd, self.speed)
 
     # ----------------------------------------------------------------- exploration shape
     def _reset_shape(self) -> None:
@@ -527,15 +530,13 @@ class Learner:
         # average of safe movements need not be safe), the kept sample of the highest weight that passes
         # at the current speed (each was shown once), so the session can go on. (weights, trajectory,
         # the mean's check); trajectory None when nothing passes.
-        _, q, qd = self.model.trajectory(self.mean)
-        traj = self._timed(q, qd, self.speed)
+        traj = self._timed_now(self.mean)
         res = self._check(traj)
         if res.ok or not len(self.samples):
             return self.mean.copy(), (traj if res.ok else None), res
         weights = pibb.kept_weights(self.rewards, self.kinds, self.cfg.pibb)
         for i in np.argsort(-weights, kind="stable")[:_FALLBACK_SAMPLES]:
-            _, q, qd = self.model.trajectory(self.samples[i])
-            tr = self._timed(q, qd, self.speed)
+            tr = self._timed_now(self.samples[i])
             if self._check(tr).ok:
                 return self.samples[i].copy(), tr, res
         return self.mean.copy(), None, res
@@ -664,8 +665,7 @@ class Learner:
         fails the safety check. Returns the fitted weights (D*K,).
         """
         w = self.model.fit(t, q)
-        _, qq, qqd = self.model.trajectory(w)
-        res = self._check(self._timed(qq, qqd, self.speed))
+        res = self._check(self._timed_now(w))
         if not res.ok:
             raise FeedbackError(f"demonstration refused: the fitted movement is not safe to replay: {res.reason}")
         self._restart_from(w)
